@@ -1,0 +1,12 @@
+"""Analyses: independent methods, each turning a PolySystem into a MethodResult."""
+
+from __future__ import annotations
+
+from ..backends.runner import CasError
+from ..results import MethodResult
+
+
+def failed(method: str, error: CasError, seconds: float, evidence: list[str] | None = None) -> MethodResult:
+    """The result of a method whose back-end could not answer (time-out, CAS error...)."""
+    return MethodResult(method, backend=error.backend, status=error.kind, seconds=seconds,
+                        evidence=list(evidence or []), message=str(error))

@@ -1,0 +1,91 @@
+"""The ``flexion`` command line.
+
+Exit status: 0 answered (and, for ``regress``, every file agrees with its published value);
+1 the methods disagree, or a computed value differs from the published one; 2 bad input
+(one message naming the file, the field and the problem); 3 no method could answer.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .errors import DefinitionError
+from .order import METHOD_CHOICES, flexion_order_of_file
+from .regression import progress_to_stderr, regression_text, run_regression
+from .report import flexion_text
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="flexion", description="Higher-order flexibility and "
+                                "rigidity of frameworks: the exact flexion order of a configuration.")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    o = sub.add_parser("order", help="flexion order of the configuration in each FILE")
+    o.add_argument("files", nargs="+", metavar="FILE", help="framework definition file (TOML)")
+    o.add_argument("--method", choices=sorted(METHOD_CHOICES), default="local",
+                   help="local (Singular, local standard basis), global (Singular primdecGTZ), "
+                        "global-m2 (Macaulay2 primaryDecomposition) or all (default: local)")
+    o.add_argument("--json", action="store_true", help="print one JSON object per file")
+    o.add_argument("--timeout", type=float, default=120.0, metavar="S",
+                   help="wall-clock limit per method and file in seconds (default 120)")
+
+    r = sub.add_parser("regress", help="every file under DIR with published values: "
+                                       "published versus computed flexion order")
+    r.add_argument("root", nargs="?", default="data", metavar="DIR")
+    r.add_argument("--method", choices=sorted(METHOD_CHOICES), default="all")
+    r.add_argument("--json", action="store_true", help="print the report as JSON")
+    r.add_argument("--timeout", type=float, default=300.0, metavar="S")
+    r.add_argument("--report", default="reports/regression", metavar="PATH",
+                   help="write PATH.txt and PATH.json (default reports/regression)")
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = _parser().parse_args(argv)
+    if args.timeout <= 0:
+        print("flexion: --timeout: must be positive", file=sys.stderr)
+        return 2
+    methods = METHOD_CHOICES[args.method]
+    if args.command == "order":
+        return _order(args.files, methods, args.timeout, args.json)
+    return _regress(args.root, methods, args.timeout, args.json, args.report)
+
+
+def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: bool) -> int:
+    results = []
+    for f in files:
+        try:
+            results.append(flexion_order_of_file(f, methods, timeout))
+        except DefinitionError as e:
+            print(f"flexion: {e}", file=sys.stderr)
+            return 2
+    for res in results:
+        print(json.dumps(res.to_json()) if as_json else flexion_text(res))
+    if any(not r.agree for r in results):
+        return 1
+    if any(not r.answers for r in results):
+        return 3
+    return 0
+
+
+def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool, report: str) -> int:
+    if not Path(root).is_dir():
+        print(f"flexion: {root}: not a folder", file=sys.stderr)
+        return 2
+    rows = run_regression(root, methods, timeout, progress_to_stderr)
+    text = regression_text(rows, methods)
+    data = {"root": root, "methods": list(methods), "rows": [r.to_json() for r in rows],
+            "all_ok": all(r.status == "ok" for r in rows)}
+    if report:
+        Path(report).parent.mkdir(parents=True, exist_ok=True)
+        Path(report + ".txt").write_text(text + "\n")
+        Path(report + ".json").write_text(json.dumps(data, indent=2) + "\n")
+    print(json.dumps(data, indent=2) if as_json else text)
+    return 0 if data["all_ok"] else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

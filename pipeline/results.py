@@ -1,0 +1,109 @@
+"""Typed results: one :class:`MethodResult` per method, gathered in a :class:`FlexionResult`.
+
+The flexion order of X (seed 001, "Redefinition of higher-order flexibility") is
+``multiplicity - 1`` when X is an isolated realization, and infinity when X lies on a
+component of positive dimension.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+INF = "inf"
+
+
+@dataclass
+class MethodResult:
+    """One method's answer, or the reason it has none.
+
+    ``status`` is ``"ok"`` or the kind of failure (``"timeout"``, ``"cas-error"``,
+    ``"crash"``, ``"not-installed"``).  When ``infinite`` is true, X lies on a component of
+    complex dimension >= 1 (``local_dimension`` if known).
+    """
+
+    method: str
+    backend: str = ""
+    status: str = "ok"
+    multiplicity: int | None = None
+    infinite: bool = False
+    local_dimension: int | None = None
+    seconds: float = 0.0
+    evidence: list[str] = field(default_factory=list)
+    message: str = ""
+
+    @property
+    def answered(self) -> bool:
+        return self.status == "ok"
+
+    @property
+    def flexion_order(self) -> int | str | None:
+        if not self.answered:
+            return None
+        if self.infinite:
+            return INF
+        return None if self.multiplicity is None else self.multiplicity - 1
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "flexion_order": self.flexion_order,
+            "multiplicity": self.multiplicity,
+            "local_dimension": self.local_dimension,
+            "seconds": round(self.seconds, 4),
+            "backend": self.backend,
+            "status": self.status,
+            "message": self.message,
+            "evidence": self.evidence,
+        }
+
+
+@dataclass
+class FlexionResult:
+    """All methods run on one configuration, and whether they agree."""
+
+    file: str
+    name: str
+    unknowns: int
+    equations: int
+    field: str
+    trivial_motions: str
+    methods: list[MethodResult]
+
+    @property
+    def answers(self) -> list[MethodResult]:
+        return [m for m in self.methods if m.answered]
+
+    @property
+    def agree(self) -> bool:
+        """True if no two methods that answered give different flexion orders."""
+        return len({m.flexion_order for m in self.answers}) <= 1
+
+    @property
+    def flexion_order(self) -> int | str | None:
+        """The common answer; ``None`` if no method answered or the methods disagree."""
+        orders = {m.flexion_order for m in self.answers}
+        return orders.pop() if len(orders) == 1 else None
+
+    @property
+    def multiplicity(self) -> int | None:
+        order = self.flexion_order
+        return order + 1 if isinstance(order, int) else None
+
+    @property
+    def real_branch(self) -> str | None:
+        """For an infinite order: whether a real positive-dimensional branch through X was
+        verified.  The complex local dimension is what the exact methods decide."""
+        return "not verified" if self.flexion_order == INF else None
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "file": self.file,
+            "name": self.name,
+            "flexion_order": self.flexion_order,
+            "multiplicity": self.multiplicity,
+            "agree": self.agree,
+            "real_branch": self.real_branch,
+            "system": {"unknowns": self.unknowns, "equations": self.equations,
+                       "field": self.field, "trivial_motions": self.trivial_motions},
+            "methods": {m.method: m.to_json() for m in self.methods},
+        }

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# Install what the flexion pipeline needs, and nothing twice.
+#
+#   scripts/setup.sh            Debian packages (if missing) + .venv (if missing or stale)
+#
+# Debian packages: the CAS back-ends and their Python glue (see DESIGN.md, section 3).
+# The virtual environment .venv at the repository root holds the package (editable) and
+# its Python dependencies from pyproject.toml; it is rebuilt when pyproject.toml changes.
+set -euo pipefail
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$repo"
+
+debian_packages=(singular macaulay2 phcpack python3-phcpy python3-venv)
+
+missing=()
+for pkg in "${debian_packages[@]}"; do
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+    echo "setup: installing Debian packages: ${missing[*]}" >&2
+    sudo_cmd=()
+    [ "$(id -u)" -eq 0 ] || sudo_cmd=(sudo)
+    "${sudo_cmd[@]}" apt-get update -qq >&2
+    DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
+fi
+
+python=${PYTHON:-python3}
+stamp=.venv/.flexion-setup-stamp
+want=$(cat pyproject.toml | sha256sum | cut -d' ' -f1)
+if [ ! -x .venv/bin/python ] || [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$want" ]; then
+    echo "setup: building .venv with $($python --version 2>&1)" >&2
+    rm -rf .venv
+    "$python" -m venv .venv
+    .venv/bin/pip install -q --upgrade pip >&2
+    .venv/bin/pip install -q -e ".[test]" >&2
+    echo "$want" > "$stamp"
+fi
