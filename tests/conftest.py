@@ -1,0 +1,35 @@
+"""Shared helpers: write definition files, run the command line in-process."""
+
+from __future__ import annotations
+
+import shutil
+import textwrap
+from pathlib import Path
+
+import pytest
+
+from pipeline.cli import main
+
+REPO = Path(__file__).resolve().parents[1]
+DATA = REPO / "data" / "frameworks"
+
+needs_singular = pytest.mark.skipif(shutil.which("Singular") is None, reason="Singular not installed")
+needs_m2 = pytest.mark.skipif(shutil.which("M2") is None, reason="Macaulay2 not installed")
+
+
+@pytest.fixture
+def write_toml(tmp_path):
+    def write(text: str, name: str = "case.toml") -> Path:
+        p = tmp_path / name
+        p.write_text(textwrap.dedent(text))
+        return p
+    return write
+
+
+@pytest.fixture
+def run_cli(capsys):
+    def run(*args: str) -> tuple[int, str, str]:
+        code = main([str(a) for a in args])
+        out = capsys.readouterr()
+        return code, out.out, out.err
+    return run
