@@ -352,23 +352,22 @@ class Row:
         return None
 
 
-def raw_job(system: PolySystem, method: str, dims: dict[str, int | None],
-            name: str) -> tuple[Callable[[], Run], str]:
-    """The hand-written run of ``method`` and the mark of its cells."""
+def raw_job(system: PolySystem, method: str) -> tuple[Callable[[], Run], str]:
+    """The hand-written run of ``method`` and the mark of its cells (an ideal of unknown
+    dimension is treated as positive-dimensional)."""
     if method == "local":
         return (lambda: raw_local(system)), ""
     if method == "global":
-        if name not in dims:
-            dims[name] = ideal_dimension(system)
-        positive = dims[name] is None or dims[name] > 0
+        dim = ideal_dimension(system)
+        positive = dim is None or dim > 0
         return (lambda: raw_global(system, positive)), "*" if positive else ""
     return (lambda: raw_global_m2(system)), ""
 
 
-def bench_row(path: Path, method: str, repeat: int, dims: dict[str, int | None]) -> Row:
+def bench_row(path: Path, method: str, repeat: int) -> Row:
     fw = load_framework(path)
     system = framework_system(fw)
-    raw, mark = raw_job(system, method, dims, path.name)
+    raw, mark = raw_job(system, method)
     row = Row(path.name, method, radicals=bool(fw.radicals),
               whole=measure(lambda: whole_command(path, method), repeat),
               startup=measure(start_up, repeat),
@@ -479,12 +478,11 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 
 def main(argv: list[str] | None = None) -> int:
     args = parse_args(argv)
-    dims: dict[str, int | None] = {}
     rows = []
     for path in args.files:
         for method in args.methods:
             print(f"... {path.name} {method}", file=sys.stderr, flush=True)
-            rows.append(bench_row(path, method, args.repeat, dims))
+            rows.append(bench_row(path, method, args.repeat))
     print(table(rows))
     print()
     print(legend(rows, args.repeat))
