@@ -44,8 +44,8 @@ def _version(out: CasOutput) -> str:
     return f"Singular {v[0]}.{v[1]}.{v[2]} ({v})" if len(v) == 4 and v.isdigit() else f"Singular {v}"
 
 
-def _header() -> str:
-    lib = scripts_dir() / "flexion.lib"
+def _header(library: str = "flexion.lib") -> str:
+    lib = scripts_dir() / library
     return (f'LIB "{lib}";\n'
             f'print("@@version " + string(system("version")));\n')
 
@@ -89,7 +89,7 @@ def _run(script: str, timeout: float) -> CasOutput:
 
 
 def local_germ_script(system: PolySystem) -> str:
-    return (_header() + _local_ring(system) +
+    return (_header("flexion_local.lib") + _local_ring(system) +
             "list answer = localGerm(I, pt);\n"
             'print("@@dim " + string(answer[1]));\n'
             'print("@@vdim " + string(answer[2]));\n')
