@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from pipeline.backends.runner import run_script
+from pipeline.backends import singular
 from pipeline.builders import framework_system
 from pipeline.spec import load_framework
 
@@ -39,8 +39,8 @@ def branch_data(file: str) -> tuple[int, int, int]:
               "ring s = 0,(z2,z6),ds; poly f = imap(r, f0);\n"
               "list b = branchData(f);\n"
               'print("@@branches " + string(b[1])); print("@@delta " + string(b[2]));\n'
-              'print("@@mult " + string(b[3])); print("@@done");\nquit;\n')
-    out = run_script("Singular", ["Singular", "-q", "--no-warn", "-t"], script, ".sing", 120, "   ? ")
+              'print("@@mult " + string(b[3]));\n')
+    out = singular.run(script, 120)
     return int(out.one("branches")), int(out.one("delta")), int(out.one("mult"))
 
 

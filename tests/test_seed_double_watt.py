@@ -8,7 +8,7 @@ seed's ideal is the multiplicity 6 the seed reports.
 
 from __future__ import annotations
 
-from pipeline.backends.runner import run_script
+from pipeline.backends import singular
 from pipeline.builders import framework_system
 from pipeline.spec import load_framework
 
@@ -39,8 +39,8 @@ def test_our_equations_lie_in_the_seed_component_of_multiplicity_6():
         'print("@@inside " + string(size(reduce(ours, S)) == 0));\n'
         'print("@@vdim " + string(vdim(S)));\n'
         'print("@@dim " + string(dim(S)));\n'
-        'print("@@done");\nquit;\n')
-    out = run_script("Singular", ["Singular", "-q", "--no-warn", "-t"], script, ".sing", 60, "   ? ")
+    )
+    out = singular.run(script, 60)
     assert out.one("inside") == "1"
     assert out.one("dim") == "0"
     assert out.one("vdim") == "6"

@@ -83,7 +83,8 @@ def _ideal(gens: list[str]) -> str:
     return ",\n  ".join(gens) if gens else "0"
 
 
-def _run(script: str, timeout: float) -> CasOutput:
+def run(script: str, timeout: float) -> CasOutput:
+    """Run a Singular script (the sentinel and ``quit;`` are appended) with a time limit."""
     return run_script(NAME, ["Singular", "-q", "--no-warn", "-t"], script + 'print("@@done");\nquit;\n',
                       ".sing", timeout, ERROR_MARKER)
 
@@ -97,7 +98,7 @@ def local_germ_script(system: PolySystem) -> str:
 
 def local_germ(system: PolySystem, timeout: float) -> LocalGerm:
     """Local dimension and multiplicity at X by a local standard basis (``localGerm``)."""
-    out = _run(local_germ_script(system), timeout)
+    out = run(local_germ_script(system), timeout)
     d, mu = int(out.one("dim")), int(out.one("vdim"))
     return LocalGerm(d, mu if d == 0 else None, out.seconds, _version(out))
 
@@ -106,7 +107,7 @@ def isolated_by_saturation(system: PolySystem, timeout: float) -> tuple[bool, fl
     """Whether X is isolated in V(I), by ``I : m_X^infinity`` (``isolatedBySaturation``)."""
     script = (_header() + _global_ring(system) +
               'print("@@isolated " + string(isolatedBySaturation(I, mX)[1]));\n')
-    out = _run(script, timeout)
+    out = run(script, timeout)
     return out.one("isolated") == "1", out.seconds, _version(out)
 
 
@@ -119,7 +120,7 @@ def global_multiplicity_script(system: PolySystem) -> str:
 
 def global_multiplicity(system: PolySystem, timeout: float) -> GlobalAnswer:
     """The 3-step algorithm of seed 001 (``globalMultiplicity`` in flexion.lib)."""
-    out = _run(global_multiplicity_script(system), timeout)
+    out = run(global_multiplicity_script(system), timeout)
     iso = out.one("isolated") == "1"
     mult = int(out.one("mult"))
     return GlobalAnswer(out.one("route"), int(out.one("gdim")), iso, mult if iso else None,
