@@ -36,9 +36,11 @@ def _parser() -> argparse.ArgumentParser:
     o.add_argument("--timeout", type=float, default=120.0, metavar="S",
                    help="wall-clock limit per method and file in seconds (default 120)")
 
-    lk = sub.add_parser("linkage", help="local kinematic analysis of a lower-pair linkage at q = 0: "
-                                        "cones K^1, K^2, ..., delta_diff, delta_loc, shakiness")
-    lk.add_argument("files", nargs="+", metavar="FILE", help="linkage definition file (TOML)")
+    lk = sub.add_parser("linkage", help="local kinematic analysis of a lower-pair linkage at q = 0, "
+                                        "or of constraint equations h(q) = 0 at a point: cones "
+                                        "K^1, K^2, ..., delta_diff, delta_loc, shakiness, rank strata")
+    lk.add_argument("files", nargs="+", metavar="FILE",
+                    help="linkage definition file or constraint-equation file (TOML)")
     lk.add_argument("--order", type=int, default=DEFAULT_MAX_ORDER, metavar="K",
                     help=f"highest order of the cones K^k to compute (default {DEFAULT_MAX_ORDER})")
     lk.add_argument("--json", action="store_true", help="print one JSON object per file")
@@ -87,9 +89,12 @@ def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: 
 
 
 def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int:
+    from .analysis.cspace import cspace_analysis
     from .analysis.kinematic_cones import linkage_analysis
-    from .linkage_spec import load_linkage
+    from .cspace_spec import cspace_from_dict, is_cspace_data
+    from .linkage_spec import linkage_from_dict
     from .report import linkage_text
+    from .spec import read_toml
 
     if order < 1:
         print("flexion: --order: must be at least 1", file=sys.stderr)
@@ -97,7 +102,11 @@ def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int
     results = []
     for f in files:
         try:
-            results.append(linkage_analysis(load_linkage(f), order, timeout))
+            data = read_toml(f)
+            if is_cspace_data(data):
+                results.append(cspace_analysis(cspace_from_dict(data, f), order, timeout))
+            else:
+                results.append(linkage_analysis(linkage_from_dict(data, f), order, timeout))
         except DefinitionError as e:
             print(f"flexion: {e}", file=sys.stderr)
             return 2

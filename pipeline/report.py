@@ -54,14 +54,22 @@ def linkage_text(res) -> str:
         return {True: "yes", False: "no", None: "not decided"}.get(v, v) if not isinstance(v, str) else v
 
     out = [f"{res.name}  ({res.file})",
-           f"  numbers in {res.field}" if res.field != "Q" else "  numbers in Q",
-           f"  {res.joints} joints, {len(res.cycles)} fundamental cycle(s): "
-           + "; ".join("(" + " ".join(c) + ")" for c in res.cycles),
-           f"  rank J(0) = {res.rank_j} of {6 * len(res.cycles)} rows: delta_diff = {res.delta_diff}"
-           + ("  (constraint singularity: the loop constraints are dependent at q = 0)"
-              if res.constraint_singularity else ""),
-           f"  CKG mobility count: {res.mobility['count']} (motion space of dimension "
-           f"{res.mobility['motion_space_dimension']}); spatial formula: {res.mobility['spatial_count']}"]
+           f"  numbers in {res.field}" if res.field != "Q" else "  numbers in Q"]
+    if res.kind == "constraints":
+        out += [f"  {res.joints} unknowns {', '.join(res.variables)}; their rates are "
+                f"x1..x{res.joints} in that order",
+                f"  rank J(q0) = {res.rank_j}: delta_diff = {res.delta_diff}"
+                + ("  (constraint singularity: the constraints are dependent at q0)"
+                   if res.constraint_singularity else ""),
+                f"  complex local dimension of V at q0: {res.complex_local_dimension}"]
+    else:
+        out += [f"  {res.joints} joints, {len(res.cycles)} fundamental cycle(s): "
+                + "; ".join("(" + " ".join(c) + ")" for c in res.cycles),
+                f"  rank J(0) = {res.rank_j} of {6 * len(res.cycles)} rows: delta_diff = {res.delta_diff}"
+                + ("  (constraint singularity: the loop constraints are dependent at q = 0)"
+                   if res.constraint_singularity else ""),
+                f"  CKG mobility count: {res.mobility['count']} (motion space of dimension "
+                f"{res.mobility['motion_space_dimension']}); spatial formula: {res.mobility['spatial_count']}"]
     rows = []
     for c in res.cones:
         for i, comp in enumerate(c.components):
@@ -74,12 +82,15 @@ def linkage_text(res) -> str:
     if res.status != "ok":
         out.append(f"  => {res.status}: {res.message}")
         return "\n".join(out)
-    head = (f"  => C^K V = K^{res.kappa} (K^{res.kappa} = {{0}}, proven)" if res.kappa_proven else
+    if res.proof:
+        out.append(f"  proven: {res.proof}")
+    head = (f"  => C^K V = K^{res.kappa} (proven)" if res.kappa_proven else
             f"  => K^{res.kappa} = ... = K^{res.cones[-1].order}: seed 000 takes C^K V = K^{res.kappa}"
             " (not proven: the cones could shrink at a higher order)")
+    ckg = f", CKG count {res.mobility['count']}" if res.mobility else ""
     out += [head,
             f"     delta_loc = dim C^K V = {res.delta_loc} (real dimension; delta_diff = "
-            f"{res.delta_diff}, CKG count {res.mobility['count']})",
+            f"{res.delta_diff}{ckg})",
             f"     shaky of order {res.shaky_order} (kappa - 1, seed 000 L1742)" if res.shaky_order
             else "     not shaky (the cones do not shrink)"]
     st = {"c_space_singularity": res.c_space_singularity,
@@ -95,4 +106,26 @@ def linkage_text(res) -> str:
           if k in st and st[k] is not None]
     if io:
         out.append(lead + "; ".join(io))
+    out += _strata_lines(res)
     return "\n".join(out)
+
+
+def _strata_lines(res) -> list[str]:
+    """The rank strata C^K L_s of a linkage or constraint-equation result."""
+    if not res.rank_strata:
+        return []
+    out = ["  rank strata L_s = {q in V | rank J(q) < s}:"]
+    for st in res.rank_strata:
+        if st.status != "ok":
+            out.append(f"    L_{st.below}: {st.status}: {st.message}")
+            continue
+        last = st.cones[-1]
+        what = ("= {0} (proven)" if st.zero_order else
+                f"in K^{last.order}(L_{st.below}), real dimension {last.real_dimension}")
+        extra = "; equal to the cones of V at every order" if st.same_as_v else ""
+        local = ("" if st.complex_local_dimension is None else
+                 f"; complex local dimension of L_{st.below}: {st.complex_local_dimension}")
+        comps = "; ".join("V(" + ", ".join(c.equations) + ")" for c in last.components
+                          if c.real_dimension > 0)
+        out.append(f"    C^K L_{st.below} {what}{extra}{local}" + (f": {comps}" if comps else ""))
+    return out

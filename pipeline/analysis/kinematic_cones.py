@@ -99,12 +99,19 @@ class LinkageResult:
     constraint_singularity: bool = False
     input_singularity: bool | str | None = None
     output_singularity: bool | str | None = None
+    rank_strata: list = field(default_factory=list)
+    kind: str = "linkage"            # or "constraints" (a constraint-equation file)
+    variables: list[str] = field(default_factory=list)
+    complex_local_dimension: int | None = None
+    plane_curve: Any = None
+    proof: str = ""
     backend: str = ""
     seconds: float = 0.0
     evidence: list[str] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         return {
+            "kind": self.kind, "variables": self.variables,
             "file": self.file, "name": self.name, "field": self.field, "joints": self.joints,
             "cycles": self.cycles,
             "rank_J": self.rank_j, "delta_diff": self.delta_diff, "mobility_ckg": self.mobility,
@@ -118,6 +125,10 @@ class LinkageResult:
             "constraint_singularity": self.constraint_singularity,
             "input_singularity": self.input_singularity,
             "output_singularity": self.output_singularity,
+            "rank_strata": [s.to_json() for s in self.rank_strata],
+            "complex_local_dimension": self.complex_local_dimension,
+            "plane_curve": None if self.plane_curve is None else self.plane_curve.to_json(),
+            "proof": self.proof,
             "backend": self.backend, "seconds": round(self.seconds, 4), "evidence": self.evidence,
         }
 
@@ -223,21 +234,75 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
         res.seconds = time.perf_counter() - start
         return res
     res.backend = version
-    same = {c.order: c.same_as_previous for c in data}
+    res.cones = cones_from_data(data, res.evidence)
+    _decide(res, data, max_order)
+    if res.kappa is not None:
+        _input_output(res, lk, max(1.0, timeout - (time.perf_counter() - start)))
+        _strata(res, lk, cycles, max_order, max(1.0, timeout - (time.perf_counter() - start)))
+    res.seconds = time.perf_counter() - start
+    return res
+
+
+def cones_from_data(data: list, evidence: list[str] | None = None, label: str = "") -> list[Cone]:
+    """:class:`Cone` objects from the back-end's cone data (and a line of evidence each)."""
+    cones = []
     for c in data:
         comps = [ConeComponent([_pretty(g) for g in gens], cd, rd,
                                "linear over the reals" if lin else "real radical (realrad)")
                  for cd, rd, lin, gens in c.components]
-        res.cones.append(Cone(c.order, [_pretty(g) for g in c.generators], c.complex_dimension,
-                              c.real_dimension, comps))
-        res.evidence.append(f"K^{c.order}: real dimension {c.real_dimension} (complex "
+        cones.append(Cone(c.order, [_pretty(g) for g in c.generators], c.complex_dimension,
+                          c.real_dimension, comps))
+        if evidence is not None:
+            evidence.append(f"K^{c.order}{label}: real dimension {c.real_dimension} (complex "
                             f"{c.complex_dimension}), {len(comps)} component(s) over C"
-                            + (f"; same real points as K^{c.order - 1}" if same[c.order] else ""))
-    _decide(res, data, max_order)
-    if res.kappa is not None:
-        _input_output(res, lk, max(1.0, timeout - (time.perf_counter() - start)))
-    res.seconds = time.perf_counter() - start
-    return res
+                            + (f"; same real points as K^{c.order - 1}{label}"
+                               if c.same_as_previous else ""))
+    return cones
+
+
+def _strata(res: LinkageResult, lk: Linkage, cycles, max_order: int, timeout: float) -> None:
+    """The rank strata L_s, s = rank J(0) + 1 .. the largest possible rank, each by
+    :func:`pipeline.backends.singular_strata.stratum_cones`, and what they say about the
+    kinematic singularity (:mod:`pipeline.analysis.rank_strata`)."""
+    from ..backends.singular_strata import stratum_cones
+    from ..linkage import motion_rows
+    from .rank_strata import collect_strata
+
+    rows = [motion_rows(lk, c) for c in cycles]
+    max_rank = min(sum(len(r) for r in rows), lk.n)
+    screws = [[c.format(["a"]) for c in y] for y in lk.screws]
+    minpoly = None if lk.field is None else lk.field.minpoly_poly(1).format(["a"])
+
+    def compute(s: int, limit: float) -> list:
+        return stratum_cones(lk.n, screws, cycles, rows, minpoly, _root_bracket(lk), max_order,
+                             s, limit)[0]
+
+    collect_strata(res, max_rank, compute, timeout)
+    apply_stratification(res, max_rank)
+
+
+def apply_stratification(res: LinkageResult, max_rank: int) -> None:
+    """Merge the strata's verdict on the kinematic singularity into ``res``: it decides what
+    the cone criteria left open; a contradiction is shown, not resolved."""
+    from .rank_strata import stratification_verdict
+
+    cone = res.cones[res.kappa - 1] if res.kappa else None
+    value, why = stratification_verdict(res.rank_j, max_rank, cone, res.rank_strata)
+    res.evidence.append("rank stratification: " + why)
+    proven_case = res.rank_j >= max_rank
+    if res.kappa_proven or proven_case:
+        current = res.kinematic_singularity
+        if proven_case and not isinstance(current, bool):
+            res.kinematic_singularity = value
+        elif isinstance(current, bool) and value is not None and current != value:
+            res.kinematic_singularity = f"disagree: cone criteria {current}, rank strata {value}"
+    if res.if_stable is not None:
+        current = res.if_stable.get("kinematic_singularity")
+        if not isinstance(current, bool):
+            res.if_stable["kinematic_singularity"] = value if value is not None else current
+        elif value is not None and current != value:
+            res.if_stable["kinematic_singularity"] = (f"disagree: cone criteria {current}, rank "
+                                                      f"strata {value}")
 
 
 def output_twist_forms(lk: Linkage) -> list[str]:

@@ -282,6 +282,7 @@ def _cone_tail(k: int, n: int, extra: str) -> str:
     with the previous order (printed as ``@@cone``, ``@@comp``, ``@@compgens``, ``@@real``)."""
     return (
         "setring Rx;\n"
+        "option(redSB);\n"  # reduced bases: equal components print the same generators
         "ideal C = std(toX(Kk) + K1);\n"
         f'print("@@cone {k} " + string(dim(C)) + " " + string(C));\n'
         "P = minAssGTZ(C);\n"

@@ -1,0 +1,132 @@
+"""The rank stratification of seed 000 (L1846-L1936): the sets
+
+    L_s = { q in V | rank J(q) < s }
+
+of configurations where the differential DOF exceeds ``n - s``, and their kinematic tangent
+cones ``C^K_q L_s``, the tangents of curves through q along which ``rank J < s``.  A curve
+stays in L_s iff every s-minor ``m_ab = det J_ab`` vanishes along it, so
+``K^k(L_s) = { x | there is a jet to order k with f(q(t)) = I + O(t^(k+1)) and
+d^i/dt^i m_ab(q(t)) = 0 at t = 0 for i = 0..k }`` (``docs/background.md``, "Rank
+stratification").
+
+What the strata decide (``stratification_verdict``), with r = rank J(q):
+
+- r is the largest rank J can have (every block of J lies in the cycle's motion space): the
+  rank cannot rise near q (it is lower semicontinuous), so q is not a kinematic singularity.
+- ``dim K^k(L_(r+1)) < dim C^K_q V``: curves of V with tangents outside ``K^k(L_(r+1))``
+  leave L_(r+1) (the minors along them are analytic and not all identically zero), so the
+  rank rises near q: a kinematic singularity (Definition 1, L403) -- provided those curves
+  exist, i.e. under ``C^K V = K^kappa`` unless that is proven.
+- ``K^k(L_(r+1)) = K^k(V)`` for every computed k: the seed's reading (L1886-L1888, "all
+  points have (locally) maximal rank") is that the rank is constant; a cusp-like subset of V
+  outside L_(r+1) would have no tangents here, so this too holds only under ``C^K V =
+  K^kappa`` and the cones being stable.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+from ..backends.runner import CasError
+
+
+@dataclass
+class RankStratum:
+    """``C^K_q L_s``: the cones ``K^1(L_s) .. K^k(L_s)`` (``Cone`` objects of
+    :mod:`pipeline.analysis.kinematic_cones`), the first order whose real cone is {0} (then
+    ``C^K L_s = {0}``, proven), whether every computed cone equals that of V, and, for
+    constraint-equation files, the complex local dimension of L_s at q."""
+
+    below: int
+    cones: list = field(default_factory=list)
+    zero_order: int | None = None
+    same_as_v: bool = False
+    complex_local_dimension: int | None = None
+    status: str = "ok"
+    message: str = ""
+
+    @property
+    def real_dimension(self) -> int | None:
+        return self.cones[-1].real_dimension if self.cones else None
+
+    def to_json(self) -> dict[str, Any]:
+        return {"rank_below": self.below, "status": self.status, "message": self.message,
+                "cones": [c.to_json() for c in self.cones],
+                "real_dimension": self.real_dimension, "zero_at_order": self.zero_order,
+                "same_as_V": self.same_as_v,
+                "complex_local_dimension": self.complex_local_dimension}
+
+
+def _components(cone) -> frozenset:
+    return frozenset(frozenset(c.equations) for c in cone.components)
+
+
+def compare_with_v(stratum: RankStratum, v_cones: list) -> None:
+    """Fill ``zero_order`` and ``same_as_v``.  The prime components are reduced standard
+    bases (``option(redSB)``), so equal ideals print the same generators; ``L_s`` lies in V,
+    so equal components mean equal cones."""
+    stratum.zero_order = next((c.order for c in stratum.cones if c.real_dimension <= 0), None)
+    by_order = {c.order: c for c in v_cones}
+    stratum.same_as_v = bool(stratum.cones) and all(
+        c.order in by_order and c.real_dimension == by_order[c.order].real_dimension
+        and _components(c) == _components(by_order[c.order]) for c in stratum.cones) and (
+        len(stratum.cones) == len(v_cones))
+
+
+def stratification_verdict(rank_q: int, max_rank: int, v_cone,
+                           strata: list[RankStratum]) -> tuple[bool | None, str]:
+    """Kinematic singularity from the strata (module docstring): ``(value, reason)``.  The
+    maximal-rank case is proven; the others hold if ``C^K V = v_cone`` (the cone K^kappa).
+
+    A component C of ``v_cone`` whose real points are Zariski dense in it (real dimension =
+    complex dimension > 0) lies in ``K(L_(r+1))`` only if it is one of its prime components
+    (both are unions of primes, and the primes of ``K(L_(r+1))`` lie in those of K(V)); if it
+    is not, curves of V tangent to C leave ``L_(r+1)``."""
+    if rank_q >= max_rank:
+        return False, (f"rank J(q) = {rank_q} is the largest possible ({max_rank}): the rank "
+                       "cannot rise near q, so the differential DOF is constant")
+    lowest = next((s for s in strata if s.below == rank_q + 1), None)
+    if lowest is None or lowest.status != "ok" or not lowest.cones or v_cone is None:
+        return None, f"the stratum L_{rank_q + 1} was not computed"
+    if v_cone.real_dimension <= 0:
+        return None, "C^K V = {0}: there is no curve of V through q to follow"
+    last = lowest.cones[-1]
+    inside = _components(last)
+    for comp in v_cone.components:
+        if 0 < comp.real_dimension == comp.complex_dimension and frozenset(comp.equations) not in inside:
+            return True, (f"the component V({', '.join(comp.equations)}) of C^K V (dimension "
+                          f"{comp.real_dimension}) is not in K^{last.order}(L_{rank_q + 1}) "
+                          f"(dimension {last.real_dimension}): curves of V tangent to it leave "
+                          f"L_{rank_q + 1}, where rank J > {rank_q}")
+    if lowest.same_as_v:
+        return False, (f"the cones of L_{rank_q + 1} (rank J <= {rank_q}) equal those of V at "
+                       "every computed order (seed 000 L1886: the rank is constant)")
+    return None, (f"K^{last.order}(L_{rank_q + 1}) contains C^K V but the cones differ: not "
+                  "decided")
+
+
+def collect_strata(res, max_rank: int, compute: Callable[[int, float], list],
+                   timeout: float) -> None:
+    """Append to ``res.rank_strata`` the strata ``L_s`` for s = rank J(q) + 1 .. ``max_rank``;
+    ``compute(s, seconds)`` returns the back-end's cone data of ``L_s``.  Stops after the
+    first stratum whose cones equal those of V (the larger ones lie between it and V) and
+    after a back-end failure (recorded in the stratum)."""
+    from .kinematic_cones import cones_from_data
+
+    deadline = time.perf_counter() + timeout
+    for s in range(res.rank_j + 1, max_rank + 1):
+        st = RankStratum(s)
+        res.rank_strata.append(st)
+        try:
+            st.cones = cones_from_data(compute(s, max(1.0, deadline - time.perf_counter())))
+        except CasError as e:
+            st.status, st.message = e.kind, str(e)
+            break
+        compare_with_v(st, res.cones)
+        res.evidence.append(f"L_{s} (rank J < {s}): K^{st.cones[-1].order}(L_{s}) has real "
+                            f"dimension {st.real_dimension}"
+                            + (" = C^K V at every order" if st.same_as_v else ""))
+        if st.same_as_v:
+            break

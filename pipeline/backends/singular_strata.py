@@ -1,0 +1,179 @@
+"""Singular scripts for the rank stratification and for configuration spaces given by
+constraint equations (seed 000 L1846-L1870 and L124-L131).
+
+- :func:`stratum_cones`: the cones ``K^k(L_s)`` of ``L_s = {q in V | rank J(q) < s}`` of a
+  linkage: the loop constraints of order 1..k together with the coefficients of t^0..t^k of
+  every s-minor of ``J(q(t))`` (``minorConditions`` of ``m2scripts/flexion_linkage.lib``), the
+  higher jets eliminated.
+- :func:`cspace_cones`: the same for ``V = h^(-1)(0)`` given by polynomials ``h`` in
+  ``q(1..n)`` at a point ``q0``: ``h(q0 + sum_i d_i t^i/i!)`` to order k, and, for a
+  stratum, the s-minors of the Jacobian ``dh/dq`` along the jet.
+- :func:`local_dimensions`: the complex local dimension ``dim_q0`` of V and of the strata,
+  from a standard basis in a local ordering (``ds``) after moving q0 to the origin.
+
+Scripts are built from generated names (``q(j)``, ``d1(j)``, ``a``) and coefficients
+printed by :meth:`Poly.format`; nothing from a definition file is pasted.
+"""
+
+from __future__ import annotations
+
+from math import factorial
+
+from .runner import CasOutput
+from .singular import (ConeData, _cone_tail, _linkage_head, _parse_cones, _real_ring, _version,
+                       run)
+
+
+def _jets(n: int, max_order: int) -> str:
+    return ",".join(f"d{i}(1..{n})" for i in range(1, max_order + 1))
+
+
+def _rx_ring(n: int, minpoly: str | None, bracket: tuple[str, str] | None) -> list[str]:
+    coeff = "0" if minpoly is None else "(0,a)"
+    qring, _ = _real_ring(n, minpoly, bracket)
+    lines = [f"ring Rx = {coeff},(x(1..{n})),dp;\n"]
+    if minpoly is not None:
+        lines.append(f"minpoly = {minpoly};\n")
+    lines.append("ideal K1 = 0;\nlist P;\n")
+    lines.append(qring + "ideal previous = 1; ideal Pq; ideal Rr;\nsetring R;\n")
+    lines.append("ideal H; int i; int same; int lin; int stop = 0;\n")
+    return lines
+
+
+def _order_loop(n: int, max_order: int, bracket_extra: str, body) -> list[str]:
+    """For k = 1..max_order: ``body(k)`` builds H in ring R, then the cone of order k."""
+    lines = []
+    for k in range(1, max_order + 1):
+        lines.append("if (!stop) {\nsetring R;\nH = 0;\n")
+        lines.extend(body(k))
+        lines.append(f"ideal Kk = kinematicCone(H, {n}, {k});\n"
+                     f"setring Rx;\nmap toX = R, 0, x(1..{n});\n")
+        lines.append(_cone_tail(k, n, bracket_extra))
+        lines.append("kill toX;\nsetring R; kill Kk;\n}\n")
+    return lines
+
+
+def stratum_cones_script(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
+                         rows: list[list[int]], minpoly: str | None,
+                         bracket: tuple[str, str] | None, max_order: int, s: int) -> str:
+    """Script for :func:`stratum_cones`.  ``rows[l]`` are the screw coordinates (0-based) kept
+    for cycle l (:func:`pipeline.linkage.motion_rows`); joints are 0-based in ``cycles``."""
+    lines = _linkage_head("R", f"t,{_jets(n, max_order)}", screws, minpoly)
+    _, extra = _real_ring(n, minpoly, bracket)
+    lines += _rx_ring(n, minpoly, bracket)
+    height = sum(len(r) for r in rows)
+
+    def body(k: int) -> list[str]:
+        out = [f"matrix JJ[{height}][{n}];\n"]
+        offset = 0
+        for c, keep in zip(cycles, rows):
+            js = ",".join(str(j + 1) for j, _ in c)
+            ss = ",".join(str(sg) for _, sg in c)
+            out.append(f"H = H + loopConstraints(Y, intvec({js}), intvec({ss}), {k});\n"
+                       f"matrix Sl = jointScrewSeries(Y, intvec({js}), intvec({ss}), {k});\n")
+            for ri, r in enumerate(keep):
+                for ci, (j, _) in enumerate(c):
+                    out.append(f"JJ[{offset + ri + 1},{j + 1}] = Sl[{r + 1},{ci + 1}];\n")
+            out.append("kill Sl;\n")
+            offset += len(keep)
+        out.append(f"H = H + minorConditions(JJ, {s}, {k});\nkill JJ;\n")
+        return out
+
+    lines += _order_loop(n, max_order, extra, body)
+    return "".join(lines)
+
+
+def stratum_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
+                  rows: list[list[int]], minpoly: str | None, bracket: tuple[str, str] | None,
+                  max_order: int, s: int, timeout: float) -> tuple[list[ConeData], float, str]:
+    """The cones ``K^1(L_s) .. K^max_order(L_s)`` of a linkage (module docstring), in the
+    format of :func:`pipeline.backends.singular.kinematic_cones`."""
+    out = run(stratum_cones_script(n, screws, cycles, rows, minpoly, bracket, max_order, s),
+              timeout)
+    return _parse_cones(out), out.seconds, _version(out)
+
+
+def _cspace_head(n: int, equations: list[str], point: list[str], minpoly: str | None,
+                 max_order: int) -> list[str]:
+    """Ring B of the constraint polynomials, their Jacobian, the ring R of the jets and the
+    map ``q(j) -> q0_j + sum_i d_i(j) t^i / i!`` (all orders; truncation drops the rest)."""
+    coeff = "0" if minpoly is None else "(0,a)"
+    mp = [] if minpoly is None else [f"minpoly = {minpoly};\n"]
+    lines = [f'LIB "{_lib()}";\n', 'LIB "primdec.lib";\n',
+             'print("@@version " + string(system("version")));\n',
+             f"ring B = {coeff},(q(1..{n})),dp;\n", *mp,
+             f"ideal h = {', '.join(equations)};\n", "matrix Jh = jacob(h);\n",
+             f"ring R = {coeff},(t,{_jets(n, max_order)}),dp;\n", *mp]
+    images = []
+    for j in range(n):
+        # 1/i! in front: Singular reads t^i/m as t^(i/m)
+        terms = [f"({point[j]})"] + [f"1/{factorial(i)}*d{i}({j + 1})*t^{i}"
+                                     for i in range(1, max_order + 1)]
+        images.append(" + ".join(terms))
+    lines.append(f"map phi = B, {', '.join(images)};\n")
+    lines.append("ideal hh = phi(h);\nmatrix JT = phi(Jh);\n")
+    lines.append("intvec wt = 1, 0:(nvars(R) - 1);\n")
+    return lines
+
+
+def _lib() -> str:
+    from .runner import scripts_dir
+
+    return str(scripts_dir() / "flexion_linkage.lib")
+
+
+def cspace_cones_script(n: int, equations: list[str], point: list[str], minpoly: str | None,
+                        bracket: tuple[str, str] | None, max_order: int, s: int | None = None) -> str:
+    """Script for :func:`cspace_cones`: ``equations`` and ``point`` are texts in ``q(1..n)``
+    and ``a`` only (printed by :meth:`Poly.format`)."""
+    lines = _cspace_head(n, equations, point, minpoly, max_order)
+    _, extra = _real_ring(n, minpoly, bracket)
+    lines += _rx_ring(n, minpoly, bracket)
+
+    def body(k: int) -> list[str]:
+        out = [f"for (i = 1; i <= ncols(hh); i++) {{ H = H + tCoefficients(jet(hh[i], {k}, wt), 1, {k}); }}\n"]
+        if s is not None:
+            out.append(f"H = H + minorConditions(truncateT(JT, {k}), {s}, {k});\n")
+        return out
+
+    lines += _order_loop(n, max_order, extra, body)
+    return "".join(lines)
+
+
+def cspace_cones(n: int, equations: list[str], point: list[str], minpoly: str | None,
+                 bracket: tuple[str, str] | None, max_order: int, s: int | None,
+                 timeout: float) -> tuple[list[ConeData], float, str]:
+    """The cones ``K^k`` of ``V = {h = 0}`` at ``q0`` (``s = None``) or of its stratum
+    ``L_s = {q in V | rank dh/dq < s}`` (module docstring)."""
+    out = run(cspace_cones_script(n, equations, point, minpoly, bracket, max_order, s), timeout)
+    return _parse_cones(out), out.seconds, _version(out)
+
+
+def local_dimensions_script(n: int, equations: list[str], point: list[str], minpoly: str | None,
+                            sizes: list[int]) -> str:
+    """Script for :func:`local_dimensions`."""
+    coeff = "0" if minpoly is None else "(0,a)"
+    mp = "" if minpoly is None else f"minpoly = {minpoly};\n"
+    shift = ", ".join(f"q({j + 1}) + ({point[j]})" for j in range(n))
+    lines = [f"ring B = {coeff},(q(1..{n})),dp;\n", mp,
+             f"ideal h = {', '.join(equations)};\n",
+             f"ring L = {coeff},(q(1..{n})),ds;\n", mp,
+             f"map toOrigin = B, {shift};\n",
+             "ideal hl = toOrigin(h);\n", "matrix Jl = jacob(hl);\n",
+             'print("@@localdim V " + string(dim(std(hl))));\n']
+    for s in sizes:
+        lines.append(f'print("@@localdim {s} " + string(dim(std(hl + minor(Jl, {s})))));\n')
+    return "".join(lines)
+
+
+def local_dimensions(n: int, equations: list[str], point: list[str], minpoly: str | None,
+                     sizes: list[int], timeout: float) -> tuple[dict[str, int], float]:
+    """Complex local dimensions at q0 of V (key ``"V"``) and of ``L_s`` (key ``str(s)``):
+    the Krull dimension of the localisation, from a ``ds`` standard basis (dimension -1
+    means q0 is not in the set)."""
+    out: CasOutput = run(local_dimensions_script(n, equations, point, minpoly, sizes), timeout)
+    dims = {}
+    for line in out.tags.get("localdim", []):
+        key, d = line.split()
+        dims[key] = int(d)
+    return dims, out.seconds

@@ -1,0 +1,205 @@
+"""Reading and validating constraint-equation files (TOML): a configuration space given
+directly by its constraints, ``V = {q | h(q) = 0}`` (seed 000 L124-L131), at a point q0.
+
+Keys: ``name``, ``source``, ``description``; ``variables`` (names of the unknowns q);
+``equations`` (polynomials in them, each meaning "= 0"; exact numbers and ``sqrt`` of
+numbers as in framework files); ``point`` (exact coordinates of q0, default the origin);
+``[expect]`` with published values (``delta_diff``, ``delta_loc``, ``shaky_order``,
+``c_space_singularity``, ``kinematic_singularity``, ``source``).  See the README,
+"Constraint-equation files".
+
+The polynomials are kept as :class:`~pipeline.poly.Poly` in ``1 + n`` variables: variable 0 is
+the number-field generator ``a`` (unused over Q), variables 1..n are the unknowns.  Scripts
+name them ``a, q(1), ..., q(n)``; the user's names are for display only.
+
+>>> cs = cspace_from_dict({"name": "curve", "variables": ["x", "y"],
+...                        "equations": ["y^3 + y*x^2 - x^4"]})
+>>> cs.n, cs.point_texts(), cs.equation_texts()
+(2, ['0', '0'], ['-q(1)^4+q(1)^2*q(2)+q(2)^3'])
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from .errors import DefinitionError, ExpressionError
+from .expr import Node, evaluate, names_in, parse, sqrt_nodes, walk
+from .numberfield import NumberField, inverse, radical_field
+from .poly import Poly, reduce_mod_minpoly
+from .spec import _coordinate_tree, _field_value, _is_name, check_header, read_toml
+
+TOP_KEYS = {"name", "source", "description", "variables", "equations", "point", "expect"}
+EXPECT_KEYS = {"delta_diff", "delta_loc", "shaky_order", "c_space_singularity",
+               "kinematic_singularity", "source", "note"}
+
+
+@dataclass(frozen=True)
+class CspaceExpectation:
+    delta_diff: int | None
+    delta_loc: int | None
+    shaky_order: int | None
+    c_space_singularity: bool | None
+    kinematic_singularity: bool | None
+    source: str
+
+
+@dataclass(frozen=True)
+class ConstraintSpace:
+    """``V = {h = 0}`` at ``point``: ``equations`` are polynomials in ``a, q1..qn``,
+    ``point`` holds field elements (polynomials in ``a`` alone, one variable)."""
+
+    file: str
+    name: str
+    variables: tuple[str, ...]
+    equations: tuple[Poly, ...]
+    point: tuple[Poly, ...]
+    field: NumberField | None
+    expect: CspaceExpectation | None
+    source: str = ""
+    description: str = ""
+
+    @property
+    def n(self) -> int:
+        return len(self.variables)
+
+    def names(self) -> list[str]:
+        return ["a"] + [f"q({i})" for i in range(1, self.n + 1)]
+
+    def equation_texts(self) -> list[str]:
+        return [h.format(self.names()) for h in self.equations]
+
+    def point_texts(self) -> list[str]:
+        return [p.format(["a"]) for p in self.point]
+
+    def minpoly_text(self) -> str | None:
+        return None if self.field is None else self.field.minpoly_poly(1).format(["a"])
+
+
+def _fail(file: str, where: str, problem: str) -> DefinitionError:
+    return DefinitionError(file, where, problem)
+
+
+def load_cspace(path: str | Path) -> ConstraintSpace:
+    """Read and validate a constraint-equation file."""
+    return cspace_from_dict(read_toml(path), str(path))
+
+
+def is_cspace_data(data: dict[str, Any]) -> bool:
+    """A constraint-equation file has ``variables``; a linkage file has ``joints``."""
+    return "variables" in data
+
+
+def cspace_from_dict(data: dict[str, Any], file: str = "<input>") -> ConstraintSpace:
+    """Validate parsed TOML data (see :func:`load_cspace`)."""
+    name = check_header(file, data, TOP_KEYS)
+    variables = data.get("variables")
+    if not isinstance(variables, list) or not variables:
+        raise _fail(file, "variables", 'expected a non-empty list of names such as ["x", "y"]')
+    for k, v in enumerate(variables):
+        if not _is_name(v) or v == "sqrt":
+            raise _fail(file, f"variables[{k}]", f"not a valid name: {v!r} (letters, digits and "
+                                                 "_, starting with a letter)")
+    if len(set(variables)) != len(variables):
+        dup = next(v for v in variables if variables.count(v) > 1)
+        raise _fail(file, "variables", f"lists {dup!r} twice")
+    n = len(variables)
+    index = {v: i for i, v in enumerate(variables)}
+
+    raw_eqs = data.get("equations")
+    if not isinstance(raw_eqs, list) or not raw_eqs:
+        raise _fail(file, "equations", "expected a non-empty list of polynomials (strings, each "
+                                       "meaning '= 0')")
+    trees: list[Node] = []
+    for k, text in enumerate(raw_eqs):
+        where = f"equations[{k}]"
+        if not isinstance(text, str):
+            raise _fail(file, where, "must be a string (a polynomial meaning '= 0')")
+        try:
+            tree = parse(text)
+        except ExpressionError as e:
+            raise _fail(file, where, f"cannot read {text!r}: {e}") from None
+        bad = sorted(names_in(tree) - set(variables))
+        if bad:
+            raise _fail(file, where, f"unknown symbol {bad[0]!r} (the variables are "
+                                     f"{', '.join(variables)})")
+        for node in walk(tree):
+            if node[0] == "sqrt" and names_in(node[1]):
+                raise _fail(file, where, "sqrt may only be taken of a number")
+        trees.append(tree)
+
+    raw_point = data.get("point", [0] * n)
+    if not isinstance(raw_point, list) or len(raw_point) != n:
+        raise _fail(file, "point", f"expected a list of {n} exact numbers (one per variable)")
+    point_trees = [_coordinate_tree(file, f"point[{k}]", v) for k, v in enumerate(raw_point)]
+
+    radicals = [r for t in trees + point_trees for r in sqrt_nodes(t)]
+    try:
+        fld, values = radical_field(radicals, 1)
+    except ExpressionError as e:
+        raise _fail(file, "equations", str(e)) from None
+    mp = fld.minpoly if fld else None
+    point = tuple(_field_value(file, f"point[{k}]", t, values, fld) for k, t in enumerate(point_trees))
+
+    def lift(p: Poly) -> Poly:  # a field element (1 variable) into a, q1..qn
+        return Poly(n + 1, {(e[0],) + (0,) * n: c for e, c in p.terms.items()})
+
+    def leaf(node: Node) -> Poly:
+        if node[0] == "num":
+            return Poly.const(n + 1, node[1])
+        if node[0] == "name":
+            return Poly.var(n + 1, 1 + index[node[1]])
+        return lift(values[node])
+
+    equations = []
+    for k, tree in enumerate(trees):
+        where = f"equations[{k}]"
+
+        def divide(a: Poly, b: Poly, where: str = where) -> Poly:
+            if not b.uses_only([0]):
+                raise _fail(file, where, "division by an expression in the variables (equations "
+                                         "must be polynomials)")
+            one = Poly(1, {(e[0],): c for e, c in b.terms.items()})
+            return a * lift(inverse(one, fld))
+
+        try:
+            h = reduce_mod_minpoly(evaluate(tree, leaf, divide), mp)
+        except ZeroDivisionError:
+            raise _fail(file, where, "division by zero") from None
+        if h.is_zero():
+            raise _fail(file, where, "is the zero polynomial")
+        at_point = reduce_mod_minpoly(h.substitute([None] + [lift(p) for p in point]), mp)
+        if not at_point.is_zero():
+            raise _fail(file, where, "does not vanish at the point (h(q0) = "
+                                     f"{at_point.format(['a'] + list(variables))})")
+        equations.append(h)
+
+    return ConstraintSpace(file, name, tuple(variables), tuple(equations), point, fld,
+                           _expectation(file, data.get("expect")), data.get("source", ""),
+                           data.get("description", ""))
+
+
+def _expectation(file: str, raw: Any) -> CspaceExpectation | None:
+    if raw is None:
+        return None
+    if not isinstance(raw, dict):
+        raise _fail(file, "expect", "must be a table")
+    bad = sorted(set(raw) - EXPECT_KEYS)
+    if bad:
+        raise _fail(file, f"expect.{bad[0]}", f"unknown key (allowed: {', '.join(sorted(EXPECT_KEYS))})")
+    ints = {}
+    for key in ("delta_diff", "delta_loc", "shaky_order"):
+        v = raw.get(key)
+        if v is not None and (not isinstance(v, int) or isinstance(v, bool) or v < 0):
+            raise _fail(file, f"expect.{key}", f"must be a non-negative integer, got {v!r}")
+        ints[key] = v
+    for key in ("c_space_singularity", "kinematic_singularity"):
+        if key in raw and not isinstance(raw[key], bool):
+            raise _fail(file, f"expect.{key}", "must be true or false")
+    source = raw.get("source")
+    if not isinstance(source, str) or not source.strip():
+        raise _fail(file, "expect.source", "published values need a citation")
+    return CspaceExpectation(ints["delta_diff"], ints["delta_loc"], ints["shaky_order"],
+                             raw.get("c_space_singularity"), raw.get("kinematic_singularity"),
+                             source)

@@ -1,0 +1,104 @@
+"""Constraint-equation files (seed 000 L124-L131): the published "geometry versus
+kinematics" curve, classical plane-curve germs, and bad input."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from pipeline.analysis.cspace import cspace_analysis
+from pipeline.cspace_spec import cspace_from_dict, load_cspace
+
+from .conftest import REPO, needs_singular
+
+CSPACES = REPO / "data" / "cspaces"
+
+
+def curve(equation: str, variables=("x", "y")):
+    return cspace_from_dict({"name": equation, "variables": list(variables),
+                             "equations": [equation]})
+
+
+@needs_singular
+def test_geometry_versus_kinematics_matches_the_seed():
+    cs = load_cspace(CSPACES / "geometry_vs_kinematics.toml")
+    res = cspace_analysis(cs)
+    exp = cs.expect
+    assert res.status == "ok"
+    assert res.delta_diff == exp.delta_diff and res.delta_loc == exp.delta_loc
+    assert res.c_space_singularity is exp.c_space_singularity
+    assert res.kinematic_singularity is exp.kinematic_singularity
+    assert res.kappa_proven is True
+    # the tangent line of the smooth branch is y = 0 (seed L1224: C^a V = {y = 0})
+    cone = res.cones[res.kappa - 1]
+    assert [c.equations for c in cone.components if c.real_dimension > 0] == [["x2"]]
+    # L_1 = {rank J < 1} is only the origin
+    assert res.rank_strata[0].below == 1 and res.rank_strata[0].zero_order is not None
+
+
+@needs_singular
+@pytest.mark.parametrize("equation,c_space,delta_loc", [
+    # a node: two smooth real branches crossing (classical), not a manifold
+    ("y^2 - x^2 - x^3", True, 1),
+    # x^2 + y^2 = 0 has only the real point 0: a 0-dimensional manifold
+    ("x^2 + y^2", False, 0),
+    # a smooth point with nonzero gradient
+    ("y - x^2", False, 1),
+])
+def test_classical_plane_curves(equation, c_space, delta_loc):
+    res = cspace_analysis(curve(equation))
+    assert res.c_space_singularity is c_space and res.delta_loc == delta_loc
+    # a node or an isolated point: rank J = 0 only at q0 on V, or V = {q0}
+    assert res.kinematic_singularity is (c_space or False)
+
+
+@needs_singular
+def test_cusp_is_not_decided():
+    # y^2 = x^3: every analytic curve in V through 0 has zero velocity, so C^K V = {0}
+    # although V is a curve (complex local dimension 1): the singularity statements must
+    # stay undecided (seed 000 L1936: dim C^K V = 0 != delta_loc = 1)
+    res = cspace_analysis(curve("y^2 - x^3"))
+    assert res.cones[-1].real_dimension == 0 and res.complex_local_dimension == 1
+    assert not isinstance(res.c_space_singularity, bool)
+    assert not isinstance(res.kinematic_singularity, bool)
+
+
+@needs_singular
+def test_isolated_point_by_local_dimension():
+    cs = cspace_from_dict({"name": "fat point", "variables": ["x", "y", "z"],
+                           "equations": ["x^2", "y^2 - x*z", "z^2"]})
+    res = cspace_analysis(cs)
+    assert res.complex_local_dimension == 0 and res.delta_loc == 0
+    assert res.kinematic_singularity is False and res.c_space_singularity is False
+
+
+@needs_singular
+def test_cspace_json_and_number_field(run_cli, write_toml):
+    # the line y = sqrt(2) x through the origin, written over Q(sqrt 2), at a point off 0
+    f = write_toml('name = "line"\nvariables = ["x", "y"]\n'
+                   'equations = ["y - sqrt(2)*x"]\npoint = ["1", "sqrt(2)"]\n')
+    code, out, _ = run_cli("linkage", f, "--json")
+    assert code == 0
+    obj = json.loads(out)
+    assert obj["kind"] == "constraints" and obj["variables"] == ["x", "y"]
+    assert obj["delta_diff"] == 1 and obj["rank_J"] == 1 and obj["complex_local_dimension"] == 1
+    assert obj["kinematic_singularity"] is False  # rank 1 is the largest possible
+
+
+@pytest.mark.parametrize("body,field,problem", [
+    ('variables = ["x"]\nequations = ["x + z"]\n', "equations[0]", "unknown symbol 'z'"),
+    ('variables = ["x"]\nequations = ["x + 1"]\n', "equations[0]", "does not vanish"),
+    ('variables = ["x", "x"]\nequations = ["x"]\n', "variables", "twice"),
+    ('variables = ["x"]\nequations = ["x"]\npoint = [0, 1]\n', "point", "1 exact numbers"),
+    ('variables = ["x"]\nequations = ["x/x"]\n', "equations[0]", "division by an expression"),
+    ('variables = ["x"]\nequations = ["x"]\npoint = [0.5]\n', "point[0]", "not exact"),
+    ('variables = ["2x"]\nequations = ["x"]\n', "variables[0]", "not a valid name"),
+    ('variables = ["x"]\nequations = []\n', "equations", "non-empty"),
+    ('variables = ["x"]\nequations = ["x"]\n[expect]\ndelta_loc = 1\n', "expect.source", "citation"),
+])
+def test_bad_cspace_files(write_toml, run_cli, body, field, problem):
+    f = write_toml('name = "bad"\n' + body)
+    code, out, err = run_cli("linkage", f)
+    assert code == 2 and out == ""
+    assert f"{f}: {field}: " in err and problem in err
