@@ -122,7 +122,7 @@ def _strata_lines(res) -> list[str]:
         last = st.cones[-1]
         what = ("= {0} (proven)" if st.zero_order else
                 f"in K^{last.order}(L_{st.below}), real dimension {last.real_dimension}")
-        extra = "; equal to the cones of V at every order" if st.same_as_v else ""
+        extra = f"; equal to K^{last.order}(V)" if st.same_as_v else ""
         local = ("" if st.complex_local_dimension is None else
                  f"; complex local dimension of L_{st.below}: {st.complex_local_dimension}")
         comps = "; ".join("V(" + ", ".join(c.equations) + ")" for c in last.components

@@ -17,7 +17,7 @@ What the strata decide (``stratification_verdict``), with r = rank J(q):
   leave L_(r+1) (the minors along them are analytic and not all identically zero), so the
   rank rises near q: a kinematic singularity (Definition 1, L403) -- provided those curves
   exist, i.e. under ``C^K V = K^kappa`` unless that is proven.
-- ``K^k(L_(r+1)) = K^k(V)`` for every computed k: the seed's reading (L1886-L1888, "all
+- ``K^k(L_(r+1)) = K^k(V)`` at the highest computed order k: the seed's reading (L1886-L1888, "all
   points have (locally) maximal rank") is that the rank is constant; a cusp-like subset of V
   outside L_(r+1) would have no tangents here, so this too holds only under ``C^K V =
   K^kappa`` and the cones being stable.
@@ -36,7 +36,7 @@ from ..backends.runner import CasError
 class RankStratum:
     """``C^K_q L_s``: the cones ``K^1(L_s) .. K^k(L_s)`` (``Cone`` objects of
     :mod:`pipeline.analysis.kinematic_cones`), the first order whose real cone is {0} (then
-    ``C^K L_s = {0}``, proven), whether every computed cone equals that of V, and, for
+    ``C^K L_s = {0}``, proven), whether its highest cone equals that of V, and, for
     constraint-equation files, the complex local dimension of L_s at q."""
 
     below: int
@@ -64,15 +64,18 @@ def _components(cone) -> frozenset:
 
 
 def compare_with_v(stratum: RankStratum, v_cones: list) -> None:
-    """Fill ``zero_order`` and ``same_as_v``.  The prime components are reduced standard
-    bases (``option(redSB)``), so equal ideals print the same generators; ``L_s`` lies in V,
-    so equal components mean equal cones."""
+    """Fill ``zero_order`` and ``same_as_v``: ``K^k(L_s) = K^k(V)`` at the highest computed
+    order k (lower orders may differ: a straight dyad's first-order flex is in ``K^1(V)``
+    but not in ``K^1(L_s)``).  The prime components are reduced standard bases
+    (``option(redSB)``), so equal ideals print the same generators; ``L_s`` lies in V, so
+    equal components mean equal cones."""
     stratum.zero_order = next((c.order for c in stratum.cones if c.real_dimension <= 0), None)
-    by_order = {c.order: c for c in v_cones}
-    stratum.same_as_v = bool(stratum.cones) and all(
-        c.order in by_order and c.real_dimension == by_order[c.order].real_dimension
-        and _components(c) == _components(by_order[c.order]) for c in stratum.cones) and (
-        len(stratum.cones) == len(v_cones))
+    if not stratum.cones or not v_cones:
+        stratum.same_as_v = False
+        return
+    mine, theirs = stratum.cones[-1], v_cones[-1]
+    stratum.same_as_v = (mine.order == theirs.order and mine.real_dimension == theirs.real_dimension
+                         and _components(mine) == _components(theirs))
 
 
 def stratification_verdict(rank_q: int, max_rank: int, v_cone,
@@ -101,8 +104,8 @@ def stratification_verdict(rank_q: int, max_rank: int, v_cone,
                           f"(dimension {last.real_dimension}): curves of V tangent to it leave "
                           f"L_{rank_q + 1}, where rank J > {rank_q}")
     if lowest.same_as_v:
-        return False, (f"the cones of L_{rank_q + 1} (rank J <= {rank_q}) equal those of V at "
-                       "every computed order (seed 000 L1886: the rank is constant)")
+        return False, (f"K^{last.order}(L_{rank_q + 1}) (rank J <= {rank_q}) equals K^{last.order}"
+                       "(V) (seed 000 L1886: the rank is constant)")
     return None, (f"K^{last.order}(L_{rank_q + 1}) contains C^K V but the cones differ: not "
                   "decided")
 
@@ -127,6 +130,6 @@ def collect_strata(res, max_rank: int, compute: Callable[[int, float], list],
         compare_with_v(st, res.cones)
         res.evidence.append(f"L_{s} (rank J < {s}): K^{st.cones[-1].order}(L_{s}) has real "
                             f"dimension {st.real_dimension}"
-                            + (" = C^K V at every order" if st.same_as_v else ""))
+                            + (" and equals K^k(V) at that order" if st.same_as_v else ""))
         if st.same_as_v:
             break
