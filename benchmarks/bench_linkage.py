@@ -5,9 +5,11 @@ Run by hand::
 
     .venv/bin/python benchmarks/bench_linkage.py [--order K] [--timeout S] [FILE ...]
 
-Default: every ``data/linkages/*.toml``, ``--order 3``, ``--timeout 120``.  Each cell is the
-wall time of ``pipeline.analysis.kinematic_cones.linkage_analysis`` (Singular included) and
-the status; both methods stop at the first order where the cones stop shrinking.
+Default: every ``data/linkages/*.toml`` and ``data/cspaces/*.toml``, ``--order 4`` (the command's default),
+``--timeout 120``.  Each cell is the wall time of the analysis (Singular included) and the
+status; both methods stop at the first order where the cones stop shrinking.  The rank strata
+column is the part of the reduced run spent on the strata C^K L_s.  Constraint-equation files
+have only the direct computation (there is no loop to reduce).
 """
 
 from __future__ import annotations
@@ -20,7 +22,9 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
+from pipeline.analysis.cspace import cspace_analysis  # noqa: E402
 from pipeline.analysis.kinematic_cones import linkage_analysis  # noqa: E402
+from pipeline.cspace_spec import load_cspace  # noqa: E402
 from pipeline.linkage_spec import load_linkage  # noqa: E402
 from pipeline.report import table  # noqa: E402
 
@@ -28,21 +32,33 @@ from pipeline.report import table  # noqa: E402
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("files", nargs="*")
-    ap.add_argument("--order", type=int, default=3)
+    ap.add_argument("--order", type=int, default=4)
     ap.add_argument("--timeout", type=float, default=120.0)
     args = ap.parse_args()
-    files = args.files or sorted(str(p) for p in (REPO / "data" / "linkages").glob("*.toml"))
+    files = args.files or sorted(
+        [str(p) for p in (REPO / "data" / "linkages").glob("*.toml")]
+        + [str(p) for p in (REPO / "data" / "cspaces").glob("*.toml")])
     rows = []
     for f in files:
-        lk = load_linkage(f)
-        row = [Path(f).name, str(lk.n)]
-        for method in ("reduced", "direct"):
+        if "/cspaces/" in f:
+            cs = load_cspace(f)
             start = time.perf_counter()
-            r = linkage_analysis(lk, args.order, args.timeout, method=method)
-            row.append(f"{r.status} kappa={r.kappa} ({time.perf_counter() - start:.2f})")
-        rows.append(row)
+            r = cspace_analysis(cs, args.order, args.timeout)
+            rows.append([Path(f).name, str(cs.n), "-", f"{r.strata_seconds:.2f}",
+                         f"{r.status} kappa={r.kappa} ({time.perf_counter() - start:.2f})"])
+        else:
+            lk = load_linkage(f)
+            row = [Path(f).name, str(lk.n)]
+            for method in ("reduced", "direct"):
+                start = time.perf_counter()
+                r = linkage_analysis(lk, args.order, args.timeout, method=method)
+                row.append(f"{r.status} kappa={r.kappa} ({time.perf_counter() - start:.2f})")
+                if method == "reduced":
+                    row.append(f"{r.strata_seconds:.2f}")
+            rows.append(row)
         print(f"  done {Path(f).name}", file=sys.stderr, flush=True)
-    print(table(rows, ["linkage", "joints", "reduced (s)", "direct = raw elimination (s)"]))
+    print(table(rows, ["file", "unknowns", "reduced (s)", "of which rank strata (s)",
+                       "direct = raw elimination (s)"]))
     return 0
 
 

@@ -79,11 +79,11 @@ def linkage_text(res) -> str:
     if rows:
         out.append("  " + table(rows, ["cone", "real dim", "component real dim", "complex dim",
                                        "component"]).replace("\n", "\n  "))
+    if res.proof:
+        out.append(f"  proven: {res.proof}")
     if res.status != "ok":
         out.append(f"  => {res.status}: {res.message}")
         return "\n".join(out)
-    if res.proof:
-        out.append(f"  proven: {res.proof}")
     head = (f"  => C^K V = K^{res.kappa} (proven)" if res.kappa_proven else
             f"  => K^{res.kappa} = ... = K^{res.cones[-1].order}: seed 000 takes C^K V = K^{res.kappa}"
             " (not proven: the cones could shrink at a higher order)")
@@ -102,6 +102,14 @@ def linkage_text(res) -> str:
     out.append(lead + f"c-space singularity: {word(st['c_space_singularity'])}; kinematic "
                f"singularity: {word(st['kinematic_singularity'])}; underconstrained: "
                f"{word(st['underconstrained'])}")
+    redundancy = []
+    for key, label in (("overconstrained", "overconstrained"),
+                       ("rank_deficient", "rank deficient on V")):
+        value = getattr(res, key)
+        if isinstance(value, str) and res.if_stable and key in res.if_stable:
+            value = f"{word(res.if_stable[key])} if C^K V = K^{res.kappa}"
+        redundancy.append(f"{label}: {word(value)}")
+    out.append("     " + "; ".join(redundancy))
     io = [f"{k.split('_')[0]} singularity: {word(st[k])}" for k in ("input_singularity", "output_singularity")
           if k in st and st[k] is not None]
     if io:

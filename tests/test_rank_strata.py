@@ -68,6 +68,8 @@ def test_parallelogram_dyad_rank_is_constant_on_v(write_toml):
     # rank J < 6 along the whole motion: C^K L_6 = C^K V, no kinematic singularity
     assert [s.below for s in res.rank_strata] == [6] and res.rank_strata[0].same_as_v
     assert res.if_stable["kinematic_singularity"] is False
+    # planar: rank J <= 6 < 12 rows everywhere (proven); and rank 5 < 6 all along the motion
+    assert res.overconstrained is True and res.if_stable["rank_deficient"] is True
 
 
 @needs_singular
@@ -79,6 +81,7 @@ def test_four_bar_rank_drops_only_at_the_folded_configuration():
     st = res.rank_strata[0]
     assert st.below == 3 and st.zero_order == 1 and not st.same_as_v
     assert res.if_stable["kinematic_singularity"] is True
+    assert res.if_stable["rank_deficient"] is False  # rank 3 off q, the most a planar loop has
 
 
 @needs_singular
@@ -87,7 +90,8 @@ def test_maximal_rank_is_never_a_kinematic_singularity(write_toml, run_cli):
     code, out, _ = run_cli("linkage", f, "--json")
     obj = json.loads(out)
     assert code == 0 and obj["rank_J"] == 3 and obj["rank_strata"] == []
-    assert obj["kinematic_singularity"] is False
+    assert obj["kinematic_singularity"] is False and obj["rank_deficient"] is False
+    assert obj["overconstrained"] is True  # a planar loop in space: 3 < 6 rows
 
 
 def test_verdict_needs_a_component_outside_the_stratum():

@@ -82,7 +82,7 @@ def cspace_analysis(cs: ConstraintSpace, max_order: int = DEFAULT_MAX_ORDER,
             cs.n, eqs, pt, mp, br, max_order, s, limit)[0], left())
         for st in res.rank_strata:
             st.complex_local_dimension = dims.get(str(st.below))
-        apply_stratification(res, max_rank)
+        apply_stratification(res, max_rank, len(cs.equations))
     _proofs(res, cs, dims)
     res.seconds = time.perf_counter() - start
     return res
@@ -150,5 +150,8 @@ def _proofs(res: LinkageResult, cs: ConstraintSpace, dims: dict[str, int]) -> No
         # K^kappa is a line containing the branch's tangent line: C^K V = K^kappa
         comp = next(c for c in cone.components if c.real_dimension > 0)
         if comp.real_how.startswith("linear"):
+            for key in ("overconstrained", "rank_deficient"):  # they rested on C^K V only
+                if res.if_stable and key in res.if_stable:
+                    setattr(res, key, res.if_stable[key])
             res.kappa_proven, res.if_stable = True, None
             res.evidence.append(f"C^K V = K^{res.kappa}: the tangent line of the smooth branch")

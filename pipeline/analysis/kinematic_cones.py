@@ -100,11 +100,14 @@ class LinkageResult:
     input_singularity: bool | str | None = None
     output_singularity: bool | str | None = None
     rank_strata: list = field(default_factory=list)
+    overconstrained: bool | str | None = None
+    rank_deficient: bool | str | None = None
     kind: str = "linkage"            # or "constraints" (a constraint-equation file)
     variables: list[str] = field(default_factory=list)
     complex_local_dimension: int | None = None
     plane_curve: Any = None
     proof: str = ""
+    strata_seconds: float = 0.0      # of ``seconds``: the rank strata (for the benchmark)
     backend: str = ""
     seconds: float = 0.0
     evidence: list[str] = field(default_factory=list)
@@ -126,6 +129,7 @@ class LinkageResult:
             "input_singularity": self.input_singularity,
             "output_singularity": self.output_singularity,
             "rank_strata": [s.to_json() for s in self.rank_strata],
+            "overconstrained": self.overconstrained, "rank_deficient": self.rank_deficient,
             "complex_local_dimension": self.complex_local_dimension,
             "plane_curve": None if self.plane_curve is None else self.plane_curve.to_json(),
             "proof": self.proof,
@@ -278,13 +282,14 @@ def _strata(res: LinkageResult, lk: Linkage, cycles, max_order: int, timeout: fl
                              s, limit)[0]
 
     collect_strata(res, max_rank, compute, timeout)
-    apply_stratification(res, max_rank)
+    apply_stratification(res, max_rank, 6 * len(cycles))
 
 
-def apply_stratification(res: LinkageResult, max_rank: int) -> None:
-    """Merge the strata's verdict on the kinematic singularity into ``res``: it decides what
-    the cone criteria left open; a contradiction is shown, not resolved."""
-    from .rank_strata import stratification_verdict
+def apply_stratification(res: LinkageResult, max_rank: int, rows: int) -> None:
+    """Merge the strata's verdicts into ``res`` (:mod:`pipeline.analysis.rank_strata`): the
+    kinematic singularity where the cone criteria left it open (a contradiction is shown, not
+    resolved), and whether the linkage is overconstrained / rank deficient on V near q."""
+    from .rank_strata import redundancy_verdict, stratification_verdict
 
     cone = res.cones[res.kappa - 1] if res.kappa else None
     value, why = stratification_verdict(res.rank_j, max_rank, cone, res.rank_strata)
@@ -303,6 +308,16 @@ def apply_stratification(res: LinkageResult, max_rank: int) -> None:
         elif value is not None and current != value:
             res.if_stable["kinematic_singularity"] = (f"disagree: cone criteria {current}, rank "
                                                       f"strata {value}")
+    over, deficient = redundancy_verdict(res.rank_j, max_rank, rows, cone, res.rank_strata)
+    for key, (value, why) in (("overconstrained", over), ("rank_deficient", deficient)):
+        res.evidence.append(f"{key.replace('_', ' ')}: {why}")
+        proven = why.startswith("rank J(q)") or why.startswith("rank J <=")
+        if proven or res.kappa_proven:
+            setattr(res, key, value if value is not None else f"not decided: {why}")
+        else:
+            setattr(res, key, "not decided: see if_stable")
+            if res.if_stable is not None:
+                res.if_stable[key] = value if value is not None else f"not decided: {why}"
 
 
 def output_twist_forms(lk: Linkage) -> list[str]:

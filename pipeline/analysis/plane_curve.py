@@ -60,7 +60,7 @@ def real_branches(cs) -> PlaneCurveBranches | None:
     for e, c in cs.equations[0].terms.items():
         h += sympy.Rational(c.numerator, c.denominator) * shift[0] ** e[1] * shift[1] ** e[2]
     poly = sympy.Poly(sympy.expand(h), *u)
-    m = min(sum(mon) for mon in poly.monoms())
+    m = int(min(sum(mon) for mon in poly.monoms()))
     form = sum((c * u[0] ** i * u[1] ** j for (i, j), c in poly.terms() if i + j == m),
                sympy.Integer(0))
     _, factors = sympy.factor_list(form, *u)
@@ -72,7 +72,7 @@ def real_branches(cs) -> PlaneCurveBranches | None:
             real = 1
         else:
             dehom = sympy.Poly(g.subs({u[0]: t, u[1]: 1}), t)
-            real = dehom.count_roots()  # g is irreducible: its roots are simple
+            real = int(dehom.count_roots())  # g is irreducible: its roots are simple
         lines += real
         if real and mult > 1:
             decided = False

@@ -78,36 +78,66 @@ def compare_with_v(stratum: RankStratum, v_cones: list) -> None:
                          and _components(mine) == _components(theirs))
 
 
-def stratification_verdict(rank_q: int, max_rank: int, v_cone,
-                           strata: list[RankStratum]) -> tuple[bool | None, str]:
-    """Kinematic singularity from the strata (module docstring): ``(value, reason)``.  The
-    maximal-rank case is proven; the others hold if ``C^K V = v_cone`` (the cone K^kappa).
+def leaves_stratum(s: int, v_cone, strata: list[RankStratum]) -> tuple[bool | None, str]:
+    """Do curves of V through q leave ``L_s``, so that rank J >= s somewhere near q on V?
+    ``(value, reason)``; both answers hold if ``C^K V = v_cone`` (the cone K^kappa).
 
-    A component C of ``v_cone`` whose real points are Zariski dense in it (real dimension =
-    complex dimension > 0) lies in ``K(L_(r+1))`` only if it is one of its prime components
-    (both are unions of primes, and the primes of ``K(L_(r+1))`` lie in those of K(V)); if it
-    is not, curves of V tangent to C leave ``L_(r+1)``."""
-    if rank_q >= max_rank:
-        return False, (f"rank J(q) = {rank_q} is the largest possible ({max_rank}): the rank "
-                       "cannot rise near q, so the differential DOF is constant")
-    lowest = next((s for s in strata if s.below == rank_q + 1), None)
-    if lowest is None or lowest.status != "ok" or not lowest.cones or v_cone is None:
-        return None, f"the stratum L_{rank_q + 1} was not computed"
+    True: a component C of ``v_cone`` whose real points are Zariski dense in it (real
+    dimension = complex dimension > 0) is not a prime component of ``K(L_s)``; C cannot lie in
+    ``K(L_s)`` then (both are unions of primes, and the primes of ``K(L_s)`` lie in those of
+    K(V)), so curves of V tangent to C leave ``L_s`` (the minors along them are analytic and
+    not all zero).  False: ``K(L_s')`` equals ``K(V)`` at the highest order for some
+    ``s' <= s`` (seed 000 L1886)."""
+    if any(st.same_as_v for st in strata if st.below <= s):
+        t = min(st.below for st in strata if st.below <= s and st.same_as_v)
+        return False, (f"K(L_{t}) (rank J < {t}) equals K(V) at the highest order: the rank "
+                       f"stays below {t} (seed 000 L1886)")
+    stratum = next((st for st in strata if st.below == s), None)
+    if stratum is None or stratum.status != "ok" or not stratum.cones or v_cone is None:
+        return None, f"the stratum L_{s} was not computed"
     if v_cone.real_dimension <= 0:
         return None, "C^K V = {0}: there is no curve of V through q to follow"
-    last = lowest.cones[-1]
+    last = stratum.cones[-1]
     inside = _components(last)
     for comp in v_cone.components:
         if 0 < comp.real_dimension == comp.complex_dimension and frozenset(comp.equations) not in inside:
             return True, (f"the component V({', '.join(comp.equations)}) of C^K V (dimension "
-                          f"{comp.real_dimension}) is not in K^{last.order}(L_{rank_q + 1}) "
-                          f"(dimension {last.real_dimension}): curves of V tangent to it leave "
-                          f"L_{rank_q + 1}, where rank J > {rank_q}")
-    if lowest.same_as_v:
-        return False, (f"K^{last.order}(L_{rank_q + 1}) (rank J <= {rank_q}) equals K^{last.order}"
-                       "(V) (seed 000 L1886: the rank is constant)")
-    return None, (f"K^{last.order}(L_{rank_q + 1}) contains C^K V but the cones differ: not "
-                  "decided")
+                          f"{comp.real_dimension}) is not in K^{last.order}(L_{s}) (dimension "
+                          f"{last.real_dimension}): curves of V tangent to it leave L_{s}, where "
+                          f"rank J >= {s}")
+    return None, f"K^{last.order}(L_{s}) contains C^K V but the cones differ: not decided"
+
+
+def stratification_verdict(rank_q: int, max_rank: int, v_cone,
+                           strata: list[RankStratum]) -> tuple[bool | None, str]:
+    """Kinematic singularity from the strata (module docstring): ``(value, reason)``.  The
+    maximal-rank case is proven; the others (:func:`leaves_stratum` with s = r + 1) hold if
+    ``C^K V = v_cone``."""
+    if rank_q >= max_rank:
+        return False, (f"rank J(q) = {rank_q} is the largest possible ({max_rank}): the rank "
+                       "cannot rise near q, so the differential DOF is constant")
+    return leaves_stratum(rank_q + 1, v_cone, strata)
+
+
+def redundancy_verdict(rank_q: int, max_rank: int, rows: int, v_cone,
+                       strata: list[RankStratum]) -> tuple[tuple[bool | None, str], tuple[bool | None, str]]:
+    """``(overconstrained, rank deficient)``, each ``(value, reason)``.
+
+    Rank deficient: ``rank J < max_rank`` at every point of V near q (the constraints stay
+    dependent, seed 000 L1153), i.e. V lies in ``L_max_rank``.  Overconstrained (seed 000
+    L438-L448, "J is singular all the time"): ``rank J < rows`` on V near q, ``rows`` the
+    number of constraint rows (6 per cycle, or the number of equations); proven when
+    ``max_rank < rows`` (the screws of a cycle span a motion space of dimension < 6, or there
+    are fewer unknowns than rows)."""
+    if rank_q >= max_rank:
+        deficient: tuple[bool | None, str] = (False, f"rank J(q) = {rank_q} is the largest "
+                                                     "possible rank")
+    else:
+        value, why = leaves_stratum(max_rank, v_cone, strata)
+        deficient = (None if value is None else not value, why)
+    if max_rank < rows:
+        return (True, f"rank J <= {max_rank} < {rows} rows at every q"), deficient
+    return deficient, deficient
 
 
 def collect_strata(res, max_rank: int, compute: Callable[[int, float], list],
@@ -118,7 +148,8 @@ def collect_strata(res, max_rank: int, compute: Callable[[int, float], list],
     after a back-end failure (recorded in the stratum)."""
     from .kinematic_cones import cones_from_data
 
-    deadline = time.perf_counter() + timeout
+    begin = time.perf_counter()
+    deadline = begin + timeout
     for s in range(res.rank_j + 1, max_rank + 1):
         st = RankStratum(s)
         res.rank_strata.append(st)
@@ -126,6 +157,7 @@ def collect_strata(res, max_rank: int, compute: Callable[[int, float], list],
             st.cones = cones_from_data(compute(s, max(1.0, deadline - time.perf_counter())))
         except CasError as e:
             st.status, st.message = e.kind, str(e)
+            res.strata_seconds = time.perf_counter() - begin
             break
         compare_with_v(st, res.cones)
         res.evidence.append(f"L_{s} (rank J < {s}): K^{st.cones[-1].order}(L_{s}) has real "
@@ -133,3 +165,4 @@ def collect_strata(res, max_rank: int, compute: Callable[[int, float], list],
                             + (" and equals K^k(V) at that order" if st.same_as_v else ""))
         if st.same_as_v:
             break
+    res.strata_seconds = time.perf_counter() - begin
