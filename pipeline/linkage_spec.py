@@ -5,7 +5,11 @@ screw coordinates ``Y = (e; p x e + h e)`` at the reference configuration ``q = 
 part first, seed 000 L741), either directly (``screw = [e1, e2, e3, v1, v2, v3]``) or from its
 ``type`` (``revolute``, ``prismatic``, ``helical``), ``axis`` e, a ``point`` p on the axis and
 the ``pitch`` h, and by the two bodies it joins (``between = ["A", "B"]``: the joint variable
-measures the motion of B relative to A).  Numbers are exact as in framework files (integers,
+measures the motion of B relative to A).  A serial chain may give body-fixed screws instead
+(seed 000 L864-L898): with ``frame = {offset = r, rotation = R}`` on every joint, the screw is
+``^jX_j`` in the frame of body j, ``B_j = (R, r)`` is that frame's reference configuration
+relative to the previous body's frame, and the spatial screw is ``Y_j = Ad_(A_j) ^jX_j`` with
+``A_j = B_1 ... B_j``.  Numbers are exact as in framework files (integers,
 fractions, decimals, ``sqrt``).  See the README, "Linkage files".
 """
 
@@ -23,7 +27,8 @@ from .spec import _coordinate_tree, _field_value, _is_name, check_header, read_t
 
 TOP_KEYS = {"name", "source", "description", "joints", "expect", "kinematics"}
 KINEMATICS_KEYS = {"input", "output", "ground"}
-JOINT_KEYS = {"name", "screw", "type", "axis", "point", "pitch", "between"}
+JOINT_KEYS = {"name", "screw", "type", "axis", "point", "pitch", "between", "frame"}
+FRAME_KEYS = {"offset", "rotation"}
 JOINT_TYPES = ("revolute", "prismatic", "helical")
 EXPECT_KEYS = {"delta_diff", "delta_loc", "shaky_order", "cones", "source", "note",
                "input_singularity", "output_singularity"}
@@ -100,6 +105,7 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
         raise _fail(file, "joints", "missing or empty list of [[joints]] tables")
 
     names, betweens, trees = [], [], []  # trees: per joint a dict of parsed vectors
+    frames: list = []  # per joint: None or {"offset": [3 trees], "rotation": [3 rows of 3 trees]}
     for k, jt in enumerate(joints):
         where = f"joints[{k}]"
         if not isinstance(jt, dict):
@@ -119,6 +125,7 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
         if pair[0] == pair[1]:
             raise _fail(file, f"{where}.between", f"joins body {pair[0]!r} to itself")
         betweens.append((pair[0], pair[1]))
+        frames.append(_frame_trees(file, where, jt["frame"]) if "frame" in jt else None)
         if "screw" in jt:
             extra = sorted(set(jt) & {"type", "axis", "point", "pitch"})
             if extra:
@@ -148,6 +155,8 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
     cone_trees = _cone_trees(file, expect_raw, len(joints))
 
     radicals = [r for t in trees for vec in t.values() for node in vec for r in sqrt_nodes(node)]
+    radicals += [r for f in frames if f for node in f["offset"] + sum(f["rotation"], [])
+                 for r in sqrt_nodes(node)]
     radicals += [r for _, comps in cone_trees for comp in comps for _, node in comp
                  for r in sqrt_nodes(node)]
     try:
@@ -179,6 +188,8 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
         if all(c.is_zero() for c in y):
             raise _fail(file, f"{where}.screw", "the zero screw is not a joint")
         screws.append(tuple(y))
+    if any(f is not None for f in frames):
+        screws = _spatial_from_body_fixed(file, frames, betweens, screws, value, fld)
 
     expect = _expectation(file, expect_raw, cone_trees)
     inputs, output, ground = _kinematics(file, data.get("kinematics"), names, betweens)
@@ -281,3 +292,72 @@ def _expectation(file: str, raw: Any, cones: list) -> LinkageExpectation | None:
     return LinkageExpectation(ints["delta_diff"], ints["delta_loc"], ints["shaky_order"],
                               published, source, raw.get("input_singularity"),
                               raw.get("output_singularity"))
+
+
+def _frame_trees(file: str, where: str, frame: Any) -> dict:
+    """Parsed ``frame = {offset = [3 numbers], rotation = [[3 numbers] x 3]}`` of a joint."""
+    where = f"{where}.frame"
+    if not isinstance(frame, dict):
+        raise _fail(file, where, "expected a table with offset and rotation")
+    bad = sorted(set(frame) - FRAME_KEYS)
+    if bad:
+        raise _fail(file, f"{where}.{bad[0]}", "unknown key (allowed: offset, rotation)")
+    rot = frame.get("rotation", [[1, 0, 0], [0, 1, 0], [0, 0, 1]])
+    if not (isinstance(rot, list) and len(rot) == 3):
+        raise _fail(file, f"{where}.rotation", "expected a 3x3 matrix (three rows of three numbers)")
+    return {"offset": _vector(file, f"{where}.offset", frame.get("offset", [0, 0, 0]), 3),
+            "rotation": [_vector(file, f"{where}.rotation[{i}]", row, 3) for i, row in enumerate(rot)]}
+
+
+def _spatial_from_body_fixed(file: str, frames: list, betweens: list[tuple[str, str]],
+                             body_screws: list, value, fld) -> list:
+    """Spatial screws ``Y_j = Ad_(A_j) ^jX_j``, ``A_j = B_1 ... B_j`` (seed 000 L889-L898),
+    for a serial chain whose joints are listed from the ground in order."""
+    from .linalg import transpose
+
+    mp = fld.minpoly if fld else None
+    zero, one = Poly(1), Poly.const(1, 1)
+
+    def red(p: Poly) -> Poly:
+        return reduce_mod_minpoly(p, mp)
+
+    def matmul(a, b):
+        return [[red(sum((a[i][k] * b[k][j] for k in range(3)), Poly(1))) for j in range(3)]
+                for i in range(3)]
+
+    def apply(m, v):
+        return [red(sum((m[i][k] * v[k] for k in range(3)), Poly(1))) for i in range(3)]
+
+    def cross(a, b):
+        return [red(a[1] * b[2] - a[2] * b[1]), red(a[2] * b[0] - a[0] * b[2]),
+                red(a[0] * b[1] - a[1] * b[0])]
+
+    identity = [[one if i == j else zero for j in range(3)] for i in range(3)]
+    rot, pos = identity, [zero, zero, zero]
+    out = []
+    for k, frame in enumerate(frames):
+        where = f"joints[{k}].frame"
+        if frame is None:
+            raise _fail(file, f"joints[{k}]", "body-fixed screws need a frame on every joint")
+        if k and betweens[k][0] != betweens[k - 1][1]:
+            raise _fail(file, f"joints[{k}].between", "body-fixed screws need a serial chain "
+                                                      "listed from the ground: this joint must "
+                                                      f"start at body {betweens[k - 1][1]!r}")
+        offset = [value(f"{where}.offset[{i}]", n) for i, n in enumerate(frame["offset"])]
+        r = [[value(f"{where}.rotation[{i}][{j}]", n) for j, n in enumerate(row)]
+             for i, row in enumerate(frame["rotation"])]
+        if matmul(transpose(r), r) != identity or _det3(r, red) != one:
+            raise _fail(file, f"{where}.rotation", "is not a rotation (R^T R = I and det R = 1 "
+                                                   "exactly)")
+        pos = [red(p + q) for p, q in zip(pos, apply(rot, offset))]  # A_j = A_(j-1) B_j
+        rot = matmul(rot, r)
+        w, v = list(body_screws[k][:3]), list(body_screws[k][3:])
+        rw = apply(rot, w)
+        out.append(tuple(rw + [red(a + b) for a, b in zip(cross(pos, rw), apply(rot, v))]))
+    return out
+
+
+def _det3(m, red) -> Poly:
+    return red(m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
+               - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
+               + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]))

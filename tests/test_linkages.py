@@ -308,3 +308,61 @@ def test_slider_crank_dead_centre(write_toml, run_cli):
     assert code == 0 and obj["delta_diff"] == 1 and obj["delta_loc"] == 1
     assert obj["if_stable"]["output_singularity"] is True
     assert obj["if_stable"]["input_singularity"] is False
+
+
+def body_fixed_chain(frames: list[str], screws: list[str]) -> str:
+    parts = ['name = "serial chain with body-fixed screws"\n[kinematics]\noutput = "L6"\n']
+    for k, (frame, screw) in enumerate(zip(frames, screws)):
+        parts.append(f'[[joints]]\nscrew = {screw}\nframe = {frame}\n'
+                     f'between = ["{"G" if k == 0 else f"L{k}"}", "L{k + 1}"]\n')
+    return "".join(parts)
+
+
+# the seed's 6R manipulator (seed 000 L977-L996): ^iX_i = (^ie_i, 0), B_i = (I, r_i), with
+# numbers for its symbolic lengths: r1 = (0,0,1), r2 = (1,0,0), r3 = (0,1,2), r4 = (0,-1,1),
+# r5 = r6 = (0,0,1); axes z, y, y, z, y, z
+SIX_R = body_fixed_chain(
+    ["{offset = [0,0,1]}", "{offset = [1,0,0]}", "{offset = [0,1,2]}", "{offset = [0,-1,1]}",
+     "{offset = [0,0,1]}", "{offset = [0,0,1]}"],
+    ["[0,0,1,0,0,0]", "[0,1,0,0,0,0]", "[0,1,0,0,0,0]", "[0,0,1,0,0,0]", "[0,1,0,0,0,0]",
+     "[0,0,1,0,0,0]"])
+
+
+def test_body_fixed_screws_are_moved_to_the_spatial_frame(write_toml):
+    # by hand: the axis of joint j passes through A_j = r1 + ... + rj, so Y_j = (e, A_j x e)
+    lk = load_linkage(write_toml(SIX_R))
+    got = [[c.constant_value() if c.terms else 0 for c in y] for y in lk.screws]
+    assert got == [[0, 0, 1, 0, 0, 0], [0, 1, 0, -1, 0, 1], [0, 1, 0, -3, 0, 1],
+                   [0, 0, 1, 0, -1, 0], [0, 1, 0, -5, 0, 1], [0, 0, 1, 0, -1, 0]]
+    # a rotated frame: B_1 turns by 90 degrees about z, so joint 2's body x-axis is the
+    # spatial y-axis; its frame sits at (0,0,1) + R (1,0,0) = (0,1,1)
+    rotated = body_fixed_chain(
+        ["{offset = [0,0,1], rotation = [[0,-1,0],[1,0,0],[0,0,1]]}", "{offset = [1,0,0]}"],
+        ["[0,0,1,0,0,0]", "[1,0,0,0,0,0]"]).replace('output = "L6"', 'output = "L2"')
+    lk = load_linkage(write_toml(rotated, "rotated.toml"))
+    y2 = [c.constant_value() if c.terms else 0 for c in lk.screws[1]]
+    # e = (0,1,0) through (0,1,1): (0,1,1) x (0,1,0) = (-1, 0, 0)
+    assert y2 == [0, 1, 0, -1, 0, 0]
+
+
+@needs_singular
+def test_six_r_wrist_singularity(write_toml, run_cli):
+    # classical: axes 4 and 6 coincide at q = 0 (both z through (1,0,.)), a wrist singularity
+    code, out, _ = run_cli("linkage", write_toml(SIX_R), "--json")
+    obj = json.loads(out)
+    assert code == 0 and obj["output_singularity"] is True and obj["cycles"] == []
+
+
+@pytest.mark.parametrize("frames,between,field,problem", [
+    (["{rotation = [[1,0,0],[0,1,0],[0,0,2]]}"], None, "joints[0].frame.rotation", "not a rotation"),
+    (["{offset = [0,0,1], spin = 1}"], None, "joints[0].frame.spin", "unknown key"),
+    (["{offset = [0,0,1]}", "{offset = [1,0,0]}"], ("L7", "L2"), "joints[1].between", "serial chain"),
+])
+def test_bad_body_fixed_frames(write_toml, run_cli, frames, between, field, problem):
+    text = body_fixed_chain(frames, ["[0,0,1,0,0,0]"] * len(frames))
+    if between:
+        text = text.replace('between = ["L1", "L2"]', f'between = ["{between[0]}", "{between[1]}"]')
+    f = write_toml(text)
+    code, out, err = run_cli("linkage", f)
+    assert code == 2 and out == ""
+    assert f"{f}: {field}: " in err and problem in err

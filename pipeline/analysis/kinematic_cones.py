@@ -218,6 +218,7 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
         # a serial chain: V is the whole joint space, C^K V = R^n, J has no rows
         res.kappa, res.kappa_proven, res.delta_loc, res.shaky_order = 1, True, lk.n, 0
         res.c_space_singularity = res.kinematic_singularity = res.underconstrained = False
+        res.overconstrained = res.rank_deficient = False  # no constraints at all
         res.cones = [Cone(1, [], lk.n, lk.n, [ConeComponent([], lk.n, lk.n, "linear over the reals")])]
         res.evidence.append("serial chain (no closed loop): V is the whole joint space")
         _input_output(res, lk, timeout)
