@@ -78,7 +78,7 @@ def jacobian_at_zero(lk: Linkage, cycles: list[Cycle]) -> list[list[Poly]]:
     for cycle in cycles:
         sign = {j: s for j, s in cycle}
         for r in range(6):
-            rows.append([lk.screws[j][r].scale(sign[j]) if j in sign else Poly(1)
+            rows.append([lk.screws[j][r].scale(sign[j]) if j in sign else Poly(1 + len(lk.parameters))
                          for j in range(lk.n)])
     return rows
 

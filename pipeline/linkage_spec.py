@@ -15,6 +15,7 @@ fractions, decimals, ``sqrt``).  See the README, "Linkage files".
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -25,7 +26,7 @@ from .numberfield import NumberField, radical_field
 from .poly import Poly, reduce_mod_minpoly
 from .spec import _coordinate_tree, _field_value, _is_name, check_header, read_toml
 
-TOP_KEYS = {"name", "source", "description", "joints", "expect", "kinematics"}
+TOP_KEYS = {"name", "source", "description", "joints", "expect", "kinematics", "parameters"}
 KINEMATICS_KEYS = {"input", "output", "ground"}
 JOINT_KEYS = {"name", "screw", "type", "axis", "point", "pitch", "between", "frame"}
 FRAME_KEYS = {"offset", "rotation"}
@@ -72,10 +73,32 @@ class Linkage:
     inputs: tuple[int, ...] = ()     # joint indices of the input joints (``[kinematics]``)
     output: str | None = None        # the output body
     ground: str | None = None        # the fixed body (default: the first body of joint 1)
+    parameters: tuple[str, ...] = ()  # symbolic parameters (variables 1..m of the field elements)
 
     @property
     def n(self) -> int:
         return len(self.screws)
+
+    def cas_names(self) -> list[str]:
+        """Generated names of the variables of field elements: ``a``, ``p(1)``, ..."""
+        return ["a"] + [f"p({i})" for i in range(1, len(self.parameters) + 1)]
+
+    def field_text(self) -> str:
+        """``Q``, ``Q(a), a = ...`` or ``Q(g)(p1, ...)`` for people (the user's parameter names;
+        the field generator is then shown as ``g`` = :meth:`generator_display`)."""
+        if not self.parameters:
+            return "Q" if self.field is None else f"Q(a), a = {self.field.generator}"
+        names = ", ".join(self.parameters)
+        if self.field is None:
+            return f"Q({names})"
+        g = self.generator_display()
+        return f"Q({g})({names}), {g} = {self.field.generator}"
+
+    def generator_display(self) -> str:
+        """The name shown for the field generator ``a`` (not one of the parameters)."""
+        if not self.parameters:
+            return "a"
+        return next(n for n in ("alpha", "gen", "gen_") if n not in self.parameters)
 
     @property
     def bodies(self) -> list[str]:
@@ -91,15 +114,50 @@ def load_linkage(path: str | Path) -> Linkage:
     return linkage_from_dict(read_toml(path), str(path))
 
 
-def _vector(file: str, where: str, value: Any, length: int) -> list[Node]:
+def _vector(file: str, where: str, value: Any, length: int,
+            parameters: tuple[str, ...] = ()) -> list[Node]:
     if not isinstance(value, list) or len(value) != length:
         raise _fail(file, where, f"expected a list of {length} numbers")
-    return [_coordinate_tree(file, f"{where}[{k}]", v) for k, v in enumerate(value)]
+    return [_number_tree(file, f"{where}[{k}]", v, parameters) for k, v in enumerate(value)]
+
+
+def _number_tree(file: str, where: str, value: Any, parameters: tuple[str, ...]) -> Node:
+    """An exact number, or with ``parameters`` a polynomial in them (a string)."""
+    if not parameters or not isinstance(value, str):
+        return _coordinate_tree(file, where, value)
+    try:
+        tree = parse(value)
+    except ExpressionError as e:
+        raise _fail(file, where, f"cannot read {value!r}: {e}") from None
+    bad = sorted(names_in(tree) - set(parameters))
+    if bad:
+        raise _fail(file, where, f"unknown symbol {bad[0]!r} (the parameters are "
+                                 f"{', '.join(parameters)})")
+    for node in walk(tree):
+        if node[0] == "sqrt" and names_in(node[1]):
+            raise _fail(file, where, "sqrt may only be taken of a number")
+    return tree
+
+
+def _parameters(file: str, raw: Any) -> tuple[str, ...]:
+    """``parameters = ["a", "b"]``: names of symbolic lengths, treated as generic."""
+    if raw is None:
+        return ()
+    if not isinstance(raw, list) or not raw:
+        raise _fail(file, "parameters", 'expected a non-empty list of names such as ["a", "b"]')
+    for k, v in enumerate(raw):
+        if not _is_name(v) or v == "sqrt" or re.fullmatch(r"x\d+", v):
+            raise _fail(file, f"parameters[{k}]", f"not a valid parameter name: {v!r} (letters, "
+                                                  "digits and _; x1, x2, ... are the joint rates)")
+    if len(set(raw)) != len(raw):
+        raise _fail(file, "parameters", "lists a name twice")
+    return tuple(raw)
 
 
 def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
     """Validate parsed TOML data (see :func:`load_linkage`)."""
     name = check_header(file, data, TOP_KEYS)
+    params = _parameters(file, data.get("parameters"))
     joints = data.get("joints")
     if not isinstance(joints, list) or not joints:
         raise _fail(file, "joints", "missing or empty list of [[joints]] tables")
@@ -125,34 +183,34 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
         if pair[0] == pair[1]:
             raise _fail(file, f"{where}.between", f"joins body {pair[0]!r} to itself")
         betweens.append((pair[0], pair[1]))
-        frames.append(_frame_trees(file, where, jt["frame"]) if "frame" in jt else None)
+        frames.append(_frame_trees(file, where, jt["frame"], params) if "frame" in jt else None)
         if "screw" in jt:
             extra = sorted(set(jt) & {"type", "axis", "point", "pitch"})
             if extra:
                 raise _fail(file, f"{where}.{extra[0]}", "give either screw or type/axis/point/pitch")
-            trees.append({"screw": _vector(file, f"{where}.screw", jt["screw"], 6)})
+            trees.append({"screw": _vector(file, f"{where}.screw", jt["screw"], 6, params)})
             continue
         jtype = jt.get("type")
         if jtype not in JOINT_TYPES:
             raise _fail(file, f"{where}.type", f"must be one of {', '.join(JOINT_TYPES)} "
                                                "(or give screw = [6 numbers])")
-        entry = {"type": jtype, "axis": _vector(file, f"{where}.axis", jt.get("axis"), 3)}
+        entry = {"type": jtype, "axis": _vector(file, f"{where}.axis", jt.get("axis"), 3, params)}
         if jtype == "prismatic":
             for key in ("point", "pitch"):
                 if key in jt:
                     raise _fail(file, f"{where}.{key}", "a prismatic joint has only an axis")
         else:
-            entry["point"] = _vector(file, f"{where}.point", jt.get("point"), 3)
+            entry["point"] = _vector(file, f"{where}.point", jt.get("point"), 3, params)
             if jtype == "helical":
                 if "pitch" not in jt:
                     raise _fail(file, f"{where}.pitch", "a helical joint needs its pitch")
-                entry["pitch"] = [_coordinate_tree(file, f"{where}.pitch", jt["pitch"])]
+                entry["pitch"] = [_number_tree(file, f"{where}.pitch", jt["pitch"], params)]
             elif "pitch" in jt:
                 raise _fail(file, f"{where}.pitch", "a revolute joint has pitch 0 (use type = \"helical\")")
         trees.append(entry)
 
     expect_raw = data.get("expect")
-    cone_trees = _cone_trees(file, expect_raw, len(joints))
+    cone_trees = _cone_trees(file, expect_raw, len(joints), params)
 
     radicals = [r for t in trees for vec in t.values() for node in vec for r in sqrt_nodes(node)]
     radicals += [r for f in frames if f for node in f["offset"] + sum(f["rotation"], [])
@@ -160,13 +218,13 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
     radicals += [r for _, comps in cone_trees for comp in comps for _, node in comp
                  for r in sqrt_nodes(node)]
     try:
-        fld, values = radical_field(radicals, 1)
+        fld, values = radical_field(radicals, 1 + len(params))
     except ExpressionError as e:
         raise _fail(file, "joints", str(e)) from None
     mp = fld.minpoly if fld else None
 
     def value(where: str, node: Node) -> Poly:
-        return _field_value(file, where, node, values, fld)
+        return _parameter_value(file, where, node, values, fld, params)
 
     screws = []
     for k, t in enumerate(trees):
@@ -178,10 +236,10 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
             if all(c.is_zero() for c in e):
                 raise _fail(file, f"{where}.axis", "the axis direction is the zero vector")
             if t["type"] == "prismatic":
-                y = [Poly(1)] * 3 + e
+                y = [Poly(1 + len(params))] * 3 + e
             else:
                 p = [value(f"{where}.point[{i}]", n) for i, n in enumerate(t["point"])]
-                h = value(f"{where}.pitch", t["pitch"][0]) if "pitch" in t else Poly(1)
+                h = value(f"{where}.pitch", t["pitch"][0]) if "pitch" in t else Poly(1 + len(params))
                 v = [p[1] * e[2] - p[2] * e[1], p[2] * e[0] - p[0] * e[2], p[0] * e[1] - p[1] * e[0]]
                 y = e + [v[i] + h * e[i] for i in range(3)]
         y = [reduce_mod_minpoly(c, mp) for c in y]
@@ -194,7 +252,8 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
     expect = _expectation(file, expect_raw, cone_trees)
     inputs, output, ground = _kinematics(file, data.get("kinematics"), names, betweens)
     return Linkage(file, name, tuple(names), tuple(screws), tuple(betweens), fld, values, expect,
-                   data.get("source", ""), data.get("description", ""), inputs, output, ground)
+                   data.get("source", ""), data.get("description", ""), inputs, output, ground,
+                   params)
 
 
 def _kinematics(file: str, raw: Any, names: list[str], betweens: list[tuple[str, str]]
@@ -226,7 +285,8 @@ def _kinematics(file: str, raw: Any, names: list[str], betweens: list[tuple[str,
     return tuple(names.index(j) for j in inputs), out[0], out[1]
 
 
-def _cone_trees(file: str, raw: Any, n: int) -> list[tuple[int, list[list[tuple[str, Node]]]]]:
+def _cone_trees(file: str, raw: Any, n: int,
+                params: tuple[str, ...] = ()) -> list[tuple[int, list[list[tuple[str, Node]]]]]:
     if raw is None:
         return []
     if not isinstance(raw, dict):
@@ -234,7 +294,7 @@ def _cone_trees(file: str, raw: Any, n: int) -> list[tuple[int, list[list[tuple[
     cones = raw.get("cones", [])
     if not isinstance(cones, list):
         raise _fail(file, "expect.cones", "must be a list of [[expect.cones]] tables")
-    allowed = {f"x{i}" for i in range(1, n + 1)}
+    allowed = {f"x{i}" for i in range(1, n + 1)} | set(params)
     out = []
     for k, c in enumerate(cones):
         where = f"expect.cones[{k}]"
@@ -260,7 +320,8 @@ def _cone_trees(file: str, raw: Any, n: int) -> list[tuple[int, list[list[tuple[
                 bad = sorted(names_in(tree) - allowed)
                 if bad:
                     raise _fail(file, f"{where}.components[{i}]",
-                                f"unknown symbol {bad[0]!r} (the joint rates are x1..x{n})")
+                                f"unknown symbol {bad[0]!r} (the joint rates are x1..x{n}"
+                                + (f", the parameters {', '.join(params)})" if params else ")"))
                 for node in walk(tree):
                     if node[0] == "sqrt" and names_in(node[1]):
                         raise _fail(file, f"{where}.components[{i}]", "sqrt may only be taken of a number")
@@ -294,7 +355,7 @@ def _expectation(file: str, raw: Any, cones: list) -> LinkageExpectation | None:
                               raw.get("output_singularity"))
 
 
-def _frame_trees(file: str, where: str, frame: Any) -> dict:
+def _frame_trees(file: str, where: str, frame: Any, params: tuple[str, ...] = ()) -> dict:
     """Parsed ``frame = {offset = [3 numbers], rotation = [[3 numbers] x 3]}`` of a joint."""
     where = f"{where}.frame"
     if not isinstance(frame, dict):
@@ -305,7 +366,7 @@ def _frame_trees(file: str, where: str, frame: Any) -> dict:
     rot = frame.get("rotation", [[1, 0, 0], [0, 1, 0], [0, 0, 1]])
     if not (isinstance(rot, list) and len(rot) == 3):
         raise _fail(file, f"{where}.rotation", "expected a 3x3 matrix (three rows of three numbers)")
-    return {"offset": _vector(file, f"{where}.offset", frame.get("offset", [0, 0, 0]), 3),
+    return {"offset": _vector(file, f"{where}.offset", frame.get("offset", [0, 0, 0]), 3, params),
             "rotation": [_vector(file, f"{where}.rotation[{i}]", row, 3) for i, row in enumerate(rot)]}
 
 
@@ -316,17 +377,18 @@ def _spatial_from_body_fixed(file: str, frames: list, betweens: list[tuple[str, 
     from .linalg import transpose
 
     mp = fld.minpoly if fld else None
-    zero, one = Poly(1), Poly.const(1, 1)
+    nv = body_screws[0][0].nvars
+    zero, one = Poly(nv), Poly.const(nv, 1)
 
     def red(p: Poly) -> Poly:
         return reduce_mod_minpoly(p, mp)
 
     def matmul(a, b):
-        return [[red(sum((a[i][k] * b[k][j] for k in range(3)), Poly(1))) for j in range(3)]
+        return [[red(sum((a[i][k] * b[k][j] for k in range(3)), Poly(nv))) for j in range(3)]
                 for i in range(3)]
 
     def apply(m, v):
-        return [red(sum((m[i][k] * v[k] for k in range(3)), Poly(1))) for i in range(3)]
+        return [red(sum((m[i][k] * v[k] for k in range(3)), Poly(nv))) for i in range(3)]
 
     def cross(a, b):
         return [red(a[1] * b[2] - a[2] * b[1]), red(a[2] * b[0] - a[0] * b[2]),
@@ -361,3 +423,33 @@ def _det3(m, red) -> Poly:
     return red(m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
                - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
                + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]))
+
+
+def _parameter_value(file: str, where: str, tree: Node, radicals: dict[Node, Poly],
+                     fld: NumberField | None, params: tuple[str, ...]) -> Poly:
+    """A field element, a polynomial in ``a, p1..pm`` (variable 0 = ``a``); division only by
+    numbers."""
+    from .expr import evaluate
+    from .numberfield import inverse
+
+    nv = 1 + len(params)
+    index = {p: i + 1 for i, p in enumerate(params)}
+
+    def leaf(n: Node) -> Poly:
+        if n[0] == "num":
+            return Poly.const(nv, n[1])
+        if n[0] == "name":
+            return Poly.var(nv, index[n[1]])
+        return radicals[n]
+
+    def divide(a: Poly, b: Poly) -> Poly:
+        if not b.uses_only([0]):
+            raise _fail(file, where, "division by an expression in the parameters (entries must "
+                                     "be polynomials in them)")
+        return a * inverse(b, fld)
+
+    try:
+        v = evaluate(tree, leaf, divide)
+    except ZeroDivisionError:
+        raise _fail(file, where, "division by zero") from None
+    return reduce_mod_minpoly(v, fld.minpoly if fld else None)

@@ -43,6 +43,9 @@ def _sqrt_in_field(x: Poly) -> Poly | None:
 
 def linkage_system(lk: Linkage) -> PolySystem:
     """The loop constraints of ``lk`` as polynomials (see the module docstring)."""
+    if lk.parameters:
+        raise NotAlgebraic(f"symbolic parameters ({', '.join(lk.parameters)}) need values: the "
+                           "multiplicity is computed for numbers")
     mp = lk.field.minpoly if lk.field else None
     red = lambda p: reduce_mod_minpoly(p, mp)  # noqa: E731
     kinds, labels, axis_length2 = [], [], []

@@ -185,6 +185,8 @@ def independent_rows(rows: Sequence[Sequence[Poly]], field: NumberField | None) 
     """Indices of a maximal linearly independent subset of ``rows`` (greedy, in order),
     by exact Gaussian elimination over ``Q(a)``; entries are field elements."""
     mp = field.minpoly if field else None
+    if any(not x.uses_only([0]) for row in rows for x in row):
+        return _independent_rows_fraction_free(rows, mp)
     basis: list[tuple[int, list[Poly]]] = []  # (pivot column, reduced row with 1 at pivot)
     chosen = []
     for k, row in enumerate(rows):
@@ -198,5 +200,27 @@ def independent_rows(rows: Sequence[Sequence[Poly]], field: NumberField | None) 
             continue
         inv = inverse(r[pivot], field)
         basis.append((pivot, [reduce_mod_minpoly(x * inv, mp) for x in r]))
+        chosen.append(k)
+    return chosen
+
+
+def _independent_rows_fraction_free(rows: Sequence[Sequence[Poly]],
+                                    mp: Sequence[Fraction] | None) -> list[int]:
+    """:func:`independent_rows` for entries in ``Q(a)[p1..pm]`` (symbolic parameters):
+    fraction-free elimination ``r <- b_c r - r_c b``, so the rank is the one over the field
+    of rational functions ``Q(a)(p1..pm)``, i.e. for generic parameter values.  Exact:
+    ``Q[a, p]/(minpoly)`` is an integral domain and its zero test is the reduction."""
+    basis: list[tuple[int, list[Poly]]] = []
+    chosen = []
+    for k, row in enumerate(rows):
+        r = [reduce_mod_minpoly(x, mp) for x in row]
+        for col, b in basis:
+            if not r[col].is_zero():
+                f, g = r[col], b[col]
+                r = [reduce_mod_minpoly(g * x - f * y, mp) for x, y in zip(r, b)]
+        pivot = next((j for j, x in enumerate(r) if not x.is_zero()), None)
+        if pivot is None:
+            continue
+        basis.append((pivot, r))
         chosen.append(k)
     return chosen

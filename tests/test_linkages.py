@@ -23,36 +23,61 @@ FILES = sorted(p.name for p in LINKAGES.glob("*.toml"))
 
 
 def _poly_text(lk, tree) -> str:
-    """A published equation as Singular text in x(1..n) over Q(a)."""
-    nv = lk.n + 1
+    """A published equation as Singular text in x(1..n) over Q(a), with the parameters as
+    p(1..m)."""
+    m = len(lk.parameters)
+    nv = 1 + m + lk.n
+    index = {name: 1 + i for i, name in enumerate(lk.parameters)}
 
     def leaf(node):
         if node[0] == "num":
             return Poly.const(nv, node[1])
         if node[0] == "sqrt":
             v = lk.radicals[node]
-            return Poly(nv, {(e[0],) + (0,) * lk.n: c for e, c in v.terms.items()})
-        return Poly.var(nv, int(node[1][1:]))
+            return Poly(nv, {(e[0],) + (0,) * (m + lk.n): c for e, c in v.terms.items()})
+        if node[1] in index:
+            return Poly.var(nv, index[node[1]])
+        return Poly.var(nv, m + int(node[1][1:]))
 
     p = evaluate(tree, leaf, lambda a, b: a.scale(1 / b.constant_value()))
     p = reduce_mod_minpoly(p, lk.field.minpoly if lk.field else None)
-    return p.format(["a"] + [f"x({i})" for i in range(1, lk.n + 1)])
+    return p.format(lk.cas_names() + [f"x({i})" for i in range(1, lk.n + 1)])
+
+
+def _cas_text(lk, shown: str) -> str:
+    """A computed equation as printed (x3, parameter names, the generator's display name)
+    back in the generated names x(3), p(i), a."""
+    import re
+    text = _x_paren(shown)
+    if lk.parameters:
+        for i, name in enumerate(lk.parameters, 1):  # before the generator becomes "a"
+            text = re.sub(rf"\b{name}\b", f"p({i})", text)
+        text = re.sub(rf"\b{lk.generator_display()}\b", "a", text)
+    return text
 
 
 def _same_component_sets(lk, published, computed) -> bool:
     """Do the published components (generators of ideals whose radicals are the primes) and
     the computed primes define the same sets over C?  Decided by Singular: radical of each
-    published ideal against each computed prime, both ways."""
-    ring = f"ring R = {'0' if lk.field is None else '(0,a)'},(x(1..{lk.n})),dp;\n"
-    if lk.field is not None:
-        ring += f"minpoly = {lk.field.minpoly_poly(1).format(['a'])};\n"
+    published ideal against each computed prime, both ways.  With parameters: over Q(p), the
+    field generator a a variable with its minimal polynomial added to every ideal."""
+    mp = "" if lk.field is None else lk.field.minpoly_poly(1).format(["a"])
+    if lk.parameters:
+        variables = f"x(1..{lk.n})" + (",a" if mp else "")
+        ring = f"ring R = (0,p(1..{len(lk.parameters)})),({variables}),dp;\n"
+        extra = f", {mp}" if mp else ""
+    else:
+        ring = f"ring R = {'0' if lk.field is None else '(0,a)'},(x(1..{lk.n})),dp;\n"
+        if mp:
+            ring += f"minpoly = {mp};\n"
+        extra = ""
     script = 'LIB "primdec.lib";\n' + ring + "int ok = 1; int found; int i; int j;\n"
     script += "list pub;\n" + "".join(
-        f"pub[{i + 1}] = std(radical(ideal({', '.join(_poly_text(lk, t) for _, t in comp)})));\n"
+        f"pub[{i + 1}] = std(radical(ideal({', '.join(_poly_text(lk, t) for _, t in comp)}{extra})));\n"
         for i, comp in enumerate(published))
     script += "list com;\n"
-    gens = [", ".join(_x_paren(g) for g in c.equations) or "0" for c in computed]
-    script += "".join(f"com[{i + 1}] = std(ideal({g}));\n" for i, g in enumerate(gens))
+    gens = [", ".join(_cas_text(lk, g) for g in c.equations) or "0" for c in computed]
+    script += "".join(f"com[{i + 1}] = std(ideal({g}{extra}));\n" for i, g in enumerate(gens))
     script += ("if (size(pub) != size(com)) { ok = 0; }\n"
                "for (i = 1; i <= size(pub); i++) { found = 0;\n"
                "  for (j = 1; j <= size(com); j++) {\n"
@@ -71,9 +96,11 @@ def _x_paren(g: str) -> str:
 @pytest.mark.parametrize("name", FILES)
 def test_linkage_matches_published(name):
     lk = load_linkage(LINKAGES / name)
-    res = linkage_analysis(lk, max_order=4, timeout=120)
     exp = lk.expect
-    assert res.status == "ok", res.message
+    # with symbolic parameters only the published orders (K^3 of the 7R takes minutes)
+    order = max(c.order for c in exp.cones) if lk.parameters else 4
+    res = linkage_analysis(lk, max_order=order, timeout=120)
+    assert res.status == "ok" or (lk.parameters and res.status == "not-stabilised"), res.message
     if exp.delta_diff is not None:
         assert res.delta_diff == exp.delta_diff
     if exp.delta_loc is not None:
@@ -88,8 +115,11 @@ def test_linkage_matches_published(name):
         assert _same_component_sets(lk, pub.components, cone.components), (pub.order, cone)
 
 
+NUMERIC_FILES = [f for f in FILES if not load_linkage(LINKAGES / f).parameters]
+
+
 @needs_singular
-@pytest.mark.parametrize("name", FILES)
+@pytest.mark.parametrize("name", NUMERIC_FILES)
 def test_reduced_computation_agrees_with_the_definition(name):
     # "direct": eliminate every higher jet of the series (the definition of K^k, L1556);
     # "reduced": solve for the jets with the constant Jacobian. Same cones, order by order.
@@ -366,3 +396,42 @@ def test_bad_body_fixed_frames(write_toml, run_cli, frames, between, field, prob
     code, out, err = run_cli("linkage", f)
     assert code == 2 and out == ""
     assert f"{f}: {field}: " in err and problem in err
+
+
+@pytest.mark.parametrize("body,field,problem", [
+    ('parameters = ["a"]\n[[joints]]\nscrew = [0,0,1,"c",0,0]\nbetween = ["A","B"]\n',
+     "joints[0].screw[3]", "unknown symbol 'c'"),
+    ('parameters = ["a"]\n[[joints]]\nscrew = [0,0,1,"1/a",0,0]\nbetween = ["A","B"]\n',
+     "joints[0].screw[3]", "division by an expression in the parameters"),
+    ('parameters = ["x2"]\n[[joints]]\nscrew = [0,0,1,0,0,0]\nbetween = ["A","B"]\n',
+     "parameters[0]", "joint rates"),
+    ('parameters = ["a", "a"]\n[[joints]]\nscrew = [0,0,1,0,0,0]\nbetween = ["A","B"]\n',
+     "parameters", "twice"),
+])
+def test_bad_parameters(write_toml, run_cli, body, field, problem):
+    f = write_toml('name = "bad"\n' + body)
+    code, out, err = run_cli("linkage", f)
+    assert code == 2 and out == ""
+    assert f"{f}: {field}: " in err and problem in err
+
+
+def test_flexion_order_refuses_symbolic_parameters(run_cli):
+    code, _, err = run_cli("order", LINKAGES / "kong_pfurner_7r.toml")
+    assert code == 2 and "symbolic parameters" in err
+
+
+@needs_singular
+def test_symbolic_length_of_a_four_bar(write_toml, run_cli):
+    # the seed's folded 4-bar with its lengths L symbolic (Y1 = Y3 = (0,0,1,0,-L,0),
+    # Y2 = (0,0,1,0,-2L,0)): the published cones do not depend on L (L1593-L1611)
+    body = ('parameters = ["L"]\n' + "".join(
+        f'[[joints]]\nscrew = [0,0,1,0,"{v}",0]\nbetween = ["{a}","{b}"]\n'
+        for v, a, b in (("-L", "B4", "B1"), ("-2*L", "B1", "B2"), ("-L", "B2", "B3"),
+                        ("0", "B3", "B4"))))
+    code, out, _ = run_cli("linkage", write_toml('name = "4-bar, length L"\n' + body), "--json",
+                           "--order", "3")
+    obj = json.loads(out)
+    assert code == 0 and obj["parameters"] == ["L"]
+    assert obj["delta_diff"] == 2 and obj["if_stable"]["delta_loc"] == 1
+    assert sorted(sorted(c["equations"]) for c in obj["cones"][1]["components"]) == \
+        [["x1+x3", "x2", "x4"], ["x1+x4", "x2-x4", "x3+x4"]]

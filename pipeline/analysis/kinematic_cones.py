@@ -108,13 +108,14 @@ class LinkageResult:
     plane_curve: Any = None
     proof: str = ""
     strata_seconds: float = 0.0      # of ``seconds``: the rank strata (for the benchmark)
+    parameters: list[str] = field(default_factory=list)
     backend: str = ""
     seconds: float = 0.0
     evidence: list[str] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         return {
-            "kind": self.kind, "variables": self.variables,
+            "kind": self.kind, "variables": self.variables, "parameters": self.parameters,
             "file": self.file, "name": self.name, "field": self.field, "joints": self.joints,
             "cycles": self.cycles,
             "rank_J": self.rank_j, "delta_diff": self.delta_diff, "mobility_ckg": self.mobility,
@@ -209,11 +210,11 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
     cycles = fundamental_cycles(lk)
     rows = jacobian_at_zero(lk, cycles)
     r = rank(rows, lk)
-    field_text = "Q" if lk.field is None else f"Q(a), a = {lk.field.generator}"
-    res = LinkageResult(lk.file, lk.name, field_text, lk.n,
+    res = LinkageResult(lk.file, lk.name, lk.field_text(), lk.n,
                         [[("" if s > 0 else "-") + lk.joint_names[j] for j, s in c] for c in cycles],
                         r, lk.n - r, mobility_counts(lk))
     res.constraint_singularity = r < min(6 * len(cycles), lk.n)
+    res.parameters = list(lk.parameters)
     if not cycles:
         # a serial chain: V is the whole joint space, C^K V = R^n, J has no rows
         res.kappa, res.kappa_proven, res.delta_loc, res.shaky_order = 1, True, lk.n, 0
@@ -222,6 +223,10 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
         res.cones = [Cone(1, [], lk.n, lk.n, [ConeComponent([], lk.n, lk.n, "linear over the reals")])]
         res.evidence.append("serial chain (no closed loop): V is the whole joint space")
         _input_output(res, lk, timeout)
+        res.seconds = time.perf_counter() - start
+        return res
+    if lk.parameters:
+        _parametric(res, lk, cycles, max_order, timeout)
         res.seconds = time.perf_counter() - start
         return res
     screws = [[c.format(["a"]) for c in y] for y in lk.screws]
@@ -248,15 +253,53 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
     return res
 
 
-def cones_from_data(data: list, evidence: list[str] | None = None, label: str = "") -> list[Cone]:
-    """:class:`Cone` objects from the back-end's cone data (and a line of evidence each)."""
+def _parametric(res: LinkageResult, lk: Linkage, cycles, max_order: int, timeout: float) -> None:
+    """The cones over Q(p1..pm) for generic parameter values
+    (:mod:`pipeline.backends.singular_params`); orders finished before a time-out are kept.
+    The rank strata and input/output singularities are not computed with parameters."""
+    from ..backends.singular_params import parametric_cones
+
+    screws = [[c.format(lk.cas_names()) for c in y] for y in lk.screws]
+    minpoly = None if lk.field is None else lk.field.minpoly_poly(1).format(["a"])
+    try:
+        data, res.backend, why = parametric_cones(lk.n, len(lk.parameters), screws, cycles,
+                                                  minpoly, max_order, timeout)
+    except CasError as e:
+        res.status, res.message = e.kind, str(e)
+        return
+    res.evidence.append(f"symbolic parameters {', '.join(lk.parameters)}: the cones hold for "
+                        "generic values (computed over the field of rational functions)")
+    res.cones = cones_from_data(data, res.evidence, lk=lk)
+    if not data:
+        res.status, res.message = "timeout", why
+        return
+    _decide(res, data, len(data) if why else max_order)
+    if why:
+        res.evidence.append(why)
+        if res.status != "ok":
+            res.status, res.message = "timeout", f"{why}; the cones up to K^{len(data)} are shown"
+    res.evidence.append("rank strata and input/output singularities: not computed with symbolic "
+                        "parameters")
+
+
+def cones_from_data(data: list, evidence: list[str] | None = None, label: str = "",
+                    lk: Linkage | None = None) -> list[Cone]:
+    """:class:`Cone` objects from the back-end's cone data (and a line of evidence each).
+    With a linkage with symbolic parameters, the names are the user's and the generator
+    relation of a number field (no joint rate in it) is left out."""
+    parametric = lk is not None and bool(lk.parameters)
+    rename = (lambda g: _parametric_pretty(g, lk)) if parametric else _pretty  # noqa: E731
+    keep = (lambda g: "x(" in g) if parametric else (lambda g: True)  # noqa: E731
+    nonlinear = ("upper bound: the complex dimension (symbolic parameters, realrad not run)"
+                 if parametric else "real radical (realrad)")
+    linear = "linear over the reals" + (" (generic parameters)" if parametric else "")
     cones = []
     for c in data:
-        comps = [ConeComponent([_pretty(g) for g in gens], cd, rd,
-                               "linear over the reals" if lin else "real radical (realrad)")
+        comps = [ConeComponent([rename(g) for g in gens if keep(g)], cd, rd,
+                               linear if lin else nonlinear)
                  for cd, rd, lin, gens in c.components]
-        cones.append(Cone(c.order, [_pretty(g) for g in c.generators], c.complex_dimension,
-                          c.real_dimension, comps))
+        cones.append(Cone(c.order, [rename(g) for g in c.generators if keep(g)],
+                          c.complex_dimension, c.real_dimension, comps))
         if evidence is not None:
             evidence.append(f"K^{c.order}{label}: real dimension {c.real_dimension} (complex "
                             f"{c.complex_dimension}), {len(comps)} component(s) over C"
@@ -385,6 +428,13 @@ def _pretty(gen: str) -> str:
     return re.sub(r"x\((\d+)\)", r"x\1", gen)
 
 
+def _parametric_pretty(gen: str, lk: Linkage) -> str:
+    """``x(3)`` as ``x3``, ``p(i)`` as the i-th parameter's name, ``a`` as the generator's
+    display name (display only; these strings never go back to a CAS)."""
+    text = re.sub(r"\ba\b", lk.generator_display(), _pretty(gen))
+    return re.sub(r"p\((\d+)\)", lambda m: lk.parameters[int(m.group(1)) - 1], text)
+
+
 def _decide(res: LinkageResult, data: list, max_order: int) -> None:
     """kappa, delta_loc, shakiness and the singularity statements (module docstring)."""
     cones = res.cones
@@ -413,7 +463,8 @@ def _decide(res: LinkageResult, data: list, max_order: int) -> None:
         res.evidence.append(f"the cones are unchanged from order {kappa} to {len(cones)}: seed 000 "
                             f"takes C^K V = K^{kappa} (L1607), which is not proven here; the "
                             "statements below hold under that assumption")
-    statements = _statements(res, data[kappa - 1].real_linear, exact_real=kappa <= 3)
+    exact = data[kappa - 1].real_linear if res.parameters else kappa <= 3
+    statements = _statements(res, data[kappa - 1].real_linear, exact_real=exact)
     if proven:
         res.c_space_singularity, res.kinematic_singularity, res.underconstrained = statements
     else:

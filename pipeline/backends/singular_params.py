@@ -1,0 +1,97 @@
+"""Singular scripts for linkages with symbolic parameters (``parameters = [...]`` in the
+file): the cones K^k over the rational function field ``Q(p1..pm)``, i.e. for generic values
+of the parameters (valid outside a proper algebraic subset of parameter space).
+
+The parameters are Singular ring parameters ``p(1..m)`` (transcendental).  Singular allows a
+minimal polynomial only with a single parameter, so a field generator ``a`` (a square root in
+the screws) becomes the last ring *variable* with its minimal polynomial among the
+generators: ``Q(p)[x, a]/(minpoly(a)) = Q(p)(a)[x]`` since the minimal polynomial stays
+irreducible over the purely transcendental ``Q(p)``.  The jets are eliminated as in the
+direct method (``loopConstraints`` of ``m2scripts/flexion_linkage.lib``), the components
+come from ``minAssGTZ`` over ``Q(p)``.  ``realrad`` has no meaning for symbolic parameters:
+a component that is a linear space in x has real dimension = complex dimension (its
+equations are real for real parameters); for any other component the complex dimension is
+printed as an upper bound of the real one.  Output tags as in
+:func:`pipeline.backends.singular.kinematic_cones`.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import replace
+
+from .runner import CasTimeout, scripts_dir
+from .singular import ConeData, _parse_cones, _version, run
+
+
+def parametric_cone_script(n: int, m: int, screws: list[list[str]],
+                           cycles: list[list[tuple[int, int]]], minpoly: str | None,
+                           k: int) -> str:
+    """Script for the cone K^k of :func:`parametric_cones`: ``screws`` are texts in ``a`` and
+    ``p(1..m)`` printed by :meth:`Poly.format`; ``minpoly`` the field generator's minimal
+    polynomial in ``a`` (or ``None``).  The x variables come before ``a`` in a block order,
+    so the reduced bases of linear components are linear in x."""
+    jets = ",".join(f"d{i}(1..{n})" for i in range(1, k + 1))
+    extra = ",a" if minpoly else ""
+    order = f"(dp({1 + n * k}),dp(1))" if minpoly else "dp"
+    xorder = f"(dp({n}),dp(1))" if minpoly else "dp"
+    lines = [f'LIB "{scripts_dir() / "flexion_linkage.lib"}";\n', 'LIB "primdec.lib";\n',
+             'print("@@version " + string(system("version")));\n',
+             f"ring R = (0,p(1..{m})),(t,{jets}{extra}),{order};\n",
+             "list Y = " + ", ".join(f"list({','.join(s)})" for s in screws) + ";\n"]
+    if len(screws) == 1:
+        lines.append("Y = list(Y);\n")
+    higher = "*".join(["t"] + [f"d{i}({j})" for i in range(2, k + 1) for j in range(1, n + 1)])
+    zeros = "".join(", 0" for _ in range(n * (k - 1)))
+    lines.append("ideal H = " + (f"{minpoly}" if minpoly else "0") + ";\n")
+    for c in cycles:
+        js = ",".join(str(j + 1) for j, _ in c)
+        ss = ",".join(str(sg) for _, sg in c)
+        lines.append(f"H = H + loopConstraints(Y, intvec({js}), intvec({ss}), {k});\n")
+    lines.append(("ideal Kk = std(H);\n" if k == 1 else f"ideal Kk = eliminate(H, {higher});\n")
+                 + f"ring Rx = (0,p(1..{m})),(x(1..{n}){extra}),{xorder};\n"
+                 f"intvec wx = 1:{n}" + (", 0" if minpoly else "") + ";\n"
+                 "int i; int j; int lin; int rlin = 1;\n"
+                 f"map toX = R, 0, x(1..{n}){zeros}" + (", a" if minpoly else "") + ";\n"
+                 "option(redSB);\n"
+                 "ideal C = std(toX(Kk));\n"
+                 f'print("@@cone {k} " + string(dim(C)) + " " + string(C));\n'
+                 "list P = minAssGTZ(C);\n"
+                 "for (i = 1; i <= size(P); i++) {\n"
+                 "  ideal Pi = std(P[i]);\n"
+                 "  lin = 1;\n"
+                 "  for (j = 1; j <= ncols(Pi); j++) { if (deg(Pi[j], wx) > 1) { lin = 0; } }\n"
+                 "  if (!lin) { rlin = 0; }\n"
+                 f'  print("@@comp {k} " + string(dim(Pi)) + " " + string(dim(Pi)) + " " + string(lin));\n'
+                 '  print("@@compgens " + string(Pi));\n'
+                 "  kill Pi;\n"
+                 "}\n"
+                 f'print("@@real {k} " + string(dim(C)) + " 0 " + string(rlin));\n')
+    return "".join(lines)
+
+
+def parametric_cones(n: int, m: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
+                     minpoly: str | None, max_order: int,
+                     timeout: float) -> tuple[list[ConeData], str, str]:
+    """The cones K^1..K^max_order over ``Q(p1..pm)`` (module docstring), one Singular run per
+    order so that the orders finished before a time-out are kept.  Returns the cones, the
+    Singular version and ``""`` or the reason the next order was not computed.  Stops after
+    the first cone of dimension <= 0.  ``same_as_previous`` compares the reduced bases."""
+    deadline = time.perf_counter() + timeout
+    cones: list[ConeData] = []
+    version = ""
+    for k in range(1, max_order + 1):
+        left = deadline - time.perf_counter()
+        if left <= 0:
+            return cones, version, f"K^{k} not computed: the time limit of {timeout:g} s was used up"
+        try:
+            out = run(parametric_cone_script(n, m, screws, cycles, minpoly, k), left)
+        except CasTimeout:
+            return cones, version, f"K^{k} did not finish within the time limit of {timeout:g} s"
+        version = _version(out)
+        (cone,) = _parse_cones(out)
+        same = bool(cones) and set(cones[-1].generators) == set(cone.generators)
+        cones.append(replace(cone, same_as_previous=same))
+        if cone.complex_dimension <= 0:
+            break
+    return cones, version, ""
