@@ -14,10 +14,12 @@ from .analysis.exact_local import local_method
 from .analysis.numeric import dual_method, numeric_method
 from .analysis.uresultant import uresultant_method
 from .builders import framework_system
+from .poly import Poly
 from .polysystem import PolySystem
 from .results import FlexionResult, MethodResult
 from .errors import DefinitionError
 from .linkage_spec import linkage_from_dict
+from .cspace_spec import ConstraintSpace, cspace_from_dict, is_cspace_data
 from .linkage_system import NotAlgebraic, linkage_system
 from .spec import Framework, framework_from_dict, read_toml
 
@@ -54,11 +56,24 @@ def flexion_order_of_system(file: str, name: str, system: PolySystem,
                          system.trivial_motions, results)
 
 
+def cspace_system(cs: ConstraintSpace) -> PolySystem:
+    """A constraint-equation file as a :class:`PolySystem` (its unknowns are intrinsic
+    coordinates: there are no trivial motions to slice away)."""
+    nv = cs.n + 1
+    point = tuple(Poly(nv, {(e[0],) + (0,) * cs.n: c for e, c in p.terms.items()}) for p in cs.point)
+    return PolySystem(cs.equations, point, cs.field, cs.variables,
+                      tuple(f"equations[{k}]" for k in range(len(cs.equations))),
+                      "none: the unknowns are intrinsic coordinates")
+
+
 def flexion_order_of_file(path: str | Path, methods: tuple[str, ...] = METHODS,
                           timeout: float = 120.0) -> FlexionResult:
     """A framework file, or a linkage file (``[[joints]]``) in its polynomial form at q = 0
     (:mod:`pipeline.linkage_system`)."""
     data = read_toml(path)
+    if is_cspace_data(data):
+        cs = cspace_from_dict(data, str(path))
+        return flexion_order_of_system(cs.file, cs.name, cspace_system(cs), methods, timeout)
     if "joints" not in data:
         return flexion_order(framework_from_dict(data, str(path)), methods, timeout)
     lk = linkage_from_dict(data, str(path))

@@ -102,3 +102,14 @@ def test_bad_cspace_files(write_toml, run_cli, body, field, problem):
     code, out, err = run_cli("linkage", f)
     assert code == 2 and out == ""
     assert f"{f}: {field}: " in err and problem in err
+
+
+@needs_singular
+def test_flexion_order_of_constraint_equations(write_toml, run_cli):
+    # two cusps with different tangents meet with intersection multiplicity m(F) m(G) = 2 * 2
+    # (Fulton, Algebraic Curves, section 3.3: equality iff no common tangent)
+    f = write_toml('name = "two cusps"\nvariables = ["x", "y"]\n'
+                   'equations = ["x^2 - y^3", "y^2 - x^3"]\n')
+    code, out, _ = run_cli("order", f, "--method", "local", "--json")
+    obj = json.loads(out)
+    assert code == 0 and obj["multiplicity"] == 4 and obj["flexion_order"] == 3
