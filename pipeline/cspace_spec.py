@@ -25,10 +25,10 @@ from pathlib import Path
 from typing import Any
 
 from .errors import DefinitionError, ExpressionError
-from .expr import Node, evaluate, names_in, parse, sqrt_nodes, walk
-from .numberfield import NumberField, inverse, radical_field
+from .expr import Node, sqrt_nodes
+from .numberfield import NumberField, radical_field
 from .poly import Poly, reduce_mod_minpoly
-from .spec import _coordinate_tree, _field_value, _is_name, check_header, read_toml
+from .spec import _coordinate_tree, _field_value, _is_name, check_header, polynomial_tree, read_toml
 
 TOP_KEYS = {"name", "source", "description", "variables", "equations", "point", "expect"}
 EXPECT_KEYS = {"delta_diff", "delta_loc", "shaky_order", "c_space_singularity",
@@ -105,7 +105,6 @@ def cspace_from_dict(data: dict[str, Any], file: str = "<input>") -> ConstraintS
         dup = next(v for v in variables if variables.count(v) > 1)
         raise _fail(file, "variables", f"lists {dup!r} twice")
     n = len(variables)
-    index = {v: i for i, v in enumerate(variables)}
 
     raw_eqs = data.get("equations")
     if not isinstance(raw_eqs, list) or not raw_eqs:
@@ -116,18 +115,8 @@ def cspace_from_dict(data: dict[str, Any], file: str = "<input>") -> ConstraintS
         where = f"equations[{k}]"
         if not isinstance(text, str):
             raise _fail(file, where, "must be a string (a polynomial meaning '= 0')")
-        try:
-            tree = parse(text)
-        except ExpressionError as e:
-            raise _fail(file, where, f"cannot read {text!r}: {e}") from None
-        bad = sorted(names_in(tree) - set(variables))
-        if bad:
-            raise _fail(file, where, f"unknown symbol {bad[0]!r} (the variables are "
-                                     f"{', '.join(variables)})")
-        for node in walk(tree):
-            if node[0] == "sqrt" and names_in(node[1]):
-                raise _fail(file, where, "sqrt may only be taken of a number")
-        trees.append(tree)
+        trees.append(polynomial_tree(file, where, text, set(variables),
+                                     f"the variables are {', '.join(variables)}"))
 
     raw_point = data.get("point", [0] * n)
     if not isinstance(raw_point, list) or len(raw_point) != n:
@@ -145,28 +134,12 @@ def cspace_from_dict(data: dict[str, Any], file: str = "<input>") -> ConstraintS
     def lift(p: Poly) -> Poly:  # a field element (1 variable) into a, q1..qn
         return Poly(n + 1, {(e[0],) + (0,) * n: c for e, c in p.terms.items()})
 
-    def leaf(node: Node) -> Poly:
-        if node[0] == "num":
-            return Poly.const(n + 1, node[1])
-        if node[0] == "name":
-            return Poly.var(n + 1, 1 + index[node[1]])
-        return lift(values[node])
-
+    lifted = {node: lift(v) for node, v in values.items()}
+    names = {v: 1 + i for i, v in enumerate(variables)}
     equations = []
     for k, tree in enumerate(trees):
+        h = _field_value(file, f"equations[{k}]", tree, lifted, fld, names, n + 1, "variables")
         where = f"equations[{k}]"
-
-        def divide(a: Poly, b: Poly, where: str = where) -> Poly:
-            if not b.uses_only([0]):
-                raise _fail(file, where, "division by an expression in the variables (equations "
-                                         "must be polynomials)")
-            one = Poly(1, {(e[0],): c for e, c in b.terms.items()})
-            return a * lift(inverse(one, fld))
-
-        try:
-            h = reduce_mod_minpoly(evaluate(tree, leaf, divide), mp)
-        except ZeroDivisionError:
-            raise _fail(file, where, "division by zero") from None
         if h.is_zero():
             raise _fail(file, where, "is the zero polynomial")
         at_point = reduce_mod_minpoly(h.substitute([None] + [lift(p) for p in point]), mp)

@@ -24,7 +24,8 @@ from .errors import DefinitionError, ExpressionError
 from .expr import Node, names_in, parse, sqrt_nodes, walk
 from .numberfield import NumberField, radical_field
 from .poly import Poly, reduce_mod_minpoly
-from .spec import _coordinate_tree, _field_value, _is_name, check_header, read_toml
+from .spec import (_coordinate_tree, _field_value, _is_name, check_header, polynomial_tree,
+                   read_toml)
 
 TOP_KEYS = {"name", "source", "description", "joints", "expect", "kinematics", "parameters"}
 KINEMATICS_KEYS = {"input", "output", "ground"}
@@ -125,18 +126,8 @@ def _number_tree(file: str, where: str, value: Any, parameters: tuple[str, ...])
     """An exact number, or with ``parameters`` a polynomial in them (a string)."""
     if not parameters or not isinstance(value, str):
         return _coordinate_tree(file, where, value)
-    try:
-        tree = parse(value)
-    except ExpressionError as e:
-        raise _fail(file, where, f"cannot read {value!r}: {e}") from None
-    bad = sorted(names_in(tree) - set(parameters))
-    if bad:
-        raise _fail(file, where, f"unknown symbol {bad[0]!r} (the parameters are "
-                                 f"{', '.join(parameters)})")
-    for node in walk(tree):
-        if node[0] == "sqrt" and names_in(node[1]):
-            raise _fail(file, where, "sqrt may only be taken of a number")
-    return tree
+    return polynomial_tree(file, where, value, set(parameters),
+                           f"the parameters are {', '.join(parameters)}")
 
 
 def _parameters(file: str, raw: Any) -> tuple[str, ...]:
@@ -427,29 +418,6 @@ def _det3(m, red) -> Poly:
 
 def _parameter_value(file: str, where: str, tree: Node, radicals: dict[Node, Poly],
                      fld: NumberField | None, params: tuple[str, ...]) -> Poly:
-    """A field element, a polynomial in ``a, p1..pm`` (variable 0 = ``a``); division only by
-    numbers."""
-    from .expr import evaluate
-    from .numberfield import inverse
-
-    nv = 1 + len(params)
-    index = {p: i + 1 for i, p in enumerate(params)}
-
-    def leaf(n: Node) -> Poly:
-        if n[0] == "num":
-            return Poly.const(nv, n[1])
-        if n[0] == "name":
-            return Poly.var(nv, index[n[1]])
-        return radicals[n]
-
-    def divide(a: Poly, b: Poly) -> Poly:
-        if not b.uses_only([0]):
-            raise _fail(file, where, "division by an expression in the parameters (entries must "
-                                     "be polynomials in them)")
-        return a * inverse(b, fld)
-
-    try:
-        v = evaluate(tree, leaf, divide)
-    except ZeroDivisionError:
-        raise _fail(file, where, "division by zero") from None
-    return reduce_mod_minpoly(v, fld.minpoly if fld else None)
+    """A field element, a polynomial in ``a, p1..pm`` (variable 0 = ``a``)."""
+    return _field_value(file, where, tree, radicals, fld, {p: i + 1 for i, p in enumerate(params)},
+                        1 + len(params), "parameters")

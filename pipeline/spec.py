@@ -278,15 +278,24 @@ def _accuracy(file: str, raw: Any) -> Fraction | None:
 
 
 def _field_value(file: str, where: str, tree: Node, radicals: dict[Node, Poly],
-                 fld: NumberField | None) -> Poly:
+                 fld: NumberField | None, names: dict[str, int] | None = None,
+                 nvars: int = 1, what: str = "names") -> Poly:
+    """The exact value of ``tree``: a field element (variable 0 is the generator ``a``), or
+    with ``names`` a polynomial whose variable ``names[n]`` is the name n (``nvars`` variables
+    in all; ``radicals`` must have that many too).  Division only by field elements."""
     from .expr import evaluate
 
     def leaf(n: Node) -> Poly:
         if n[0] == "num":
-            return Poly.const(1, n[1])
+            return Poly.const(nvars, n[1])
+        if n[0] == "name":
+            return Poly.var(nvars, names[n[1]])
         return radicals[n]
 
     def divide(a: Poly, b: Poly) -> Poly:
+        if not b.uses_only([0]):
+            raise _fail(file, where, f"division by an expression in the {what} (it must be a "
+                                     "polynomial in them)")
         return a * inverse(b, fld)
 
     try:
@@ -294,6 +303,22 @@ def _field_value(file: str, where: str, tree: Node, radicals: dict[Node, Poly],
     except ZeroDivisionError:
         raise _fail(file, where, "division by zero") from None
     return reduce_mod_minpoly(v, fld.minpoly if fld else None)
+
+
+def polynomial_tree(file: str, where: str, text: str, allowed: set[str], describe: str) -> Node:
+    """The parsed string ``text``: a polynomial in the names ``allowed`` (``describe`` says
+    what they are, for the message), ``sqrt`` only of numbers."""
+    try:
+        tree = parse(text)
+    except ExpressionError as e:
+        raise _fail(file, where, f"cannot read {text!r}: {e}") from None
+    bad = sorted(names_in(tree) - allowed)
+    if bad:
+        raise _fail(file, where, f"unknown symbol {bad[0]!r} ({describe})")
+    for node in walk(tree):
+        if node[0] == "sqrt" and names_in(node[1]):
+            raise _fail(file, where, "sqrt may only be taken of a number")
+    return tree
 
 
 def _affine_combination(file: str, where: str, text: str, index: dict[str, int]) -> dict[str, Fraction]:

@@ -68,7 +68,7 @@ def u_resultant_script(gens: tuple[str, ...], field_minpoly: str | None,
     ys = ",".join(f"y{i}" for i in range(1, e + 1))
     lib = scripts_dir() / "flexion.m2"
     base = "QQ" if field_minpoly is None else f"toField(QQ[a]/({field_minpoly}))"
-    lines = [f'<< "@@version " << version#"VERSION" << endl << flush;\n',
+    lines = ['<< "@@version " << version#"VERSION" << endl << flush;\n',
              'needsPackage "Resultants";\n',
              f'load "{lib}";\n',
              f"K = {base};\n",

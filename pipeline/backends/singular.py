@@ -159,7 +159,7 @@ def uresultant_script(system: PolySystem, forms: list[list[int]]) -> str:
     m = system.m
     shift = ", ".join(f"z{i + 1} + ({x})" for i, x in enumerate(system.point_texts()))
     lines = [_header("flexion_uresultant.lib"), _local_ring(system),
-             f'print("@@infdim " + string(infinityDimension(I)));\n',
+             'print("@@infdim " + string(infinityDimension(I)));\n',
              f"map toX = R, {shift};\n",
              "ideal It = toX(I);\n",
              "int gdim = dim(std(It));\n",
