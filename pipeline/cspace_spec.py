@@ -27,6 +27,7 @@ from typing import Any
 from .errors import DefinitionError, ExpressionError
 from .expr import Node, sqrt_nodes
 from .numberfield import NumberField, radical_field
+from .linkage_spec import expect_values
 from .poly import Poly, reduce_mod_minpoly
 from .spec import _coordinate_tree, _field_value, _is_name, check_header, polynomial_tree, read_toml
 
@@ -156,23 +157,6 @@ def cspace_from_dict(data: dict[str, Any], file: str = "<input>") -> ConstraintS
 def _expectation(file: str, raw: Any) -> CspaceExpectation | None:
     if raw is None:
         return None
-    if not isinstance(raw, dict):
-        raise _fail(file, "expect", "must be a table")
-    bad = sorted(set(raw) - EXPECT_KEYS)
-    if bad:
-        raise _fail(file, f"expect.{bad[0]}", f"unknown key (allowed: {', '.join(sorted(EXPECT_KEYS))})")
-    ints = {}
-    for key in ("delta_diff", "delta_loc", "shaky_order"):
-        v = raw.get(key)
-        if v is not None and (not isinstance(v, int) or isinstance(v, bool) or v < 0):
-            raise _fail(file, f"expect.{key}", f"must be a non-negative integer, got {v!r}")
-        ints[key] = v
-    for key in ("c_space_singularity", "kinematic_singularity"):
-        if key in raw and not isinstance(raw[key], bool):
-            raise _fail(file, f"expect.{key}", "must be true or false")
-    source = raw.get("source")
-    if not isinstance(source, str) or not source.strip():
-        raise _fail(file, "expect.source", "published values need a citation")
-    return CspaceExpectation(ints["delta_diff"], ints["delta_loc"], ints["shaky_order"],
-                             raw.get("c_space_singularity"), raw.get("kinematic_singularity"),
-                             source)
+    v = expect_values(file, raw, EXPECT_KEYS, ("c_space_singularity", "kinematic_singularity"))
+    return CspaceExpectation(v["delta_diff"], v["delta_loc"], v["shaky_order"],
+                             v["c_space_singularity"], v["kinematic_singularity"], v["source"])

@@ -322,28 +322,36 @@ def _cone_trees(file: str, raw: Any, n: int,
     return out
 
 
-def _expectation(file: str, raw: Any, cones: list) -> LinkageExpectation | None:
-    if raw is None:
-        return None
-    bad = sorted(set(raw) - EXPECT_KEYS)
+def expect_values(file: str, raw: Any, allowed: set[str], flags: tuple[str, ...]) -> dict[str, Any]:
+    """The checked ``[expect]`` table of a linkage or constraint-equation file: only keys in
+    ``allowed``; ``delta_diff``, ``delta_loc``, ``shaky_order`` non-negative integers or
+    absent; the ``flags`` true, false or absent; a ``source`` (a citation) is required."""
+    if not isinstance(raw, dict):
+        raise _fail(file, "expect", "must be a table")
+    bad = sorted(set(raw) - allowed)
     if bad:
-        raise _fail(file, f"expect.{bad[0]}", f"unknown key (allowed: {', '.join(sorted(EXPECT_KEYS))})")
-    for key in ("input_singularity", "output_singularity"):
+        raise _fail(file, f"expect.{bad[0]}", f"unknown key (allowed: {', '.join(sorted(allowed))})")
+    for key in flags:
         if key in raw and not isinstance(raw[key], bool):
             raise _fail(file, f"expect.{key}", "must be true or false")
-    ints = {}
     for key in ("delta_diff", "delta_loc", "shaky_order"):
         v = raw.get(key)
         if v is not None and (not isinstance(v, int) or isinstance(v, bool) or v < 0):
             raise _fail(file, f"expect.{key}", f"must be a non-negative integer, got {v!r}")
-        ints[key] = v
     source = raw.get("source")
     if not isinstance(source, str) or not source.strip():
         raise _fail(file, "expect.source", "published values need a citation")
+    return {key: raw.get(key) for key in ("delta_diff", "delta_loc", "shaky_order", "source")
+            + flags}
+
+
+def _expectation(file: str, raw: Any, cones: list) -> LinkageExpectation | None:
+    if raw is None:
+        return None
+    v = expect_values(file, raw, EXPECT_KEYS, ("input_singularity", "output_singularity"))
     published = tuple(PublishedCone(order, tuple(tuple(c) for c in comps)) for order, comps in cones)
-    return LinkageExpectation(ints["delta_diff"], ints["delta_loc"], ints["shaky_order"],
-                              published, source, raw.get("input_singularity"),
-                              raw.get("output_singularity"))
+    return LinkageExpectation(v["delta_diff"], v["delta_loc"], v["shaky_order"], published,
+                              v["source"], v["input_singularity"], v["output_singularity"])
 
 
 def _frame_trees(file: str, where: str, frame: Any, params: tuple[str, ...] = ()) -> dict:
