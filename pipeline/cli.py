@@ -48,7 +48,9 @@ def _parser() -> argparse.ArgumentParser:
                     help="wall-clock limit per file in seconds (default 120)")
 
     r = sub.add_parser("regress", help="every file under DIR with published values: "
-                                       "published versus computed flexion order")
+                                       "published versus computed flexion order, and for "
+                                       "linkage and constraint files the published kinematic "
+                                       "values")
     r.add_argument("root", nargs="?", default="data", metavar="DIR")
     r.add_argument("--method", choices=sorted(METHOD_CHOICES), default="all")
     r.add_argument("--json", action="store_true", help="print the report as JSON")
@@ -119,10 +121,16 @@ def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool,
     if not Path(root).is_dir():
         print(f"flexion: {root}: not a folder", file=sys.stderr)
         return 2
+    from .kinematic_regression import kinematic_regression_text, run_kinematic_regression
+
     rows = run_regression(root, methods, timeout, progress_to_stderr)
+    kin = run_kinematic_regression(root, timeout, progress_to_stderr)
     text = regression_text(rows, methods)
+    if kin:
+        text += "\n\n" + kinematic_regression_text(kin)
     data = {"root": root, "methods": list(methods), "rows": [r.to_json() for r in rows],
-            "all_ok": all(r.status == "ok" for r in rows)}
+            "kinematic_rows": [r.to_json() for r in kin],
+            "all_ok": all(r.status == "ok" for r in rows + kin)}
     if report:
         Path(report).parent.mkdir(parents=True, exist_ok=True)
         Path(report + ".txt").write_text(text + "\n")

@@ -52,7 +52,8 @@ class RegressionRow:
 
 def reference_files(root: str | Path) -> list[Path]:
     """Framework definition files under ``root`` (recursively) that have an ``[expect]``
-    table (linkage files, with ``[[joints]]``, are checked by the linkage tests)."""
+    table (linkage files, with ``[[joints]]``, and constraint-equation files, with
+    ``variables``, are the job of :mod:`pipeline.kinematic_regression`)."""
     out = []
     for path in sorted(Path(root).rglob("*.toml")):
         try:
@@ -60,8 +61,8 @@ def reference_files(root: str | Path) -> list[Path]:
         except (tomllib.TOMLDecodeError, UnicodeDecodeError):
             out.append(path)  # reported as INVALID by run_regression
             continue
-        if "expect" in data and "joints" not in data:  # linkage files: flexion linkage
-            out.append(path)
+        if "expect" in data and "joints" not in data and "variables" not in data:
+            out.append(path)  # linkage and constraint files: pipeline.kinematic_regression
     return out
 
 

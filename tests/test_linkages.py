@@ -5,91 +5,19 @@ definition), the mobility count, and bad input."""
 from __future__ import annotations
 
 import json
-from pathlib import Path
 
 import pytest
 
 from pipeline.analysis.kinematic_cones import linkage_analysis
+from pipeline.analysis.published_cones import same_component_sets
 from pipeline.backends import singular
-from pipeline.expr import evaluate
 from pipeline.linkage import bracket, lie_closure_dimension, mobility_counts
 from pipeline.linkage_spec import load_linkage
-from pipeline.poly import Poly, reduce_mod_minpoly
 
 from .conftest import REPO, needs_singular
 
 LINKAGES = REPO / "data" / "linkages"
 FILES = sorted(p.name for p in LINKAGES.glob("*.toml"))
-
-
-def _poly_text(lk, tree) -> str:
-    """A published equation as Singular text in x(1..n) over Q(a), with the parameters as
-    p(1..m)."""
-    m = len(lk.parameters)
-    nv = 1 + m + lk.n
-    index = {name: 1 + i for i, name in enumerate(lk.parameters)}
-
-    def leaf(node):
-        if node[0] == "num":
-            return Poly.const(nv, node[1])
-        if node[0] == "sqrt":
-            v = lk.radicals[node]
-            return Poly(nv, {(e[0],) + (0,) * (m + lk.n): c for e, c in v.terms.items()})
-        if node[1] in index:
-            return Poly.var(nv, index[node[1]])
-        return Poly.var(nv, m + int(node[1][1:]))
-
-    p = evaluate(tree, leaf, lambda a, b: a.scale(1 / b.constant_value()))
-    p = reduce_mod_minpoly(p, lk.field.minpoly if lk.field else None)
-    return p.format(lk.cas_names() + [f"x({i})" for i in range(1, lk.n + 1)])
-
-
-def _cas_text(lk, shown: str) -> str:
-    """A computed equation as printed (x3, parameter names, the generator's display name)
-    back in the generated names x(3), p(i), a."""
-    import re
-    text = _x_paren(shown)
-    if lk.parameters:
-        for i, name in enumerate(lk.parameters, 1):  # before the generator becomes "a"
-            text = re.sub(rf"\b{name}\b", f"p({i})", text)
-        text = re.sub(rf"\b{lk.generator_display()}\b", "a", text)
-    return text
-
-
-def _same_component_sets(lk, published, computed) -> bool:
-    """Do the published components (generators of ideals whose radicals are the primes) and
-    the computed primes define the same sets over C?  Decided by Singular: radical of each
-    published ideal against each computed prime, both ways.  With parameters: over Q(p), the
-    field generator a a variable with its minimal polynomial added to every ideal."""
-    mp = "" if lk.field is None else lk.field.minpoly_poly(1).format(["a"])
-    if lk.parameters:
-        variables = f"x(1..{lk.n})" + (",a" if mp else "")
-        ring = f"ring R = (0,p(1..{len(lk.parameters)})),({variables}),dp;\n"
-        extra = f", {mp}" if mp else ""
-    else:
-        ring = f"ring R = {'0' if lk.field is None else '(0,a)'},(x(1..{lk.n})),dp;\n"
-        if mp:
-            ring += f"minpoly = {mp};\n"
-        extra = ""
-    script = 'LIB "primdec.lib";\n' + ring + "int ok = 1; int found; int i; int j;\n"
-    script += "list pub;\n" + "".join(
-        f"pub[{i + 1}] = std(radical(ideal({', '.join(_poly_text(lk, t) for _, t in comp)}{extra})));\n"
-        for i, comp in enumerate(published))
-    script += "list com;\n"
-    gens = [", ".join(_cas_text(lk, g) for g in c.equations) or "0" for c in computed]
-    script += "".join(f"com[{i + 1}] = std(ideal({g}{extra}));\n" for i, g in enumerate(gens))
-    script += ("if (size(pub) != size(com)) { ok = 0; }\n"
-               "for (i = 1; i <= size(pub); i++) { found = 0;\n"
-               "  for (j = 1; j <= size(com); j++) {\n"
-               "    if (size(reduce(pub[i], com[j])) == 0 && size(reduce(com[j], pub[i])) == 0) { found = 1; } }\n"
-               "  if (!found) { ok = 0; } }\n"
-               'print("@@same " + string(ok));\n')
-    return singular.run(script, 60).one("same") == "1"
-
-
-def _x_paren(g: str) -> str:
-    import re
-    return re.sub(r"x(\d+)", r"x(\1)", g)
 
 
 @needs_singular
@@ -112,7 +40,7 @@ def test_linkage_matches_published(name):
         # the computation stops after the first cone {0}: every higher cone is {0} too
         cone = by_order.get(pub.order, res.cones[-1])
         assert pub.order in by_order or cone.real_dimension == 0
-        assert _same_component_sets(lk, pub.components, cone.components), (pub.order, cone)
+        assert same_component_sets(lk, pub.components, cone.components), (pub.order, cone)
 
 
 NUMERIC_FILES = [f for f in FILES if not load_linkage(LINKAGES / f).parameters]
@@ -435,3 +363,21 @@ def test_symbolic_length_of_a_four_bar(write_toml, run_cli):
     assert obj["delta_diff"] == 2 and obj["if_stable"]["delta_loc"] == 1
     assert sorted(sorted(c["equations"]) for c in obj["cones"][1]["components"]) == \
         [["x1+x3", "x2", "x4"], ["x1+x4", "x2-x4", "x3+x4"]]
+
+
+@needs_singular
+def test_regress_checks_published_kinematic_values(tmp_path, run_cli):
+    # the seed's 4-bar with a wrong published delta_diff (3 instead of 2) and a wrong cone
+    text = (LINKAGES / "planar_4bar.toml").read_text()
+    wrong = text.replace("delta_diff = 2", "delta_diff = 3").replace(
+        'components = [["x1 + x3 + 2*x4", "x2 - x4"]]', 'components = [["x1 + x3", "x2 - x4"]]')
+    assert wrong != text
+    (tmp_path / "wrong_4bar.toml").write_text(wrong)
+    (tmp_path / "right_4bar.toml").write_text(text)
+    code, out, _ = run_cli("regress", tmp_path, "--method", "local", "--json", "--report", "")
+    obj = json.loads(out)
+    rows = {r["file"].split("/")[-1]: r for r in obj["kinematic_rows"]}
+    assert code == 1 and not obj["all_ok"]
+    assert rows["right_4bar.toml"]["status"] == "ok"
+    bad = {c["what"] for c in rows["wrong_4bar.toml"]["checks"] if not c["ok"]}
+    assert bad == {"delta_diff", "K^1"}
