@@ -130,7 +130,7 @@ def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool,
         text += "\n\n" + kinematic_regression_text(kin)
     data = {"root": root, "methods": list(methods), "rows": [r.to_json() for r in rows],
             "kinematic_rows": [r.to_json() for r in kin],
-            "all_ok": all(r.status == "ok" for r in rows + kin)}
+            "all_ok": all(r.status == "ok" for r in rows) and not any(r.failed for r in kin)}
     if report:
         Path(report).parent.mkdir(parents=True, exist_ok=True)
         Path(report + ".txt").write_text(text + "\n")

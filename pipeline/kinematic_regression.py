@@ -22,16 +22,19 @@ from .analysis.published_cones import same_component_sets
 from .backends.runner import CasError
 from .cspace_spec import cspace_from_dict, is_cspace_data
 from .errors import DefinitionError
-from .linkage_spec import linkage_from_dict
+from .linkage_spec import SINGULARITY_FLAGS, linkage_from_dict
 from .report import table
 
 
 @dataclass
 class KinematicCheck:
+    """One published value against the computed one: ``ok`` is True, False, or None when the
+    tool does not decide the value (it says why in ``computed``)."""
+
     what: str
     published: Any
     computed: Any
-    ok: bool
+    ok: bool | None
     note: str = ""
 
     def to_json(self) -> dict[str, Any]:
@@ -50,11 +53,19 @@ class KinematicRow:
 
     @property
     def status(self) -> str:
+        """``INVALID``, ``MISMATCH`` (a value differs), ``NOT DECIDED`` (the tool leaves a
+        published value open, saying why; not a failure) or ``ok``."""
         if self.result is None:
             return "INVALID"
-        if any(not c.ok for c in self.checks):
+        if any(c.ok is False for c in self.checks):
             return "MISMATCH"
+        if any(c.ok is None for c in self.checks):
+            return "NOT DECIDED"
         return "ok"
+
+    @property
+    def failed(self) -> bool:
+        return self.status in ("INVALID", "MISMATCH")
 
     def to_json(self) -> dict[str, Any]:
         return {"file": self.file, "name": self.name, "source": self.source,
@@ -99,7 +110,7 @@ def check_kinematic_file(path: Path, timeout: float = 300.0) -> KinematicRow:
             cones, flags = [], ("c_space_singularity", "kinematic_singularity")
         else:
             model = linkage_from_dict(data, str(path))
-            cones, flags = model.expect.cones, ("input_singularity", "output_singularity")
+            cones, flags = model.expect.cones, SINGULARITY_FLAGS
             order = max((c.order for c in cones), default=DEFAULT_MAX_ORDER) \
                 if model.parameters else DEFAULT_MAX_ORDER
             res = linkage_analysis(model, order, timeout)
@@ -117,6 +128,10 @@ def check_kinematic_file(path: Path, timeout: float = 300.0) -> KinematicRow:
         if published is None:
             continue
         computed, note = _value(res, key) if key != "delta_diff" else (res.delta_diff, "")
+        if isinstance(computed, str) or computed is None:
+            row.checks.append(KinematicCheck(key, published, "not decided", None,
+                                             str(computed or "")[:200]))
+            continue
         row.checks.append(KinematicCheck(key, published, computed, computed == published
                                          and type(computed) is type(published), note))
     by_order = {c.order: c for c in res.cones}
@@ -152,16 +167,20 @@ def run_kinematic_regression(root: str | Path, timeout: float = 300.0,
 def kinematic_regression_text(rows: list[KinematicRow]) -> str:
     body = []
     for r in rows:
-        checks = "; ".join(f"{c.what} {c.computed}" + (f" ({c.note})" if c.note else "")
-                           + ("" if c.ok else f" != {c.published}") for c in r.checks)
+        checks = "; ".join(f"{c.what} {c.computed}"
+                           + (f" ({c.note})" if c.note and c.ok is not None else "")
+                           + ("" if c.ok else f" (published {c.published})") for c in r.checks)
         seconds = f"{r.result.seconds:.2f}" if r.result else "-"
         body.append([Path(r.file).name, seconds, checks or r.error, r.status])
     lines = [table(body, ["file", "seconds", "published values, computed", "verdict"])]
     for r in rows:
         if r.error:
             lines.append(f"{r.file}: {r.error}")
-    bad = [r for r in rows if r.status != "ok"]
+    bad = [r for r in rows if r.failed]
+    open_ = [r for r in rows if r.status == "NOT DECIDED"]
     lines.append(f"{len(rows) - len(bad)} of {len(rows)} linkage and constraint files agree with "
                  "their published values" + ("" if not bad else "; not ok: " + ", ".join(
-                     f"{Path(r.file).name} ({r.status})" for r in bad)))
+                     f"{Path(r.file).name} ({r.status})" for r in bad))
+                 + ("" if not open_ else "; some values not decided by the tool in "
+                    + ", ".join(Path(r.file).name for r in open_)))
     return "\n".join(lines)

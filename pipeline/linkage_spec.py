@@ -33,7 +33,10 @@ JOINT_KEYS = {"name", "screw", "type", "axis", "point", "pitch", "between", "fra
 FRAME_KEYS = {"offset", "rotation"}
 JOINT_TYPES = ("revolute", "prismatic", "helical")
 EXPECT_KEYS = {"delta_diff", "delta_loc", "shaky_order", "cones", "source", "note",
-               "input_singularity", "output_singularity"}
+               "input_singularity", "output_singularity", "c_space_singularity",
+               "kinematic_singularity"}
+SINGULARITY_FLAGS = ("c_space_singularity", "kinematic_singularity", "input_singularity",
+                     "output_singularity")
 
 
 @dataclass(frozen=True)
@@ -54,6 +57,8 @@ class LinkageExpectation:
     source: str
     input_singularity: bool | None = None
     output_singularity: bool | None = None
+    c_space_singularity: bool | None = None
+    kinematic_singularity: bool | None = None
 
 
 @dataclass(frozen=True)
@@ -348,10 +353,11 @@ def expect_values(file: str, raw: Any, allowed: set[str], flags: tuple[str, ...]
 def _expectation(file: str, raw: Any, cones: list) -> LinkageExpectation | None:
     if raw is None:
         return None
-    v = expect_values(file, raw, EXPECT_KEYS, ("input_singularity", "output_singularity"))
+    v = expect_values(file, raw, EXPECT_KEYS, SINGULARITY_FLAGS)
     published = tuple(PublishedCone(order, tuple(tuple(c) for c in comps)) for order, comps in cones)
     return LinkageExpectation(v["delta_diff"], v["delta_loc"], v["shaky_order"], published,
-                              v["source"], v["input_singularity"], v["output_singularity"])
+                              v["source"], v["input_singularity"], v["output_singularity"],
+                              v["c_space_singularity"], v["kinematic_singularity"])
 
 
 def _frame_trees(file: str, where: str, frame: Any, params: tuple[str, ...] = ()) -> dict:
