@@ -113,3 +113,27 @@ def test_flexion_order_of_constraint_equations(write_toml, run_cli):
     code, out, _ = run_cli("order", f, "--method", "local", "--json")
     obj = json.loads(out)
     assert code == 0 and obj["multiplicity"] == 4 and obj["flexion_order"] == 3
+
+
+@needs_singular
+def test_isolated_real_point_of_a_complex_curve():
+    # z^2 + x^4 = 0 forces x = z = 0 over R, then y^2 = 0: the origin is the only real point
+    # near 0 (by hand), while over C the set is a curve (z = i x^2, ...): the real tangent
+    # cone decides what the complex local dimension cannot
+    cs = cspace_from_dict({"name": "isolated", "variables": ["x", "y", "z"],
+                           "equations": ["x^2 + y^2 - z^3", "z^2 + x^4"]})
+    res = cspace_analysis(cs)
+    assert res.complex_local_dimension == 1
+    assert res.delta_loc == 0 and res.c_space_singularity is False
+    assert "tangent cone" in res.proof
+
+
+@needs_singular
+def test_cusp_in_space_is_not_called_isolated():
+    # the space cusp t -> (t^2, t^3, 0): its real tangent cone is the half-line along x, so
+    # the isolation proof must not fire; C^K V = {0} and the statements stay open
+    cs = cspace_from_dict({"name": "space cusp", "variables": ["x", "y", "z"],
+                           "equations": ["y^2 - x^3", "z"]})
+    res = cspace_analysis(cs)
+    assert res.proof == "" and res.complex_local_dimension == 1
+    assert not isinstance(res.c_space_singularity, bool)

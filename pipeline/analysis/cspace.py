@@ -8,6 +8,10 @@ linkage (:mod:`pipeline.analysis.kinematic_cones`), with ``J = dh/dq``.
   They prove what tangents of curves cannot: complex local dimension 0 means q0 is an
   isolated point of V (then ``delta_loc = 0``, V is a 0-dimensional manifold there and the
   rank of J is trivially constant on ``V ∩ U = {q0}``).
+- The real points of the algebraic tangent cone (the zero set of the lowest forms of the
+  whole ideal): when they are only 0, no real point of V comes near q0 (the limits of the
+  secant directions would lie there), so q0 is an isolated real point -- also when the
+  complex local dimension is positive and C^K V = {0} could have been a cusp.
 - For a plane curve over Q, the real branches from the tangent cone
   (:mod:`pipeline.analysis.plane_curve`): smooth (one real line), isolated (none) or a
   c-space singularity (two or more), proven; with a smooth branch and ``L_(r+1)`` of complex
@@ -20,7 +24,7 @@ from __future__ import annotations
 import time
 
 from ..backends.runner import CasError
-from ..backends.singular_strata import cspace_cones, local_dimensions
+from ..backends.singular_strata import cspace_cones, local_dimensions, real_tangent_cone_dimension
 from ..cspace_spec import ConstraintSpace
 from ..linalg import echelon
 from ..poly import Poly, reduce_mod_minpoly
@@ -83,7 +87,7 @@ def cspace_analysis(cs: ConstraintSpace, max_order: int = DEFAULT_MAX_ORDER,
         for st in res.rank_strata:
             st.complex_local_dimension = dims.get(str(st.below))
         apply_stratification(res, max_rank, len(cs.equations))
-    _proofs(res, cs, dims)
+    _proofs(res, cs, dims, left())
     res.seconds = time.perf_counter() - start
     return res
 
@@ -110,12 +114,36 @@ def _set_proven(res: LinkageResult, why: str, delta_loc: int, c_space: bool,
         "not decided (the criterion of seed 000 needs a regular point)")
 
 
-def _proofs(res: LinkageResult, cs: ConstraintSpace, dims: dict[str, int]) -> None:
+def _isolated(res: LinkageResult, cs: ConstraintSpace, why: str) -> None:
+    """q0 is proven to be an isolated real point: V = {q0} near q0, a 0-dimensional
+    manifold on which the rank is constant, and the rank on V is rank J(q0)."""
+    _set_proven(res, why, 0, False, False)
+    res.overconstrained = res.rank_j < len(cs.equations)
+    res.rank_deficient = res.rank_j < min(len(cs.equations), cs.n)
+
+
+def _proofs(res: LinkageResult, cs: ConstraintSpace, dims: dict[str, int],
+            timeout: float) -> None:
     """The rigorous statements of the module docstring."""
     if dims.get("V") == 0:
-        _set_proven(res, "the complex local dimension of V at q0 is 0: q0 is an isolated point",
-                    0, False, False)
+        _isolated(res, cs, "the complex local dimension of V at q0 is 0: q0 is an isolated point")
         return
+    if res.delta_loc == 0 or not isinstance(res.c_space_singularity, bool):
+        # C^K V = {0} or undecided: an isolated real point or a cusp-like one?  The real
+        # tangent cone decides isolation when it is {0}
+        try:
+            d = real_tangent_cone_dimension(cs.n, cs.equation_texts(), cs.point_texts(),
+                                            cs.minpoly_text(), _root_bracket(cs), min(timeout, 60.0))
+        except CasError as e:
+            res.evidence.append(f"real tangent cone: not computed ({e.kind})")
+            d = None
+        if d is not None:
+            res.evidence.append(f"real points of the algebraic tangent cone at q0: dimension {d}")
+            if d <= 0:
+                _isolated(res, cs, "the algebraic tangent cone of V at q0 has no real point but 0: "
+                                   "no real point of V comes near q0 (their secant directions "
+                                   "would lie in it), q0 is an isolated real point")
+                return
     branches = real_branches(cs)
     if branches is None:
         return
@@ -128,7 +156,7 @@ def _proofs(res: LinkageResult, cs: ConstraintSpace, dims: dict[str, int]) -> No
     what = (f"plane curve with tangent cone {branches.tangent_cone}: {lines} simple real "
             f"line(s), so {lines} smooth real branch(es) through q0")
     if lines == 0:
-        _set_proven(res, what + "; q0 is an isolated real point", 0, False, False)
+        _isolated(res, cs, what + "; q0 is an isolated real point")
         return
     if lines >= 2:
         _set_proven(res, what + "; V is not a manifold at q0", 1, True, True)

@@ -88,15 +88,16 @@ def leaves_stratum(s: int, v_cone, strata: list[RankStratum]) -> tuple[bool | No
     K(V)), so curves of V tangent to C leave ``L_s`` (the minors along them are analytic and
     not all zero).  False: ``K(L_s')`` equals ``K(V)`` at the highest order for some
     ``s' <= s`` (seed 000 L1886)."""
+    if v_cone is None or v_cone.real_dimension <= 0:
+        # no tangent to follow; equal cones {0} say nothing about a cusp-like V
+        return None, "C^K V = {0}: there is no curve of V through q to follow"
     if any(st.same_as_v for st in strata if st.below <= s):
         t = min(st.below for st in strata if st.below <= s and st.same_as_v)
         return False, (f"K(L_{t}) (rank J < {t}) equals K(V) at the highest order: the rank "
                        f"stays below {t} (seed 000 L1886)")
     stratum = next((st for st in strata if st.below == s), None)
-    if stratum is None or stratum.status != "ok" or not stratum.cones or v_cone is None:
+    if stratum is None or stratum.status != "ok" or not stratum.cones:
         return None, f"the stratum L_{s} was not computed"
-    if v_cone.real_dimension <= 0:
-        return None, "C^K V = {0}: there is no curve of V through q to follow"
     last = stratum.cones[-1]
     inside = _components(last)
     for comp in v_cone.components:

@@ -177,3 +177,31 @@ def local_dimensions(n: int, equations: list[str], point: list[str], minpoly: st
         key, d = line.split()
         dims[key] = int(d)
     return dims, out.seconds
+
+
+def real_tangent_cone_script(n: int, equations: list[str], point: list[str],
+                             minpoly: str | None, bracket: tuple[str, str] | None) -> str:
+    """Script for :func:`real_tangent_cone_dimension`."""
+    coeff = "0" if minpoly is None else "(0,a)"
+    mp = "" if minpoly is None else f"minpoly = {minpoly};\n"
+    shift = ", ".join(f"q({j + 1}) + ({point[j]})" for j in range(n))
+    qring, extra = _real_ring(n, minpoly, bracket)
+    qring = qring.replace(f"x(1..{n})", f"q(1..{n})")
+    return "".join([
+        'LIB "sing.lib";\n', 'LIB "realrad.lib";\n',
+        f"ring B = {coeff},(q(1..{n})),dp;\n", mp, f"ideal h = {', '.join(equations)};\n",
+        f"ring L = {coeff},(q(1..{n})),ds;\n", mp, f"map toOrigin = B, {shift};\n",
+        "ideal TC = tangentcone(toOrigin(h));\n",
+        qring, f"ideal TR = imap(L, TC){extra};\n",
+        'print("@@realtc " + string(dim(std(realrad(TR)))));\n'])
+
+
+def real_tangent_cone_dimension(n: int, equations: list[str], point: list[str],
+                                minpoly: str | None, bracket: tuple[str, str] | None,
+                                timeout: float) -> int:
+    """Dimension of the real points of the algebraic tangent cone of V at q0 (the zero set
+    of the lowest forms of all of the ideal, ``tangentcone`` of sing.lib, then ``realrad``).
+    Every real point of V near q0 gives a secant direction whose limits lie in it, so
+    dimension <= 0 proves that q0 is an isolated real point of V."""
+    out = run(real_tangent_cone_script(n, equations, point, minpoly, bracket), timeout)
+    return int(out.one("realtc"))
