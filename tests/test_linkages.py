@@ -25,7 +25,7 @@ FILES = sorted(p.name for p in LINKAGES.glob("*.toml"))
 def test_linkage_matches_published(name):
     lk = load_linkage(LINKAGES / name)
     exp = lk.expect
-    # with symbolic parameters only the published orders (K^3 of the 7R takes minutes)
+    # with symbolic parameters only the published orders (K^3 of the 7R takes 50 s)
     order = max(c.order for c in exp.cones) if lk.parameters else 4
     res = linkage_analysis(lk, max_order=order, timeout=120)
     assert res.status == "ok" or (lk.parameters and res.status == "not-stabilised"), res.message
