@@ -186,7 +186,7 @@ def independent_rows(rows: Sequence[Sequence[Poly]], field: NumberField | None) 
     by exact Gaussian elimination over ``Q(a)``; entries are field elements."""
     mp = field.minpoly if field else None
     if any(not x.uses_only([0]) for row in rows for x in row):
-        return _independent_rows_fraction_free(rows, mp)
+        return _independent_rows_fraction_free(rows, mp, field)
     basis: list[tuple[int, list[Poly]]] = []  # (pivot column, reduced row with 1 at pivot)
     chosen = []
     for k, row in enumerate(rows):
@@ -205,22 +205,71 @@ def independent_rows(rows: Sequence[Sequence[Poly]], field: NumberField | None) 
 
 
 def _independent_rows_fraction_free(rows: Sequence[Sequence[Poly]],
-                                    mp: Sequence[Fraction] | None) -> list[int]:
-    """:func:`independent_rows` for entries in ``Q(a)[p1..pm]`` (symbolic parameters):
-    fraction-free elimination ``r <- b_c r - r_c b``, so the rank is the one over the field
-    of rational functions ``Q(a)(p1..pm)``, i.e. for generic parameter values.  Exact:
-    ``Q[a, p]/(minpoly)`` is an integral domain and its zero test is the reduction."""
-    basis: list[tuple[int, list[Poly]]] = []
-    chosen = []
-    for k, row in enumerate(rows):
-        r = [reduce_mod_minpoly(x, mp) for x in row]
-        for col, b in basis:
-            if not r[col].is_zero():
-                f, g = r[col], b[col]
-                r = [reduce_mod_minpoly(g * x - f * y, mp) for x, y in zip(r, b)]
-        pivot = next((j for j, x in enumerate(r) if not x.is_zero()), None)
+                                    mp: Sequence[Fraction] | None,
+                                    field: NumberField | None = None) -> list[int]:
+    """:func:`independent_rows` for entries in ``Q(a)[p1..pm]`` (symbolic parameters): rows
+    are taken greedily while :func:`generic_rank` grows, so the rank is the one over the
+    field of rational functions ``Q(a)(p1..pm)``, i.e. for generic parameter values."""
+    chosen: list[int] = []
+    for k in range(len(rows)):
+        if generic_rank([rows[i] for i in chosen + [k]], field) > len(chosen):
+            chosen.append(k)
+    return chosen
+
+
+def generic_rank(rows: Sequence[Sequence[Poly]], field: NumberField | None) -> int:
+    """Rank over ``Q(a)(p1..pm)`` of a matrix with entries in ``Q(a)[p1..pm]`` (variable 0
+    of each Poly is ``a``), by Bareiss' fraction-free elimination: every step divides exactly
+    by the previous pivot (:func:`exact_quotient`), so the entries stay minors of the matrix
+    and their degrees stay bounded.  Exact: ``Q[a, p]/(minpoly)`` is an integral domain."""
+    mp = field.minpoly if field else None
+    m = [[reduce_mod_minpoly(x, mp) for x in row] for row in rows]
+    if not m or not m[0]:
+        return 0
+    nrows, ncols = len(m), len(m[0])
+    previous: Poly | None = None
+    r = 0
+    for c in range(ncols):
+        pivot = next((i for i in range(r, nrows) if not m[i][c].is_zero()), None)
         if pivot is None:
             continue
-        basis.append((pivot, r))
-        chosen.append(k)
-    return chosen
+        m[r], m[pivot] = m[pivot], m[r]
+        for i in range(r + 1, nrows):
+            for j in range(c + 1, ncols):
+                x = reduce_mod_minpoly(m[r][c] * m[i][j] - m[i][c] * m[r][j], mp)
+                m[i][j] = x if previous is None else exact_quotient(x, previous, field)
+            m[i][c] = Poly(m[i][c].nvars)
+        previous = m[r][c]
+        r += 1
+        if r == nrows:
+            break
+    return r
+
+
+def exact_quotient(f: Poly, g: Poly, field: NumberField | None) -> Poly:
+    """``f / g`` in ``Q(a)[p1..pm]`` when g divides f (as in Bareiss' algorithm): division
+    with the lexicographic order on the parameters, leading coefficients inverted in Q(a).
+    Raises ``ArithmeticError`` if g does not divide f."""
+    mp = field.minpoly if field else None
+
+    def by_monomial(p: Poly) -> dict[tuple[int, ...], Poly]:
+        out: dict[tuple[int, ...], dict] = {}
+        for e, c in p.terms.items():
+            out.setdefault(e[1:], {})[(e[0],) + (0,) * (len(e) - 1)] = c
+        return {k: Poly(p.nvars, v) for k, v in out.items()}
+
+    gl = max(by_monomial(g))
+    g_lead_inv = inverse(Poly(1, {(e[0],): c for e, c in by_monomial(g)[gl].terms.items()}), field)
+    g_lead_inv = Poly(g.nvars, {(e[0],) + (0,) * (g.nvars - 1): c for e, c in g_lead_inv.terms.items()})
+    quotient = Poly(f.nvars)
+    rest = reduce_mod_minpoly(f, mp)
+    while not rest.is_zero():
+        parts = by_monomial(rest)
+        lead = max(parts)
+        shift = tuple(a - b for a, b in zip(lead, gl))
+        if any(k < 0 for k in shift):
+            raise ArithmeticError("exact_quotient: the divisor does not divide")
+        term = reduce_mod_minpoly(parts[lead] * g_lead_inv, mp) * Poly(f.nvars, {(0,) + shift: Fraction(1)})
+        quotient = quotient + term
+        rest = reduce_mod_minpoly(rest - term * g, mp)
+    return quotient

@@ -137,3 +137,26 @@ def test_cusp_in_space_is_not_called_isolated():
     res = cspace_analysis(cs)
     assert res.proof == "" and res.complex_local_dimension == 1
     assert not isinstance(res.c_space_singularity, bool)
+
+
+@pytest.mark.parametrize("equation,point,lines,decided", [
+    # the seed's curve moved to (1, 2): the same single real line of the tangent cone
+    ("(y-2)^3 + (y-2)*(x-1)^2 - (x-1)^4", ["1", "2"], 1, True),
+    ("x^2 - 2*y^2", ["0", "0"], 2, True),      # irreducible over Q, two real lines (a node)
+    ("x^3 - 2*y^3", ["0", "0"], 1, True),      # one real root of t^3 - 2: one smooth branch
+    ("(x^2 + y^2)^2 + y^5", ["0", "0"], 0, True),  # a repeated non-real factor: isolated
+    ("y^2 - x^3", ["0", "0"], 1, False),       # a repeated real line: a cusp, not decided
+])
+def test_plane_curve_branches(equation, point, lines, decided):
+    from pipeline.analysis.plane_curve import real_branches
+    cs = cspace_from_dict({"name": "c", "variables": ["x", "y"], "equations": [equation],
+                           "point": point})
+    b = real_branches(cs)
+    assert (b.real_lines, b.decided) == (lines, decided)
+
+
+@needs_singular
+def test_cusp_leaves_rank_deficiency_open():
+    # C^K V = {0} and C^K L_1 = {0}: equal cones say nothing about the points of the cusp
+    res = cspace_analysis(curve("y^2 - x^3"))
+    assert not isinstance(res.rank_deficient, bool)

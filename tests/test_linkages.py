@@ -264,8 +264,11 @@ def test_slider_crank_dead_centre(write_toml, run_cli):
     code, out, _ = run_cli("linkage", write_toml(SLIDER_CRANK), "--json")
     obj = json.loads(out)
     assert code == 0 and obj["delta_diff"] == 1 and obj["delta_loc"] == 1
-    assert obj["if_stable"]["output_singularity"] is True
-    assert obj["if_stable"]["input_singularity"] is False
+    # rank J(0) = 3 is the most a planar loop has: V is a smooth curve (constant rank
+    # theorem), so C^K V = K^1 is proven and so are the statements decided on it
+    assert obj["kappa_proven"] is True and obj["kinematic_singularity"] is False
+    assert obj["output_singularity"] is True
+    assert obj["input_singularity"] is False
 
 
 def body_fixed_chain(frames: list[str], screws: list[str]) -> str:
@@ -361,6 +364,8 @@ def test_symbolic_length_of_a_four_bar(write_toml, run_cli):
     obj = json.loads(out)
     assert code == 0 and obj["parameters"] == ["L"]
     assert obj["delta_diff"] == 2 and obj["if_stable"]["delta_loc"] == 1
+    # two lines are not a linear space: a c-space singularity, as for L = 1 (seed L1615)
+    assert obj["if_stable"]["c_space_singularity"] is True
     assert sorted(sorted(c["equations"]) for c in obj["cones"][1]["components"]) == \
         [["x1+x3", "x2", "x4"], ["x1+x4", "x2-x4", "x3+x4"]]
 
@@ -381,3 +386,22 @@ def test_regress_checks_published_kinematic_values(tmp_path, run_cli):
     assert rows["right_4bar.toml"]["status"] == "ok"
     bad = {c["what"] for c in rows["wrong_4bar.toml"]["checks"] if not c["ok"]}
     assert bad == {"delta_diff", "K^1"}
+
+
+@needs_singular
+def test_parameter_names_never_reach_the_cas(tmp_path):
+    # parameters named like the joint rates' letter and like the generated names: the
+    # comparison with the published cones must go through generated names only
+    from pipeline.kinematic_regression import check_kinematic_file
+    body = ('name = "4-bar with lengths x and p"\nparameters = ["x", "p"]\n' + "".join(
+        f'[[joints]]\nscrew = [0,0,1,0,"{v}",0]\nbetween = ["{a}","{b}"]\n'
+        for v, a, b in (("-x", "B4", "B1"), ("-x - p", "B1", "B2"), ("-x", "B2", "B3"),
+                        ("0", "B3", "B4"))))
+    # with p = x the seed's 4-bar; for generic x, p the first-order cone is computed by hand:
+    # J(0) x = 0 with rows w: x1+x2+x3+x4 = 0, v_y: x*x1 + (x+p)*x2 + x*x3 = 0
+    body += ('[expect]\nsource = "by hand: the kernel of J(0)"\n[[expect.cones]]\norder = 1\n'
+             'components = [["x1 + x2 + x3 + x4", "x*x1 + (x + p)*x2 + x*x3"]]\n')
+    f = tmp_path / "named.toml"
+    f.write_text(body)
+    row = check_kinematic_file(f)
+    assert row.status == "ok", [c.to_json() for c in row.checks]

@@ -106,7 +106,7 @@ def test_verdict_needs_a_component_outside_the_stratum():
 
     v = K(3, [C(["x1"], 1), C(["x2"], 1)])
     inside = RankStratum(2, [K(3, [C(["x1"], 1), C(["x2"], 1)])], same_as_v=True)
-    assert stratification_verdict(1, 2, v, [inside])[0] is False
+    assert stratification_verdict(1, 2, v, [inside])[:3:2] == (False, False)  # not proven
     one_branch = RankStratum(2, [K(3, [C(["x1"], 1)])])
-    assert stratification_verdict(1, 2, v, [one_branch])[0] is True
-    assert stratification_verdict(2, 2, v, [])[0] is False
+    assert stratification_verdict(1, 2, v, [one_branch])[:3:2] == (True, False)
+    assert stratification_verdict(2, 2, v, [])[:3:2] == (False, True)  # maximal rank

@@ -49,10 +49,16 @@ DEFAULT_MAX_ORDER = 4
 
 @dataclass
 class ConeComponent:
+    """A prime component over the file's field (Q, Q(a), or Q(a)(p) with parameters; it may
+    be a union of conjugate components over C).  ``equations`` are for people (``x3``, the
+    user's parameter names); ``cas_equations`` are the back-end's own generators in
+    generated names, the only form sent back to a CAS."""
+
     equations: list[str]
     complex_dimension: int
     real_dimension: int
     real_how: str
+    cas_equations: list[str] = field(default_factory=list)
 
     def to_json(self) -> dict[str, Any]:
         return {"equations": self.equations, "complex_dimension": self.complex_dimension,
@@ -296,13 +302,14 @@ def cones_from_data(data: list, evidence: list[str] | None = None, label: str = 
     cones = []
     for c in data:
         comps = [ConeComponent([rename(g) for g in gens if keep(g)], cd, rd,
-                               linear if lin else nonlinear)
+                               linear if lin else nonlinear, list(gens))
                  for cd, rd, lin, gens in c.components]
         cones.append(Cone(c.order, [rename(g) for g in c.generators if keep(g)],
                           c.complex_dimension, c.real_dimension, comps))
         if evidence is not None:
             evidence.append(f"K^{c.order}{label}: real dimension {c.real_dimension} (complex "
-                            f"{c.complex_dimension}), {len(comps)} component(s) over C"
+                            f"{c.complex_dimension}), {len(comps)} prime component(s) over the "
+                            "field of the file"
                             + (f"; same real points as K^{c.order - 1}{label}"
                                if c.same_as_previous else ""))
     return cones
@@ -332,20 +339,16 @@ def _strata(res: LinkageResult, lk: Linkage, cycles, max_order: int, timeout: fl
 def apply_stratification(res: LinkageResult, max_rank: int, rows: int) -> None:
     """Merge the strata's verdicts into ``res`` (:mod:`pipeline.analysis.rank_strata`): the
     kinematic singularity where the cone criteria left it open (a contradiction is shown, not
-    resolved), and whether the linkage is overconstrained / rank deficient on V near q."""
+    resolved), and whether the linkage is overconstrained / rank deficient on V near q.
+    At the largest possible rank, the constant rank theorem settles everything."""
     from .rank_strata import redundancy_verdict, stratification_verdict
 
     cone = res.cones[res.kappa - 1] if res.kappa else None
-    value, why = stratification_verdict(res.rank_j, max_rank, cone, res.rank_strata)
+    value, why, proven = stratification_verdict(res.rank_j, max_rank, cone, res.rank_strata)
     res.evidence.append("rank stratification: " + why)
-    proven_case = res.rank_j >= max_rank
-    if res.kappa_proven or proven_case:
-        current = res.kinematic_singularity
-        if proven_case and not isinstance(current, bool):
-            res.kinematic_singularity = value
-        elif isinstance(current, bool) and value is not None and current != value:
-            res.kinematic_singularity = f"disagree: cone criteria {current}, rank strata {value}"
-    if res.if_stable is not None:
+    if proven:
+        _regular_by_rank(res, max_rank)
+    elif res.if_stable is not None:
         current = res.if_stable.get("kinematic_singularity")
         if not isinstance(current, bool):
             res.if_stable["kinematic_singularity"] = value if value is not None else current
@@ -353,15 +356,38 @@ def apply_stratification(res: LinkageResult, max_rank: int, rows: int) -> None:
             res.if_stable["kinematic_singularity"] = (f"disagree: cone criteria {current}, rank "
                                                       f"strata {value}")
     over, deficient = redundancy_verdict(res.rank_j, max_rank, rows, cone, res.rank_strata)
-    for key, (value, why) in (("overconstrained", over), ("rank_deficient", deficient)):
+    for key, (value, why, proven) in (("overconstrained", over), ("rank_deficient", deficient)):
         res.evidence.append(f"{key.replace('_', ' ')}: {why}")
-        proven = why.startswith("rank J(q)") or why.startswith("rank J <=")
-        if proven or res.kappa_proven:
-            setattr(res, key, value if value is not None else f"not decided: {why}")
+        if proven:
+            setattr(res, key, value)
         else:
-            setattr(res, key, "not decided: see if_stable")
+            setattr(res, key, "not decided: see if_stable" if res.if_stable is not None
+                    else f"not decided: {why}")
             if res.if_stable is not None:
                 res.if_stable[key] = value if value is not None else f"not decided: {why}"
+
+
+def _regular_by_rank(res: LinkageResult, max_rank: int) -> None:
+    """rank J(q) is the largest possible: by the constant rank theorem V is a manifold of
+    dimension n - rank near q (the constraint map is a submersion onto the motion spaces when
+    the rank is the number of their dimensions, an immersion -- q isolated -- when it is n),
+    so K^1 = ker J(q) = C^K V, delta_loc = delta_diff, and q is regular with constant rank.
+    A cone computation that says otherwise is shown as a disagreement."""
+    expected = res.joints - res.rank_j
+    statements = {"c_space_singularity": False, "kinematic_singularity": False,
+                  "underconstrained": False}
+    if res.delta_loc is not None and res.delta_loc != expected:
+        for key in statements:
+            setattr(res, key, f"disagree: the constant rank theorem gives a manifold of "
+                              f"dimension {expected}, the cones {res.delta_loc}")
+        return
+    res.evidence.append(f"constant rank theorem: V is a manifold of dimension {expected} near q")
+    for key, v in statements.items():
+        setattr(res, key, v)
+    for key in ("input_singularity", "output_singularity"):  # decided on C^K V = K^1
+        if res.if_stable and key in res.if_stable:
+            setattr(res, key, res.if_stable[key])
+    res.kappa_proven, res.if_stable = True, None
 
 
 def output_twist_forms(lk: Linkage) -> list[str]:
@@ -463,7 +489,8 @@ def _decide(res: LinkageResult, data: list, max_order: int) -> None:
         res.evidence.append(f"the cones are unchanged from order {kappa} to {len(cones)}: seed 000 "
                             f"takes C^K V = K^{kappa} (L1607), which is not proven here; the "
                             "statements below hold under that assumption")
-    exact = data[kappa - 1].real_linear if res.parameters else kappa <= 3
+    # with parameters the real dimensions are exact when every component is linear
+    exact = all(lin for _, _, lin, _ in data[kappa - 1].components) if res.parameters else kappa <= 3
     statements = _statements(res, data[kappa - 1].real_linear, exact_real=exact)
     if proven:
         res.c_space_singularity, res.kinematic_singularity, res.underconstrained = statements

@@ -34,7 +34,8 @@ from dataclasses import dataclass
 
 @dataclass(frozen=True)
 class PlaneCurveBranches:
-    """``tangent_cone``: the lowest form, factored (display only); ``real_lines``: the
+    """``tangent_cone``: the lowest form, factored, in the variables' names at the origin and
+    in the displacements ``d<name>`` elsewhere (display only); ``real_lines``: the
     number of distinct real lines in it; ``decided``: every real line is a simple factor."""
 
     tangent_cone: str
@@ -76,5 +77,10 @@ def real_branches(cs) -> PlaneCurveBranches | None:
         lines += real
         if real and mult > 1:
             decided = False
-    names = dict(zip(u, sympy.symbols(list(cs.variables))))
-    return PlaneCurveBranches(str(sympy.factor(form).subs(names)), m, lines, decided)
+    at_origin = all(p.is_zero() for p in cs.point)
+    shown = list(cs.variables) if at_origin else [f"d{v}" for v in cs.variables]
+    text = str(sympy.factor(form).subs(dict(zip(u, sympy.symbols(shown)))))
+    if not at_origin:  # in the displacements d<name> = <name> - q0
+        text += " in " + ", ".join(f"d{v} = {v} - ({sympy.Rational(p.constant_value())})"
+                                   for v, p in zip(cs.variables, cs.point))
+    return PlaneCurveBranches(text, m, lines, decided)

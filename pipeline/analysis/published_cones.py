@@ -10,8 +10,6 @@ turned back into generated names.
 
 from __future__ import annotations
 
-import re
-
 from ..backends import singular
 from ..expr import Node, evaluate
 from ..linkage_spec import Linkage
@@ -40,17 +38,6 @@ def published_text(lk: Linkage, tree: Node) -> str:
     return p.format(lk.cas_names() + [f"x({i})" for i in range(1, lk.n + 1)])
 
 
-def computed_text(lk: Linkage, shown: str) -> str:
-    """A computed equation as printed (``x3``, parameter names, the generator's display
-    name) in the generated names ``x(3)``, ``p(i)``, ``a``."""
-    text = re.sub(r"\bx(\d+)\b", r"x(\1)", shown)
-    if lk.parameters:
-        for i, name in enumerate(lk.parameters, 1):  # before the generator becomes "a"
-            text = re.sub(rf"\b{re.escape(name)}\b", f"p({i})", text)
-        text = re.sub(rf"\b{lk.generator_display()}\b", "a", text)
-    return text
-
-
 def same_component_sets(lk: Linkage, published, computed, timeout: float = 60.0) -> bool:
     """Do the published components (each a tuple of ``(text, tree)`` equations) and the
     computed ones (:class:`~pipeline.analysis.kinematic_cones.ConeComponent`) define the same
@@ -71,7 +58,7 @@ def same_component_sets(lk: Linkage, published, computed, timeout: float = 60.0)
         f"pub[{i + 1}] = std(radical(ideal({', '.join(published_text(lk, t) for _, t in comp)}{extra})));\n"
         for i, comp in enumerate(published))
     script += "list com;\n"
-    gens = [", ".join(computed_text(lk, g) for g in c.equations) or "0" for c in computed]
+    gens = [", ".join(c.cas_equations) or "0" for c in computed]
     script += "".join(f"com[{i + 1}] = std(ideal({g}{extra}));\n" for i, g in enumerate(gens))
     script += ("if (size(pub) != size(com)) { ok = 0; }\n"
                "for (i = 1; i <= size(pub); i++) { found = 0;\n"

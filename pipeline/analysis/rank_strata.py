@@ -12,11 +12,12 @@ stratification").
 What the strata decide (``stratification_verdict``), with r = rank J(q):
 
 - r is the largest rank J can have (every block of J lies in the cycle's motion space): the
-  rank cannot rise near q (it is lower semicontinuous), so q is not a kinematic singularity.
-- ``dim K^k(L_(r+1)) < dim C^K_q V``: curves of V with tangents outside ``K^k(L_(r+1))``
-  leave L_(r+1) (the minors along them are analytic and not all identically zero), so the
-  rank rises near q: a kinematic singularity (Definition 1, L403) -- provided those curves
-  exist, i.e. under ``C^K V = K^kappa`` unless that is proven.
+  rank cannot rise above it, and it cannot drop near q (rank is lower semicontinuous), so q
+  is not a kinematic singularity (proven).
+- a component of ``C^K_q V`` (with its real points dense in it) that is not a component of
+  ``K^k(L_(r+1))``: curves of V tangent to it leave L_(r+1) (the minors along them are
+  analytic and not all identically zero), so the rank rises near q: a kinematic singularity
+  (Definition 1, L403) -- provided those curves exist, i.e. under ``C^K V = K^kappa``.
 - ``K^k(L_(r+1)) = K^k(V)`` at the highest computed order k: the seed's reading (L1886-L1888, "all
   points have (locally) maximal rank") is that the rank is constant; a cusp-like subset of V
   outside L_(r+1) would have no tangents here, so this too holds only under ``C^K V =
@@ -109,35 +110,38 @@ def leaves_stratum(s: int, v_cone, strata: list[RankStratum]) -> tuple[bool | No
     return None, f"K^{last.order}(L_{s}) contains C^K V but the cones differ: not decided"
 
 
+Verdict = tuple  # (value: bool | None, reason: str, proven: bool)
+
+
 def stratification_verdict(rank_q: int, max_rank: int, v_cone,
-                           strata: list[RankStratum]) -> tuple[bool | None, str]:
-    """Kinematic singularity from the strata (module docstring): ``(value, reason)``.  The
-    maximal-rank case is proven; the others (:func:`leaves_stratum` with s = r + 1) hold if
-    ``C^K V = v_cone``."""
+                           strata: list[RankStratum]) -> Verdict:
+    """Kinematic singularity from the strata (module docstring): ``(value, reason, proven)``.
+    Proven only in the maximal-rank case; the others (:func:`leaves_stratum` with
+    s = r + 1) hold if ``C^K V = v_cone``."""
     if rank_q >= max_rank:
-        return False, (f"rank J(q) = {rank_q} is the largest possible ({max_rank}): the rank "
-                       "cannot rise near q, so the differential DOF is constant")
-    return leaves_stratum(rank_q + 1, v_cone, strata)
+        return False, (f"rank J(q) = {rank_q} is the largest possible ({max_rank}): near q the "
+                       "rank can neither rise above it nor drop (rank is lower "
+                       "semicontinuous), so the differential DOF is constant"), True
+    return (*leaves_stratum(rank_q + 1, v_cone, strata), False)
 
 
 def redundancy_verdict(rank_q: int, max_rank: int, rows: int, v_cone,
-                       strata: list[RankStratum]) -> tuple[tuple[bool | None, str], tuple[bool | None, str]]:
-    """``(overconstrained, rank deficient)``, each ``(value, reason)``.
+                       strata: list[RankStratum]) -> tuple[Verdict, Verdict]:
+    """``(overconstrained, rank deficient)``, each ``(value, reason, proven)``.
 
     Rank deficient: ``rank J < max_rank`` at every point of V near q (the constraints stay
     dependent, seed 000 L1153), i.e. V lies in ``L_max_rank``.  Overconstrained (seed 000
     L438-L448, "J is singular all the time"): ``rank J < rows`` on V near q, ``rows`` the
     number of constraint rows (6 per cycle, or the number of equations); proven when
-    ``max_rank < rows`` (the screws of a cycle span a motion space of dimension < 6, or there
-    are fewer unknowns than rows)."""
+    ``max_rank < rows`` (rank J can never reach the number of rows: the screws of a cycle
+    span a motion space of dimension < 6, or there are fewer joints than rows)."""
     if rank_q >= max_rank:
-        deficient: tuple[bool | None, str] = (False, f"rank J(q) = {rank_q} is the largest "
-                                                     "possible rank")
+        deficient: Verdict = (False, f"rank J(q) = {rank_q} is the largest possible rank", True)
     else:
         value, why = leaves_stratum(max_rank, v_cone, strata)
-        deficient = (None if value is None else not value, why)
+        deficient = (None if value is None else not value, why, False)
     if max_rank < rows:
-        return (True, f"rank J <= {max_rank} < {rows} rows at every q"), deficient
+        return (True, f"rank J <= {max_rank} < {rows} rows at every q", True), deficient
     return deficient, deficient
 
 

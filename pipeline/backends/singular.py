@@ -278,7 +278,7 @@ def kinematic_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int
 
 def _cone_tail(k: int, n: int, extra: str) -> str:
     """Singular text of one order after its ideal ``Kk`` and the map ``toX`` to ``Rx``
-    exist: std in the joint rates, prime components over C, real radicals, the comparison
+    exist: std in the joint rates, prime components over the coefficient field (Q or Q(a)), real radicals, the comparison
     with the previous order (printed as ``@@cone``, ``@@comp``, ``@@compgens``, ``@@real``)."""
     return (
         "setring Rx;\n"

@@ -57,15 +57,20 @@ def parametric_cone_script(n: int, m: int, screws: list[list[str]],
                  "ideal C = std(toX(Kk));\n"
                  f'print("@@cone {k} " + string(dim(C)) + " " + string(C));\n'
                  "list P = minAssGTZ(C);\n"
+                 "ideal CR = 1;\n"
                  "for (i = 1; i <= size(P); i++) {\n"
                  "  ideal Pi = std(P[i]);\n"
+                 "  CR = intersect(CR, Pi);\n"
                  "  lin = 1;\n"
                  "  for (j = 1; j <= ncols(Pi); j++) { if (deg(Pi[j], wx) > 1) { lin = 0; } }\n"
-                 "  if (!lin) { rlin = 0; }\n"
                  f'  print("@@comp {k} " + string(dim(Pi)) + " " + string(dim(Pi)) + " " + string(lin));\n'
                  '  print("@@compgens " + string(Pi));\n'
                  "  kill Pi;\n"
                  "}\n"
+                 # the set is a linear space iff the reduced basis of the radical (the
+                 # intersection of the primes) is linear in x: a union of two lines is not
+                 "CR = std(CR);\n"
+                 "for (j = 1; j <= ncols(CR); j++) { if (deg(CR[j], wx) > 1) { rlin = 0; } }\n"
                  f'print("@@real {k} " + string(dim(C)) + " 0 " + string(rlin));\n')
     return "".join(lines)
 
