@@ -405,3 +405,16 @@ def test_parameter_names_never_reach_the_cas(tmp_path):
     f.write_text(body)
     row = check_kinematic_file(f)
     assert row.status == "ok", [c.to_json() for c in row.checks]
+
+
+@needs_singular
+def test_reference_files_stay_decided():
+    # what the tool decides on the published examples must not silently become "not decided";
+    # the spherical 4-bar is the one the tool leaves open on purpose (C^K V = {0}: isolated
+    # point or cusp)
+    from pipeline.kinematic_regression import check_kinematic_file, kinematic_reference_files
+    status = {p.name: check_kinematic_file(p, 300).status
+              for p in kinematic_reference_files(REPO / "data")}
+    assert status == {"double_watt.toml": "ok", "geometry_vs_kinematics.toml": "ok",
+                      "kong_pfurner_7r.toml": "ok", "planar_4bar.toml": "ok",
+                      "planar_5bar.toml": "ok", "spherical_4bar_pathological.toml": "NOT DECIDED"}

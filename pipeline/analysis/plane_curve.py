@@ -31,6 +31,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+MAX_TANGENT_DEGREE = 12
+
 
 @dataclass(frozen=True)
 class PlaneCurveBranches:
@@ -62,6 +64,8 @@ def real_branches(cs) -> PlaneCurveBranches | None:
         h += sympy.Rational(c.numerator, c.denominator) * shift[0] ** e[1] * shift[1] ** e[2]
     poly = sympy.Poly(sympy.expand(h), *u)
     m = int(min(sum(mon) for mon in poly.monoms()))
+    if m > MAX_TANGENT_DEGREE:  # factoring has no time limit: keep it small
+        return PlaneCurveBranches(f"not factored (degree {m} > {MAX_TANGENT_DEGREE})", m, 0, False)
     form = sum((c * u[0] ** i * u[1] ** j for (i, j), c in poly.terms() if i + j == m),
                sympy.Integer(0))
     _, factors = sympy.factor_list(form, *u)
