@@ -418,3 +418,42 @@ def test_reference_files_stay_decided():
     assert status == {"double_watt.toml": "ok", "geometry_vs_kinematics.toml": "ok",
                       "kong_pfurner_7r.toml": "ok", "planar_4bar.toml": "ok",
                       "planar_5bar.toml": "ok", "spherical_4bar_pathological.toml": "NOT DECIDED"}
+
+
+@needs_singular
+def test_seed_six_r_with_symbolic_lengths(write_toml, run_cli):
+    # the seed's 6R exactly as printed (L977-L996): ^ie_i = z, y, y, z, y, z, ^ix_i = 0,
+    # B_i = (I, r_i) with r1 = (0,0,z1), r2 = (x2,y2,z2), r3 = (0,y3,z3), r4 = (0,-y4,z4),
+    # r5 = (0,0,z5), r6 = (0,0,z6), all lengths symbolic.  Axes 4 and 6 both pass through
+    # (x2, y2 + y3 - y4) along z for every value of the lengths, so Y4 = Y6: the forward-
+    # kinematics Jacobian has rank <= 5 (a wrist singularity), for generic lengths too.
+    # (x2 is called u2 here: x1, x2, ... are the joint rates)
+    offsets = ['[0, 0, "z1"]', '["u2", "y2", "z2"]', '[0, "y3", "z3"]', '[0, "-y4", "z4"]',
+               '[0, 0, "z5"]', '[0, 0, "z6"]']
+    axes = ["[0,0,1,0,0,0]", "[0,1,0,0,0,0]", "[0,1,0,0,0,0]", "[0,0,1,0,0,0]",
+            "[0,1,0,0,0,0]", "[0,0,1,0,0,0]"]
+    text = body_fixed_chain([f"{{offset = {o}}}" for o in offsets], axes)
+    text = text.replace('name = "serial chain with body-fixed screws"\n',
+                        'name = "the seed\'s 6R"\nparameters = ["z1", "u2", "y2", "z2", "y3", '
+                        '"z3", "y4", "z4", "z5", "z6"]\n')
+    code, out, _ = run_cli("linkage", write_toml(text), "--json")
+    obj = json.loads(out)
+    assert code == 0 and obj["output_singularity"] is True
+    lk = load_linkage(write_toml(text, "again.toml"))
+    assert lk.screws[3] == lk.screws[5]
+
+
+@needs_singular
+@pytest.mark.parametrize("third,singular_expected", [('"a + b"', True), ('"a + b", "c"', False)])
+def test_symbolic_planar_arm(write_toml, run_cli, third, singular_expected):
+    # planar 3R arm with joints at (0,0), (a,0) and (a+b, 0) or (a+b, c): collinear joints are
+    # an output singularity for all lengths, non-collinear ones for no generic lengths
+    point3 = f"[{third}, 0]" if "," not in third else f"[{third}]"
+    text = ('name = "3R arm"\nparameters = ["a", "b", "c"]\n[kinematics]\noutput = "L3"\n'
+            '[[joints]]\ntype = "revolute"\naxis = [0,0,1]\npoint = [0,0,0]\nbetween = ["G","L1"]\n'
+            '[[joints]]\ntype = "revolute"\naxis = [0,0,1]\npoint = ["a",0,0]\nbetween = ["L1","L2"]\n'
+            f'[[joints]]\ntype = "revolute"\naxis = [0,0,1]\npoint = {point3.replace("]", ", 0]")}\n'
+            'between = ["L2","L3"]\n')
+    code, out, _ = run_cli("linkage", write_toml(text), "--json")
+    obj = json.loads(out)
+    assert code == 0 and obj["output_singularity"] is singular_expected

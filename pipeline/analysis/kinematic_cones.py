@@ -228,7 +228,10 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
         res.overconstrained = res.rank_deficient = False  # no constraints at all
         res.cones = [Cone(1, [], lk.n, lk.n, [ConeComponent([], lk.n, lk.n, "linear over the reals")])]
         res.evidence.append("serial chain (no closed loop): V is the whole joint space")
-        _input_output(res, lk, timeout)
+        if lk.parameters:
+            _serial_io_by_rank(res, lk)
+        else:
+            _input_output(res, lk, timeout)
         res.seconds = time.perf_counter() - start
         return res
     if lk.parameters:
@@ -390,9 +393,30 @@ def _regular_by_rank(res: LinkageResult, max_rank: int) -> None:
     res.kappa_proven, res.if_stable = True, None
 
 
-def output_twist_forms(lk: Linkage) -> list[str]:
-    """First-order twist of the output body relative to the ground along a path of joints:
-    ``sum sigma_j Y_j x_j`` (6 linear forms in x1..xn, zero ones left out)."""
+def _serial_io_by_rank(res: LinkageResult, lk: Linkage) -> None:
+    """Input and output singularities of a serial chain with symbolic parameters, for
+    generic values: on V = R^n the output map's kernel has dimension n - rank F, F the
+    matrix of the output twist (the signed screws of the joints on the path to the output
+    body), so the criterion of :func:`_input_output` reads rank F < min(n, d), d the motion
+    space dimension; the input map of r input joints is never singular on R^n."""
+    from ..numberfield import generic_rank
+
+    if lk.inputs:
+        res.input_singularity = False
+    if lk.output is None:
+        return
+    cols = output_path_joints(lk)
+    rows = [[lk.screws[j][r].scale(sigma) for j, sigma in cols] for r in range(6)]
+    rank_f = generic_rank(rows, lk.field)
+    d = res.mobility["motion_space_dimension"]
+    res.output_singularity = rank_f < min(lk.n, d)
+    res.evidence.append(f"output body {lk.output}: the forward-kinematics Jacobian has generic "
+                        f"rank {rank_f} (largest possible {min(lk.n, d)})")
+
+
+def output_path_joints(lk: Linkage) -> list[tuple[int, int]]:
+    """The joints (index, sign) on a shortest path of bodies from the ground to the output
+    body, the sign +1 when the joint's orientation agrees with the path."""
     import networkx as nx
 
     g = nx.MultiGraph()
@@ -400,10 +424,18 @@ def output_twist_forms(lk: Linkage) -> list[str]:
         g.add_edge(a, b, key=j)
     ground = lk.ground or lk.between[0][0]
     path = nx.shortest_path(g, ground, lk.output)
-    terms: list[list[str]] = [[] for _ in range(6)]
+    out = []
     for u, v in zip(path, path[1:]):
         j = min(g[u][v])  # the first joint between the two bodies
-        sigma = 1 if lk.between[j] == (u, v) else -1
+        out.append((j, 1 if lk.between[j] == (u, v) else -1))
+    return out
+
+
+def output_twist_forms(lk: Linkage) -> list[str]:
+    """First-order twist of the output body relative to the ground along a path of joints:
+    ``sum sigma_j Y_j x_j`` (6 linear forms in x1..xn, zero ones left out)."""
+    terms: list[list[str]] = [[] for _ in range(6)]
+    for j, sigma in output_path_joints(lk):
         for r in range(6):
             c = lk.screws[j][r].scale(sigma)
             if not c.is_zero():
