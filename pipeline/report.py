@@ -88,6 +88,8 @@ def linkage_text(res) -> str:
             f"  => K^{res.kappa} = ... = K^{res.cones[-1].order}: seed 000 takes C^K V = K^{res.kappa}"
             " (not proven: the cones could shrink at a higher order)")
     ckg = f", CKG count {res.mobility['count']}" if res.mobility else ""
+    if res.isolated:
+        head += "\n     q is an isolated point of V: K^1 or K^2 = {0} over R (second-order argument)"
     out += [head,
             f"     delta_loc = dim C^K V = {res.delta_loc} (real dimension; delta_diff = "
             f"{res.delta_diff}{ckg})",

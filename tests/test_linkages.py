@@ -409,15 +409,13 @@ def test_parameter_names_never_reach_the_cas(tmp_path):
 
 @needs_singular
 def test_reference_files_stay_decided():
-    # what the tool decides on the published examples must not silently become "not decided";
-    # the spherical 4-bar is the one the tool leaves open on purpose (C^K V = {0}: isolated
-    # point or cusp)
+    # what the tool decides on the published examples must not silently become "not decided"
     from pipeline.kinematic_regression import check_kinematic_file, kinematic_reference_files
     status = {p.name: check_kinematic_file(p, 300).status
               for p in kinematic_reference_files(REPO / "data")}
     assert status == {"double_watt.toml": "ok", "geometry_vs_kinematics.toml": "ok",
                       "kong_pfurner_7r.toml": "ok", "planar_4bar.toml": "ok",
-                      "planar_5bar.toml": "ok", "spherical_4bar_pathological.toml": "NOT DECIDED"}
+                      "planar_5bar.toml": "ok", "spherical_4bar_pathological.toml": "ok"}
 
 
 @needs_singular
@@ -457,3 +455,14 @@ def test_symbolic_planar_arm(write_toml, run_cli, third, singular_expected):
     code, out, _ = run_cli("linkage", write_toml(text), "--json")
     obj = json.loads(out)
     assert code == 0 and obj["output_singularity"] is singular_expected
+
+
+@needs_singular
+def test_second_order_isolation_only_at_order_two():
+    # the spherical 4-bar (K^2 = {0}) is an isolated point, proven, with the seed's statements
+    # (L1680-L1684); the double Watt (K^2 != {0}, K^3 = {0}) is a cusp and stays open
+    sph = linkage_analysis(load_linkage(LINKAGES / "spherical_4bar_pathological.toml"))
+    assert sph.isolated and sph.c_space_singularity is False
+    assert sph.kinematic_singularity is False and sph.underconstrained is True
+    dw = linkage_analysis(load_linkage(LINKAGES / "double_watt.toml"))
+    assert not dw.isolated and not isinstance(dw.c_space_singularity, bool)

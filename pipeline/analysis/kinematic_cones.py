@@ -24,9 +24,10 @@ Definitions (seed 000; ``docs/background.md``, "Linkages"):
   nearby); otherwise it needs the rank stratification, which is not decided here.
   Underconstrained: ``delta_diff != delta_loc`` at a regular point (L1684).
 - ``delta_loc`` is ``dim C^K_q V`` as the seed computes it in its examples; it is a lower
-  bound of ``dim_q V`` (L1586).  When ``C^K_q V = {0}`` the point may be isolated (the seed's
-  spherical 4-bar, regular) or a cusp of a curve (the seed's double Watt, L1936), so the
-  singularity statements are then "not decided".
+  bound of ``dim_q V`` (L1586).  When ``K^1`` or ``K^2`` is {0} over R, q is an isolated
+  point of V, proven by the second-order argument (:func:`_isolated_by_second_order`; the
+  seed's spherical 4-bar).  When only a later cone is {0}, q may be isolated or a cusp of a
+  curve (the seed's double Watt, L1936), and the singularity statements are "not decided".
 """
 
 from __future__ import annotations
@@ -113,6 +114,7 @@ class LinkageResult:
     complex_local_dimension: int | None = None
     plane_curve: Any = None
     proof: str = ""
+    isolated: bool = False           # q proven to be an isolated point of V
     strata_seconds: float = 0.0      # of ``seconds``: the rank strata (for the benchmark)
     parameters: list[str] = field(default_factory=list)
     backend: str = ""
@@ -139,7 +141,7 @@ class LinkageResult:
             "overconstrained": self.overconstrained, "rank_deficient": self.rank_deficient,
             "complex_local_dimension": self.complex_local_dimension,
             "plane_curve": None if self.plane_curve is None else self.plane_curve.to_json(),
-            "proof": self.proof,
+            "proof": self.proof, "isolated": self.isolated,
             "backend": self.backend, "seconds": round(self.seconds, 4), "evidence": self.evidence,
         }
 
@@ -359,6 +361,10 @@ def apply_stratification(res: LinkageResult, max_rank: int, rows: int) -> None:
             res.if_stable["kinematic_singularity"] = (f"disagree: cone criteria {current}, rank "
                                                       f"strata {value}")
     over, deficient = redundancy_verdict(res.rank_j, max_rank, rows, cone, res.rank_strata)
+    if res.isolated:  # V = {q}: the rank on V is rank J(q)
+        why = f"V = {{q}} near q, where rank J = {res.rank_j}"
+        over = (over[0], over[1], True) if over[2] else (res.rank_j < rows, why, True)
+        deficient = (res.rank_j < max_rank, why, True)
     for key, (value, why, proven) in (("overconstrained", over), ("rank_deficient", deficient)):
         res.evidence.append(f"{key.replace('_', ' ')}: {why}")
         if proven:
@@ -524,7 +530,9 @@ def _decide(res: LinkageResult, data: list, max_order: int) -> None:
     # with parameters the real dimensions are exact when every component is linear
     exact = all(lin for _, _, lin, _ in data[kappa - 1].components) if res.parameters else kappa <= 3
     statements = _statements(res, data[kappa - 1].real_linear, exact_real=exact)
-    if proven:
+    if proven and kappa <= 2:
+        _isolated_by_second_order(res, kappa)
+    elif proven:
         res.c_space_singularity, res.kinematic_singularity, res.underconstrained = statements
     else:
         why = (f"not decided: C^K V is only known to lie in K^{len(cones)} (= K^{kappa}); see "
@@ -534,6 +542,27 @@ def _decide(res: LinkageResult, data: list, max_order: int) -> None:
                          "c_space_singularity": statements[0],
                          "kinematic_singularity": statements[1],
                          "underconstrained": statements[2]}
+
+
+def _isolated_by_second_order(res: LinkageResult, kappa: int) -> None:
+    """``K^1 = {0}`` or ``K^2 = {0}`` over R: q is an isolated point of V (proven).
+
+    For real points p_k -> q of V = f^(-1)(0), f analytic with df = J, write p_k - q =
+    t_k v_k with |v_k| = 1 and v_k -> v.  Then J v_k = O(t_k), so v lies in ker J, and the
+    component of ``t J v_k + t^2/2 d^2f(v_k, v_k) + O(t^3) = 0`` modulo im J gives
+    ``d^2f(v, v)`` in im J: v would be a real nonzero point of K^2 = {x in ker J | d^2f(x, x)
+    in im J} (the same set as the seed's jets x t + y t^2/2 give; real, because a real linear
+    system solvable over C is solvable over R).  The "second-order rigidity implies rigidity"
+    argument of frameworks (Connelly and Whiteley 1996).  It stops at order 2: the double
+    Watt has K^3 = {0} and is a cusp (seed 000 L1936).  So V = {q} near q: a 0-dimensional
+    manifold (not a c-space singularity), the rank of J is trivially constant on it (not a
+    kinematic singularity), delta_loc = dim_q V = 0, and the linkage is underconstrained
+    there when delta_diff != 0 (L1684)."""
+    res.isolated = True
+    res.c_space_singularity = res.kinematic_singularity = False
+    res.underconstrained = res.delta_diff != 0
+    res.evidence.append(f"K^{kappa} = {{0}} over R at order {kappa} <= 2: q is an isolated point "
+                        "of V (second-order argument, docs/background.md), so V = {q} near q")
 
 
 def _statements(res: LinkageResult, real_linear: bool, exact_real: bool) -> tuple:
