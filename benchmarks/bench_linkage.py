@@ -9,7 +9,9 @@ Default: every ``data/linkages/*.toml`` and ``data/cspaces/*.toml``, ``--order 4
 ``--timeout 120``.  Each cell is the wall time of the analysis (Singular included) and the
 status; both methods stop at the first order where the cones stop shrinking.  The rank strata
 column is the part of the reduced run spent on the strata C^K L_s.  Constraint-equation files
-have only the direct computation (there is no loop to reduce).
+have only the direct computation (there is no loop to reduce).  Files with symbolic
+parameters run to their highest published cone (one method: the parametric computation has no
+reduced form), unless files are named on the command line.
 """
 
 from __future__ import annotations
@@ -49,9 +51,14 @@ def main() -> int:
         else:
             lk = load_linkage(f)
             row = [Path(f).name, str(lk.n)]
+            # symbolic parameters: up to the published order (K^3 of the 7R alone takes ~50 s)
+            order = (max((c.order for c in lk.expect.cones), default=args.order)
+                     if lk.parameters and lk.expect and not args.files else args.order)
+            if order != args.order:
+                row[0] += f" (order {order})"
             for method in ("reduced", "direct"):
                 start = time.perf_counter()
-                r = linkage_analysis(lk, args.order, args.timeout, method=method)
+                r = linkage_analysis(lk, order, args.timeout, method=method)
                 row.append(f"{r.status} kappa={r.kappa} ({time.perf_counter() - start:.2f})")
                 if method == "reduced":
                     row.append(f"{r.strata_seconds:.2f}")
