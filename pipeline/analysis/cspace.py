@@ -29,7 +29,7 @@ from ..cspace_spec import ConstraintSpace
 from ..linalg import echelon
 from ..poly import Poly, reduce_mod_minpoly
 from .kinematic_cones import (DEFAULT_MAX_ORDER, LinkageResult, _decide, _root_bracket,
-                              apply_stratification, cones_from_data)
+                              apply_stratification, cones_from_data, isolated_redundancy)
 from .plane_curve import real_branches
 from .rank_strata import collect_strata
 
@@ -118,8 +118,7 @@ def _isolated(res: LinkageResult, cs: ConstraintSpace, why: str) -> None:
     """q0 is proven to be an isolated real point: V = {q0} near q0, a 0-dimensional
     manifold on which the rank is constant, and the rank on V is rank J(q0)."""
     _set_proven(res, why, 0, False, False)
-    res.overconstrained = res.rank_j < len(cs.equations)
-    res.rank_deficient = res.rank_j < min(len(cs.equations), cs.n)
+    isolated_redundancy(res, min(len(cs.equations), cs.n), len(cs.equations))
 
 
 def _proofs(res: LinkageResult, cs: ConstraintSpace, dims: dict[str, int],

@@ -21,7 +21,7 @@ Definitions (seed 000; ``docs/background.md``, "Linkages"):
 - q is a c-space singularity when ``C^K_q V`` is not a linear space (``T_0 V = span C_q V !=
   C_q V``, L1615); a c-space singularity is a kinematic singularity (L422).  At a regular
   point: not a kinematic singularity when ``delta_diff = delta_loc`` (then rank J is constant
-  nearby); otherwise it needs the rank stratification, which is not decided here.
+  nearby); otherwise the rank strata decide (:mod:`pipeline.analysis.rank_strata`).
   Underconstrained: ``delta_diff != delta_loc`` at a regular point (L1684).
 - ``delta_loc`` is ``dim C^K_q V`` as the seed computes it in its examples; it is a lower
   bound of ``dim_q V`` (L1586).  When ``K^1`` or ``K^2`` is {0} over R, q is an isolated
@@ -332,10 +332,10 @@ def _strata(res: LinkageResult, lk: Linkage, cycles, max_order: int, timeout: fl
     max_rank = min(sum(len(r) for r in rows), lk.n)
     screws = [[c.format(["a"]) for c in y] for y in lk.screws]
     minpoly = None if lk.field is None else lk.field.minpoly_poly(1).format(["a"])
+    bracket = _root_bracket(lk)
 
     def compute(s: int, limit: float) -> list:
-        return stratum_cones(lk.n, screws, cycles, rows, minpoly, _root_bracket(lk), max_order,
-                             s, limit)[0]
+        return stratum_cones(lk.n, screws, cycles, rows, minpoly, bracket, max_order, s, limit)[0]
 
     collect_strata(res, max_rank, compute, timeout)
     apply_stratification(res, max_rank, 6 * len(cycles))
@@ -352,7 +352,7 @@ def apply_stratification(res: LinkageResult, max_rank: int, rows: int) -> None:
     value, why, proven = stratification_verdict(res.rank_j, max_rank, cone, res.rank_strata)
     res.evidence.append("rank stratification: " + why)
     if proven:
-        _regular_by_rank(res, max_rank)
+        _regular_by_rank(res)
     elif res.if_stable is not None:
         current = res.if_stable.get("kinematic_singularity")
         if not isinstance(current, bool):
@@ -360,11 +360,10 @@ def apply_stratification(res: LinkageResult, max_rank: int, rows: int) -> None:
         elif value is not None and current != value:
             res.if_stable["kinematic_singularity"] = (f"disagree: cone criteria {current}, rank "
                                                       f"strata {value}")
+    if res.isolated:
+        isolated_redundancy(res, max_rank, rows)
+        return
     over, deficient = redundancy_verdict(res.rank_j, max_rank, rows, cone, res.rank_strata)
-    if res.isolated:  # V = {q}: the rank on V is rank J(q)
-        why = f"V = {{q}} near q, where rank J = {res.rank_j}"
-        over = (over[0], over[1], True) if over[2] else (res.rank_j < rows, why, True)
-        deficient = (res.rank_j < max_rank, why, True)
     for key, (value, why, proven) in (("overconstrained", over), ("rank_deficient", deficient)):
         res.evidence.append(f"{key.replace('_', ' ')}: {why}")
         if proven:
@@ -376,7 +375,16 @@ def apply_stratification(res: LinkageResult, max_rank: int, rows: int) -> None:
                 res.if_stable[key] = value if value is not None else f"not decided: {why}"
 
 
-def _regular_by_rank(res: LinkageResult, max_rank: int) -> None:
+def isolated_redundancy(res: LinkageResult, max_rank: int, rows: int) -> None:
+    """q is proven isolated, V = {q} near q: the rank on V is rank J(q), so V is
+    overconstrained iff rank J(q) < rows and rank deficient iff rank J(q) < max_rank."""
+    res.overconstrained = res.rank_j < rows
+    res.rank_deficient = res.rank_j < max_rank
+    res.evidence.append(f"V = {{q}} near q, where rank J = {res.rank_j}: overconstrained "
+                        f"{res.overconstrained}, rank deficient {res.rank_deficient}")
+
+
+def _regular_by_rank(res: LinkageResult) -> None:
     """rank J(q) is the largest possible: by the constant rank theorem V is a manifold of
     dimension n - rank near q (the constraint map is a submersion onto the motion spaces when
     the rank is the number of their dimensions, an immersion -- q isolated -- when it is n),
@@ -460,6 +468,7 @@ def _input_output(res: LinkageResult, lk: Linkage, timeout: float) -> None:
     comps = [(c.equations, c.real_how.startswith("linear"), c.real_dimension)
              for c in cone.components if c.real_dimension > 0]
     minpoly = None if lk.field is None else lk.field.minpoly_poly(1).format(["a"])
+    bracket = _root_bracket(lk)
     checks = []
     if lk.inputs:
         checks.append(("input_singularity", [f"x{j + 1}" for j in lk.inputs], len(lk.inputs),
@@ -473,7 +482,7 @@ def _input_output(res: LinkageResult, lk: Linkage, timeout: float) -> None:
         else:
             try:
                 dims, _ = singular.intersection_dimensions(
-                    lk.n, minpoly, _root_bracket(lk), [(c[0], c[1]) for c in comps], forms, timeout)
+                    lk.n, minpoly, bracket, [(c[0], c[1]) for c in comps], forms, timeout)
             except CasError as e:
                 setattr(res, key, f"not decided: {e}")
                 continue

@@ -162,7 +162,6 @@ def collect_strata(res, max_rank: int, compute: Callable[[int, float], list],
             st.cones = cones_from_data(compute(s, max(1.0, deadline - time.perf_counter())))
         except CasError as e:
             st.status, st.message = e.kind, str(e)
-            res.strata_seconds = time.perf_counter() - begin
             break
         compare_with_v(st, res.cones)
         res.evidence.append(f"L_{s} (rank J < {s}): K^{st.cones[-1].order}(L_{s}) has real "

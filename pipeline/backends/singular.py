@@ -234,33 +234,59 @@ def _linkage_head(ring: str, variables: str, screws: list[list[str]], minpoly: s
     return lines
 
 
+def _jets(n: int, max_order: int) -> str:
+    """The ring variables of the jets: ``d1(1..n),...,dk(1..n)``."""
+    return ",".join(f"d{i}(1..{n})" for i in range(1, max_order + 1))
+
+
+def _loop_constraint_lines(cycles: list[list[tuple[int, int]]], k: int) -> list[str]:
+    """``H = H + loopConstraints(...)`` for every cycle (joints 0-based in ``cycles``)."""
+    lines = []
+    for c in cycles:
+        js = ",".join(str(j + 1) for j, _ in c)
+        ss = ",".join(str(sg) for _, sg in c)
+        lines.append(f"H = H + loopConstraints(Y, intvec({js}), intvec({ss}), {k});\n")
+    return lines
+
+
+def _rx_ring(n: int, minpoly: str | None, bracket: tuple[str, str] | None) -> list[str]:
+    """The ring Rx of the joint rates and the ring Rq of the real radicals, with the variables
+    the cone loop (:func:`_order_loop`) uses; ends in ring R."""
+    coeff = "0" if minpoly is None else "(0,a)"
+    qring, _ = _real_ring(n, minpoly, bracket)
+    lines = [f"ring Rx = {coeff},(x(1..{n})),dp;\n"]
+    if minpoly is not None:
+        lines.append(f"minpoly = {minpoly};\n")
+    lines.append("ideal K1 = 0;\nlist P;\n")
+    lines.append(qring + "ideal previous = 1; ideal Pq; ideal Rr;\nsetring R;\n")
+    lines.append("ideal H; int i; int same; int lin; int stop = 0;\n")
+    return lines
+
+
+def _order_loop(n: int, max_order: int, bracket_extra: str, body) -> list[str]:
+    """For k = 1..max_order: ``body(k)`` builds H in ring R, then the cone of order k; stops
+    after the first order whose real cone is {0} (every higher cone is {0} too)."""
+    lines = []
+    for k in range(1, max_order + 1):
+        lines.append("if (!stop) {\nsetring R;\nH = 0;\n")
+        lines.extend(body(k))
+        lines.append(f"ideal Kk = kinematicCone(H, {n}, {k});\n"
+                     f"setring Rx;\nmap toX = R, 0, x(1..{n});\n")
+        lines.append(_cone_tail(k, n, bracket_extra))
+        lines.append("kill toX;\nsetring R; kill Kk;\n}\n")
+    return lines
+
+
 def kinematic_cones_script(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
                            minpoly: str | None, bracket: tuple[str, str] | None,
                            max_order: int) -> str:
     """Script for :func:`kinematic_cones`: K^k by eliminating every higher jet of the
     series (the definition).  ``screws`` are field elements printed by :meth:`Poly.format`
     (only the name ``a`` and rationals); joints are 0-based in ``cycles``."""
-    jets = ",".join(f"d{i}(1..{n})" for i in range(1, max_order + 1))
-    coeff = "0" if minpoly is None else "(0,a)"
-    lines = _linkage_head("R", f"t,{jets}", screws, minpoly)
-    qring, extra = _real_ring(n, minpoly, bracket)
-    lines.append(f"ring Rx = {coeff},(x(1..{n})),dp;\n")
-    if minpoly is not None:
-        lines.append(f"minpoly = {minpoly};\n")
-    lines.append("ideal K1 = 0;\nlist P;\n")
-    lines.append(qring + "ideal previous = 1; ideal Pq; ideal Rr;\nsetring R;\n")
-    lines.append("ideal H; int i; int same; int lin; int stop = 0;\n")
-    for k in range(1, max_order + 1):
-        # stop after the first order whose real cone is {0} (every higher cone is {0} too)
-        lines.append("if (!stop) {\nsetring R;\nH = 0;\n")
-        for c in cycles:
-            js = ",".join(str(j + 1) for j, _ in c)
-            ss = ",".join(str(s) for _, s in c)
-            lines.append(f"H = H + loopConstraints(Y, intvec({js}), intvec({ss}), {k});\n")
-        lines.append(f"ideal Kk = kinematicCone(H, {n}, {k});\n"
-                     f"setring Rx;\nmap toX = R, 0, x(1..{n});\n")
-        lines.append(_cone_tail(k, n, extra))
-        lines.append("kill toX;\nsetring R; kill Kk;\n}\n")
+    lines = _linkage_head("R", f"t,{_jets(n, max_order)}", screws, minpoly)
+    _, extra = _real_ring(n, minpoly, bracket)
+    lines += _rx_ring(n, minpoly, bracket)
+    lines += _order_loop(n, max_order, extra, lambda k: _loop_constraint_lines(cycles, k))
     return "".join(lines)
 
 

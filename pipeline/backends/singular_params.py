@@ -21,7 +21,7 @@ import time
 from dataclasses import replace
 
 from .runner import CasTimeout, scripts_dir
-from .singular import ConeData, _parse_cones, _version, run
+from .singular import ConeData, _jets, _loop_constraint_lines, _parse_cones, _version, run
 
 
 def parametric_cone_script(n: int, m: int, screws: list[list[str]],
@@ -31,7 +31,7 @@ def parametric_cone_script(n: int, m: int, screws: list[list[str]],
     ``p(1..m)`` printed by :meth:`Poly.format`; ``minpoly`` the field generator's minimal
     polynomial in ``a`` (or ``None``).  The x variables come before ``a`` in a block order,
     so the reduced bases of linear components are linear in x."""
-    jets = ",".join(f"d{i}(1..{n})" for i in range(1, k + 1))
+    jets = _jets(n, k)
     extra = ",a" if minpoly else ""
     order = f"(dp({1 + n * k}),dp(1))" if minpoly else "dp"
     xorder = f"(dp({n}),dp(1))" if minpoly else "dp"
@@ -44,10 +44,7 @@ def parametric_cone_script(n: int, m: int, screws: list[list[str]],
     higher = "*".join(["t"] + [f"d{i}({j})" for i in range(2, k + 1) for j in range(1, n + 1)])
     zeros = "".join(", 0" for _ in range(n * (k - 1)))
     lines.append("ideal H = " + (f"{minpoly}" if minpoly else "0") + ";\n")
-    for c in cycles:
-        js = ",".join(str(j + 1) for j, _ in c)
-        ss = ",".join(str(sg) for _, sg in c)
-        lines.append(f"H = H + loopConstraints(Y, intvec({js}), intvec({ss}), {k});\n")
+    lines += _loop_constraint_lines(cycles, k)
     lines.append(("ideal Kk = std(H);\n" if k == 1 else f"ideal Kk = eliminate(H, {higher});\n")
                  + f"ring Rx = (0,p(1..{m})),(x(1..{n}){extra}),{xorder};\n"
                  f"intvec wx = 1:{n}" + (", 0" if minpoly else "") + ";\n"

@@ -20,37 +20,8 @@ from __future__ import annotations
 from math import factorial
 
 from .runner import CasOutput
-from .singular import (ConeData, _cone_tail, _linkage_head, _parse_cones, _real_ring, _version,
-                       run)
-
-
-def _jets(n: int, max_order: int) -> str:
-    return ",".join(f"d{i}(1..{n})" for i in range(1, max_order + 1))
-
-
-def _rx_ring(n: int, minpoly: str | None, bracket: tuple[str, str] | None) -> list[str]:
-    coeff = "0" if minpoly is None else "(0,a)"
-    qring, _ = _real_ring(n, minpoly, bracket)
-    lines = [f"ring Rx = {coeff},(x(1..{n})),dp;\n"]
-    if minpoly is not None:
-        lines.append(f"minpoly = {minpoly};\n")
-    lines.append("ideal K1 = 0;\nlist P;\n")
-    lines.append(qring + "ideal previous = 1; ideal Pq; ideal Rr;\nsetring R;\n")
-    lines.append("ideal H; int i; int same; int lin; int stop = 0;\n")
-    return lines
-
-
-def _order_loop(n: int, max_order: int, bracket_extra: str, body) -> list[str]:
-    """For k = 1..max_order: ``body(k)`` builds H in ring R, then the cone of order k."""
-    lines = []
-    for k in range(1, max_order + 1):
-        lines.append("if (!stop) {\nsetring R;\nH = 0;\n")
-        lines.extend(body(k))
-        lines.append(f"ideal Kk = kinematicCone(H, {n}, {k});\n"
-                     f"setring Rx;\nmap toX = R, 0, x(1..{n});\n")
-        lines.append(_cone_tail(k, n, bracket_extra))
-        lines.append("kill toX;\nsetring R; kill Kk;\n}\n")
-    return lines
+from .singular import (ConeData, _jets, _linkage_head, _loop_constraint_lines, _order_loop,
+                       _parse_cones, _real_ring, _rx_ring, _version, run)
 
 
 def stratum_cones_script(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
@@ -66,11 +37,11 @@ def stratum_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
     def body(k: int) -> list[str]:
         out = [f"matrix JJ[{height}][{n}];\n"]
         offset = 0
+        out += _loop_constraint_lines(cycles, k)
         for c, keep in zip(cycles, rows):
             js = ",".join(str(j + 1) for j, _ in c)
             ss = ",".join(str(sg) for _, sg in c)
-            out.append(f"H = H + loopConstraints(Y, intvec({js}), intvec({ss}), {k});\n"
-                       f"matrix Sl = jointScrewSeries(Y, intvec({js}), intvec({ss}), {k});\n")
+            out.append(f"matrix Sl = jointScrewSeries(Y, intvec({js}), intvec({ss}), {k});\n")
             for ri, r in enumerate(keep):
                 for ci, (j, _) in enumerate(c):
                     out.append(f"JJ[{offset + ri + 1},{j + 1}] = Sl[{r + 1},{ci + 1}];\n")
