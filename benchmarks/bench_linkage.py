@@ -24,11 +24,11 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from pipeline.analysis.cspace import cspace_analysis  # noqa: E402
-from pipeline.analysis.kinematic_cones import linkage_analysis  # noqa: E402
-from pipeline.cspace_spec import load_cspace  # noqa: E402
-from pipeline.linkage_spec import load_linkage  # noqa: E402
-from pipeline.report import table  # noqa: E402
+from pipeline.io.cspace_file import load_cspace  # noqa: E402
+from pipeline.io.linkage_file import load_linkage  # noqa: E402
+from pipeline.kinematics.cones import linkage_analysis  # noqa: E402
+from pipeline.kinematics.cspace import cspace_analysis  # noqa: E402
+from pipeline.reports.text import table  # noqa: E402
 
 
 def main() -> int:

@@ -6,8 +6,8 @@ Run by hand::
                                                  [--depths 1,2,3,4] [FILE ...]
 
 Default: every ``data/frameworks/*.toml`` plus the nested flat triangles of depth 1..4
-(``pipeline.families``), every method, ``--repeat 1`` (the median of N runs is printed).
-Each cell is ``answer (seconds)`` as measured by ``pipeline.order.run_method`` in this
+(``pipeline.frameworks.families``), every method, ``--repeat 1`` (the median of N runs is printed).
+Each cell is ``answer (seconds)`` as measured by ``pipeline.methods.registry.run_method`` in this
 process (system built once per file, not timed).  Answers: the multiplicity, ``inf``, or the
 status of a method that did not answer.
 
@@ -28,12 +28,12 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from pipeline.backends import phc  # noqa: E402
-from pipeline.builders import framework_system  # noqa: E402
-from pipeline.families import nested_flat_triangles  # noqa: E402
-from pipeline.floatsystem import float_system  # noqa: E402
-from pipeline.order import METHODS, run_method  # noqa: E402
-from pipeline.report import table  # noqa: E402
-from pipeline.spec import framework_from_dict, load_framework  # noqa: E402
+from pipeline.frameworks.families import nested_flat_triangles  # noqa: E402
+from pipeline.frameworks.system import framework_system  # noqa: E402
+from pipeline.io.framework_file import framework_from_dict, load_framework  # noqa: E402
+from pipeline.methods.registry import METHODS, run_method  # noqa: E402
+from pipeline.reports.text import table  # noqa: E402
+from pipeline.systems.floatsystem import float_system  # noqa: E402
 
 
 def cell(method: str, system, repeat: int, timeout: float) -> str:

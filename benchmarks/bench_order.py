@@ -16,7 +16,7 @@ whole command
 start-up
     ``.venv/bin/python -c "import pipeline.cli"`` as a subprocess, wall time.
 build
-    ``pipeline.spec.load_framework`` + ``pipeline.builders.framework_system`` in this
+    ``pipeline.io.framework_file.load_framework`` + ``pipeline.frameworks.system.framework_system`` in this
     process (``time.perf_counter``), after a first untimed build: lazy imports are warm
     (for a file with radicals the command imports sympy, about 0.3 s, which only
     ``whole command`` sees).
@@ -72,9 +72,9 @@ if str(ROOT) not in sys.path:
 
 from pipeline.backends import macaulay2, singular  # noqa: E402
 from pipeline.backends.runner import CasError, CasTimeout  # noqa: E402
-from pipeline.builders import framework_system  # noqa: E402
-from pipeline.polysystem import PolySystem  # noqa: E402
-from pipeline.spec import load_framework  # noqa: E402
+from pipeline.frameworks.system import framework_system  # noqa: E402
+from pipeline.io.framework_file import load_framework  # noqa: E402
+from pipeline.systems.polysystem import PolySystem  # noqa: E402
 
 PYTHON = ROOT / ".venv" / "bin" / "python"
 FLEXION = ROOT / ".venv" / "bin" / "flexion"

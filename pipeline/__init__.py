@@ -1,7 +1,51 @@
-"""Flexion pipeline: higher-order flexibility and rigidity of frameworks.
+"""flexion: higher-order flexibility and rigidity of frameworks and linkages.
 
-The mathematical background is in ``docs/background.md``; the seed transcripts are in
-``../shared/seeds/`` (seed 001: the global redefinition of the flexion order).
+The public API (``docs/architecture.md``; the README has a worked example):
+
+- :func:`load` a definition file, :func:`from_dict` the same data as a dict, or build a
+  bar-joint :func:`framework` from a graph and positions;
+- :func:`flexion_order`: the flexion order of the configuration (multiplicity - 1, or
+  infinity), method by method, with the evidence and whether the methods agree;
+- :func:`kinematic_analysis`: the local kinematic analysis of a linkage or of a
+  configuration space given by its equations (cones K^k, δ_diff, δ_loc, shakiness);
+- :func:`polynomial_system`: the exact polynomial system the methods receive.
+
+The names are loaded on first use, so ``import pipeline`` costs next to nothing.  The
+mathematics is in ``docs/background.md``: the flexion order is that of G. Nawratil's global
+redefinition of higher-order flexibility (talk transcript "seed 001"), the kinematic analysis
+that of the talk "Local kinematic analysis of lower pair linkages" ("seed 000").
 """
 
+from __future__ import annotations
+
+from typing import Any
+
 __version__ = "0.1.0"
+
+_API = {
+    "load": "pipeline.api", "from_dict": "pipeline.api", "framework": "pipeline.api",
+    "polynomial_system": "pipeline.api", "flexion_order": "pipeline.api",
+    "kinematic_analysis": "pipeline.api",
+    "DefinitionError": "pipeline.errors",
+    "FlexionResult": "pipeline.methods.results", "MethodResult": "pipeline.methods.results",
+    "LinkageResult": "pipeline.kinematics.results",
+    "Framework": "pipeline.frameworks.model", "Linkage": "pipeline.linkages.model",
+    "ConstraintSpace": "pipeline.cspaces.model", "PolySystem": "pipeline.systems.polysystem",
+    "METHODS": "pipeline.methods.registry",
+}
+__all__ = sorted(_API) + ["__version__"]
+
+
+def __getattr__(name: str) -> Any:
+    module = _API.get(name)
+    if module is None:
+        raise AttributeError(f"module 'pipeline' has no attribute {name!r}")
+    import importlib
+
+    value = getattr(importlib.import_module(module), name)
+    globals()[name] = value
+    return value
+
+
+def __dir__() -> list[str]:
+    return __all__

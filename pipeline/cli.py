@@ -12,16 +12,23 @@ import json
 import sys
 from pathlib import Path
 
-from .analysis.kinematic_cones import DEFAULT_MAX_ORDER
-from .errors import DefinitionError
-from .order import METHOD_CHOICES, flexion_order_of_file
-from .regression import progress_to_stderr, regression_text, run_regression
-from .report import flexion_text
+from pipeline import __version__
+from pipeline.api import flexion_order, kinematic_analysis
+from pipeline.errors import DefinitionError
+from pipeline.kinematics.results import DEFAULT_MAX_ORDER
+from pipeline.methods.registry import METHOD_CHOICES
+from pipeline.reports.regression import (
+    progress_to_stderr,
+    regression_text,
+    run_regression,
+)
+from pipeline.reports.text import flexion_text
 
 
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="flexion", description="Higher-order flexibility and "
                                 "rigidity of frameworks: the exact flexion order of a configuration.")
+    p.add_argument("--version", action="version", version=f"flexion {__version__}")
     sub = p.add_subparsers(dest="command", required=True)
 
     o = sub.add_parser("order", help="flexion order of the configuration in each FILE")
@@ -77,7 +84,7 @@ def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: 
     results = []
     for f in files:
         try:
-            results.append(flexion_order_of_file(f, methods, timeout))
+            results.append(flexion_order(f, methods, timeout))
         except DefinitionError as e:
             print(f"flexion: {e}", file=sys.stderr)
             return 2
@@ -91,12 +98,7 @@ def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: 
 
 
 def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int:
-    from .analysis.cspace import cspace_analysis
-    from .analysis.kinematic_cones import linkage_analysis
-    from .cspace_spec import cspace_from_dict, is_cspace_data
-    from .linkage_spec import linkage_from_dict
-    from .report import linkage_text
-    from .spec import read_toml
+    from pipeline.reports.text import linkage_text
 
     if order < 1:
         print("flexion: --order: must be at least 1", file=sys.stderr)
@@ -104,11 +106,7 @@ def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int
     results = []
     for f in files:
         try:
-            data = read_toml(f)
-            if is_cspace_data(data):
-                results.append(cspace_analysis(cspace_from_dict(data, f), order, timeout))
-            else:
-                results.append(linkage_analysis(linkage_from_dict(data, f), order, timeout))
+            results.append(kinematic_analysis(f, order, timeout))
         except DefinitionError as e:
             print(f"flexion: {e}", file=sys.stderr)
             return 2
@@ -121,7 +119,10 @@ def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool,
     if not Path(root).is_dir():
         print(f"flexion: {root}: not a folder", file=sys.stderr)
         return 2
-    from .kinematic_regression import kinematic_regression_text, run_kinematic_regression
+    from pipeline.reports.kinematic_regression import (
+        kinematic_regression_text,
+        run_kinematic_regression,
+    )
 
     rows = run_regression(root, methods, timeout, progress_to_stderr)
     kin = run_kinematic_regression(root, timeout, progress_to_stderr)

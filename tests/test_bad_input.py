@@ -75,8 +75,8 @@ def test_missing_file(run_cli, tmp_path):
 def test_generated_names_only(write_toml):
     """Point names that are CAS keywords never appear in a script."""
     from pipeline.backends import macaulay2, singular
-    from pipeline.builders import framework_system
-    from pipeline.spec import load_framework
+    from pipeline.frameworks.system import framework_system
+    from pipeline.io.framework_file import load_framework
 
     text = (GOOD.replace('"A"', '"LIB"').replace('"C"', '"quit"').replace('"B"', '"ring"')
             .replace("B = ", "ring = ").replace("A = ", "LIB = ").replace("C = ", "quit = "))

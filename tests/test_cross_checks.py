@@ -8,13 +8,13 @@ import random
 
 import pytest
 
+from pipeline.api import flexion_order
 from pipeline.backends import macaulay2
-from pipeline.builders import framework_system
-from pipeline.families import nested_flat_triangles
-from pipeline.order import METHODS, flexion_order
-from pipeline.regression import reference_files
-from pipeline.results import INF
-from pipeline.spec import framework_from_dict, load_framework
+from pipeline.frameworks.families import nested_flat_triangles
+from pipeline.io.framework_file import framework_from_dict, load_framework
+from pipeline.methods.registry import METHODS
+from pipeline.methods.results import INF
+from pipeline.reports.regression import reference_files
 
 from .conftest import DATA, needs_m2, needs_singular
 

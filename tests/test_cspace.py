@@ -7,8 +7,8 @@ import json
 
 import pytest
 
-from pipeline.analysis.cspace import cspace_analysis
-from pipeline.cspace_spec import cspace_from_dict, load_cspace
+from pipeline.io.cspace_file import cspace_from_dict, load_cspace
+from pipeline.kinematics.cspace import cspace_analysis
 
 from .conftest import REPO, needs_singular
 
@@ -148,7 +148,7 @@ def test_cusp_in_space_is_not_called_isolated():
     ("y^2 - x^3", ["0", "0"], 1, False),       # a repeated real line: a cusp, not decided
 ])
 def test_plane_curve_branches(equation, point, lines, decided):
-    from pipeline.analysis.plane_curve import real_branches
+    from pipeline.kinematics.plane_curve import real_branches
     cs = cspace_from_dict({"name": "c", "variables": ["x", "y"], "equations": [equation],
                            "point": point})
     b = real_branches(cs)

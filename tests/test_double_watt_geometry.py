@@ -13,11 +13,9 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pytest
-
 from pipeline.backends import singular
-from pipeline.builders import framework_system
-from pipeline.spec import load_framework
+from pipeline.frameworks.system import framework_system
+from pipeline.io.framework_file import load_framework
 
 from .conftest import DATA, needs_singular
 

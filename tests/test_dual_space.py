@@ -21,8 +21,8 @@ import math
 import numpy as np
 import pytest
 
-from pipeline.analysis.dual_space import dual_space, local_multiplicity
-from pipeline.floatsystem import evaluate
+from pipeline.methods.dual_space import dual_space, local_multiplicity
+from pipeline.systems.floatsystem import evaluate
 
 Poly = dict[tuple[int, ...], complex]
 

@@ -9,10 +9,10 @@ from fractions import Fraction
 import pytest
 import sympy
 
+from pipeline.algebra.expr import parse, rational_value, to_sympy
+from pipeline.algebra.numberfield import independent_rows, inverse, radical_field
+from pipeline.algebra.poly import Poly, reduce_mod_minpoly
 from pipeline.errors import ExpressionError
-from pipeline.expr import parse, rational_value, to_sympy
-from pipeline.numberfield import independent_rows, inverse, radical_field
-from pipeline.poly import Poly, reduce_mod_minpoly
 
 
 @pytest.mark.parametrize("text, value", [

@@ -8,9 +8,10 @@ from fractions import Fraction
 
 import pytest
 
-from pipeline.order import METHODS, flexion_order, flexion_order_of_file
-from pipeline.regression import reference_files
-from pipeline.spec import framework_from_dict, load_framework
+from pipeline.api import flexion_order
+from pipeline.io.framework_file import framework_from_dict, load_framework
+from pipeline.methods.registry import METHODS
+from pipeline.reports.regression import reference_files
 
 from .conftest import DATA, needs_m2, needs_singular
 
@@ -61,7 +62,7 @@ def test_text_output_says_how_infinity_was_decided(run_cli):
 
 @needs_singular
 def test_disagreement_is_shown_and_exits_1(run_cli, monkeypatch):
-    import pipeline.analysis.exact_local as local
+    import pipeline.methods.exact_local as local
     from pipeline.backends.singular import LocalGerm
 
     monkeypatch.setattr(local.singular, "local_germ", lambda s, t: LocalGerm(0, 3, 0.0, "fake"))

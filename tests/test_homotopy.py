@@ -19,11 +19,15 @@ import time
 import numpy as np
 import pytest
 
-from pipeline.analysis.homotopy import (local_dimension_test, perturbation_count,
-                                        real_branch_check, taylor)
 from pipeline.backends import phc
 from pipeline.backends.runner import CasNotFound, CasTimeout
-from pipeline.floatsystem import FloatSystem
+from pipeline.methods.homotopy import (
+    local_dimension_test,
+    perturbation_count,
+    real_branch_check,
+    taylor,
+)
+from pipeline.systems.floatsystem import FloatSystem
 
 from .conftest import DATA
 
@@ -192,9 +196,9 @@ def test_point_off_the_variety_is_not_decided():
 # ---------------------------------------------------------------- frameworks (seed facts)
 
 def _framework(name: str):
-    from pipeline.builders import framework_system
-    from pipeline.floatsystem import float_system
-    from pipeline.spec import load_framework
+    from pipeline.frameworks.system import framework_system
+    from pipeline.io.framework_file import load_framework
+    from pipeline.systems.floatsystem import float_system
     fw = load_framework(DATA / name)
     return float_system(framework_system(fw)), fw.expect
 

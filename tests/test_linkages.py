@@ -8,11 +8,11 @@ import json
 
 import pytest
 
-from pipeline.analysis.kinematic_cones import linkage_analysis
-from pipeline.analysis.published_cones import same_component_sets
 from pipeline.backends import singular
-from pipeline.linkage import bracket, lie_closure_dimension, mobility_counts
-from pipeline.linkage_spec import load_linkage
+from pipeline.io.linkage_file import load_linkage
+from pipeline.kinematics.cones import linkage_analysis
+from pipeline.linkages.screws import bracket, lie_closure_dimension, mobility_counts
+from pipeline.reports.published_cones import same_component_sets
 
 from .conftest import REPO, needs_singular
 
@@ -156,8 +156,8 @@ def test_helical_linkage_has_no_polynomial_form(write_toml, run_cli):
 
 
 def _fake(real_dims, same, linear, delta_diff):
-    from pipeline.analysis.kinematic_cones import Cone, LinkageResult
     from pipeline.backends.singular import ConeData
+    from pipeline.kinematics.results import Cone, LinkageResult
 
     res = LinkageResult("f", "n", "Q", 4, [["1"]], 2, delta_diff, {})
     res.cones = [Cone(k + 1, [], d, d, []) for k, d in enumerate(real_dims)]
@@ -167,35 +167,35 @@ def _fake(real_dims, same, linear, delta_diff):
 
 
 def test_kappa_is_not_the_first_repetition():
-    from pipeline.analysis.kinematic_cones import _decide
+    from pipeline.kinematics.cones import decide_cone_verdicts
 
     # seed 000's shaky Assur linkage: K^1 = K^2 = K^3 of dimension 1, K^4 = {0} (L1721-L1725)
     res, data = _fake([1, 1, 1, 0], [False, True, True, False], [True] * 4, 1)
-    _decide(res, data, 4)
+    decide_cone_verdicts(res, data, 4)
     assert (res.kappa, res.kappa_proven, res.delta_loc, res.shaky_order) == (4, True, 0, 3)
     # a repetition up to the last computed order is reported, not taken as proven
     res, data = _fake([2, 1, 1, 1], [False, False, True, True], [True, False, False, False], 2)
-    _decide(res, data, 4)
+    decide_cone_verdicts(res, data, 4)
     assert (res.kappa, res.kappa_proven) == (2, False)
     assert res.c_space_singularity is None and res.if_stable["c_space_singularity"] is True
     # still shrinking at the last order: no answer
     res, data = _fake([3, 2, 1], [False, False, False], [True] * 3, 3)
-    _decide(res, data, 3)
+    decide_cone_verdicts(res, data, 3)
     assert res.status == "not-stabilised" and res.kappa is None
 
 
 def test_singularity_statements_are_only_the_safe_ones():
-    from pipeline.analysis.kinematic_cones import _statements
+    from pipeline.kinematics.cones import singularity_statements
 
     res, _ = _fake([2, 2], [False, True], [True, True], 2)
     res.delta_loc = 2
-    assert _statements(res, True, True) == (False, False, False)  # smooth, constant rank
+    assert singularity_statements(res, True, True) == (False, False, False)  # smooth, constant rank
     res.delta_loc = 1
-    c, k, u = _statements(res, True, True)  # linear but smaller: regular or a cusp times a line
+    c, k, u = singularity_statements(res, True, True)  # linear but smaller: regular or a cusp times a line
     assert c is None and k.startswith("not decided") and u.startswith("not decided")
-    assert _statements(res, False, True)[:2] == (True, True)  # a non-linear cone: singular
+    assert singularity_statements(res, False, True)[:2] == (True, True)  # a non-linear cone: singular
     res.delta_loc = 0
-    assert _statements(res, True, True)[0] is None  # isolated point or cusp
+    assert singularity_statements(res, True, True)[0] is None  # isolated point or cusp
 
 
 @needs_singular
@@ -392,7 +392,7 @@ def test_regress_checks_published_kinematic_values(tmp_path, run_cli):
 def test_parameter_names_never_reach_the_cas(tmp_path):
     # parameters named like the joint rates' letter and like the generated names: the
     # comparison with the published cones must go through generated names only
-    from pipeline.kinematic_regression import check_kinematic_file
+    from pipeline.reports.kinematic_regression import check_kinematic_file
     body = ('name = "4-bar with lengths x and p"\nparameters = ["x", "p"]\n' + "".join(
         f'[[joints]]\nscrew = [0,0,1,0,"{v}",0]\nbetween = ["{a}","{b}"]\n'
         for v, a, b in (("-x", "B4", "B1"), ("-x - p", "B1", "B2"), ("-x", "B2", "B3"),
@@ -410,7 +410,10 @@ def test_parameter_names_never_reach_the_cas(tmp_path):
 @needs_singular
 def test_reference_files_stay_decided():
     # what the tool decides on the published examples must not silently become "not decided"
-    from pipeline.kinematic_regression import check_kinematic_file, kinematic_reference_files
+    from pipeline.reports.kinematic_regression import (
+        check_kinematic_file,
+        kinematic_reference_files,
+    )
     status = {p.name: check_kinematic_file(p, 300).status
               for p in kinematic_reference_files(REPO / "data")}
     assert status == {"double_watt.toml": "ok", "geometry_vs_kinematics.toml": "ok",

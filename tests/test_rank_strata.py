@@ -7,9 +7,9 @@ import json
 
 import sympy
 
-from pipeline.analysis.kinematic_cones import linkage_analysis
-from pipeline.analysis.rank_strata import RankStratum, stratification_verdict
-from pipeline.linkage_spec import load_linkage
+from pipeline.io.linkage_file import load_linkage
+from pipeline.kinematics.cones import linkage_analysis
+from pipeline.kinematics.strata import RankStratum, stratification_verdict
 
 from .conftest import REPO, needs_singular
 from .test_linkages import TRIANGLE_LOOP, planar_linkage

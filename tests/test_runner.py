@@ -6,8 +6,14 @@ import time
 
 import pytest
 
-from pipeline.backends.runner import (CasCrash, CasNotFound, CasScriptError, CasTimeout,
-                                      parse_tags, run_script)
+from pipeline.backends.runner import (
+    CasCrash,
+    CasNotFound,
+    CasScriptError,
+    CasTimeout,
+    parse_tags,
+    run_script,
+)
 
 from .conftest import needs_m2, needs_singular
 

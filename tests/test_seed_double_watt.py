@@ -9,8 +9,8 @@ seed's ideal is the multiplicity 6 the seed reports.
 from __future__ import annotations
 
 from pipeline.backends import singular
-from pipeline.builders import framework_system
-from pipeline.spec import load_framework
+from pipeline.frameworks.system import framework_system
+from pipeline.io.framework_file import load_framework
 
 from .conftest import DATA, needs_singular
 

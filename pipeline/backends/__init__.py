@@ -1,2 +1,2 @@
-"""Computer algebra back-ends.  They receive :class:`~pipeline.polysystem.PolySystem`
+"""Computer algebra back-ends.  They receive :class:`~pipeline.systems.polysystem.PolySystem`
 objects only and never import the definition-file parser or the models."""

@@ -10,9 +10,9 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
-from ..polysystem import PolySystem
-from .runner import run_script, scripts_dir
-from .singular import GlobalAnswer
+from pipeline.backends.runner import run_script, scripts_dir
+from pipeline.backends.singular import GlobalAnswer
+from pipeline.systems.polysystem import PolySystem
 
 NAME = "Macaulay2"
 

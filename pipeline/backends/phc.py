@@ -5,7 +5,7 @@ phcpy runs in a subprocess (:mod:`pipeline.backends.phc_worker`) started through
 every failure becomes a :class:`~pipeline.backends.runner.CasError` (``not-installed`` when
 phcpy cannot be imported, ``timeout``, ``crash``, ``cas-error``).
 
-The input is a list of polynomials in the :data:`~pipeline.floatsystem.FloatPoly` form (dict
+The input is a list of polynomials in the :data:`~pipeline.systems.floatsystem.FloatPoly` form (dict
 exponent tuple -> complex).  They are printed into PHCpack syntax here, with the generated
 names ``z1..zm`` and coefficients printed from the numbers with 17 significant digits, never
 from user text:
@@ -51,7 +51,7 @@ from typing import Sequence
 
 import numpy as np
 
-from .runner import CasCrash, CasNotFound, CasScriptError, run_script
+from pipeline.backends.runner import CasCrash, CasNotFound, CasScriptError, run_script
 
 NAME = "phcpy"
 FloatPoly = dict[tuple[int, ...], complex]

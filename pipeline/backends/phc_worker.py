@@ -66,9 +66,12 @@ def _parse_solution(text: str, names: list[str]) -> dict:
 
 def _solve(job: dict) -> dict:
     from phcpy import solver
-    from phcpy.phcpy2c3 import (py2c_set_seed, py2c_syscon_degree_of_standard_polynomial,
-                                py2c_syscon_string_of_symbols)
     from phcpy.interface import store_standard_system
+    from phcpy.phcpy2c3 import (
+        py2c_set_seed,
+        py2c_syscon_degree_of_standard_polynomial,
+        py2c_syscon_string_of_symbols,
+    )
 
     names, polys = job["names"], job["polys"]
     py2c_set_seed(int(job["seed"]))
@@ -93,12 +96,14 @@ def _solve(job: dict) -> dict:
         paths, counts = len(start_sols), ""
     elif method == "blackbox":
         # verbose=True is required: in a fresh process verbose=False returns [] (DESIGN.md 3)
-        from phcpy.phcpy2c3 import (py2c_solcon_clear_standard_solutions,
-                                    py2c_solve_standard_Laurent_system,
-                                    py2c_syscon_clear_standard_Laurent_system,
-                                    py2c_syscon_initialize_number_of_standard_Laurentials,
-                                    py2c_syscon_store_standard_Laurential)
         from phcpy.interface import load_standard_solutions
+        from phcpy.phcpy2c3 import (
+            py2c_solcon_clear_standard_solutions,
+            py2c_solve_standard_Laurent_system,
+            py2c_syscon_clear_standard_Laurent_system,
+            py2c_syscon_initialize_number_of_standard_Laurentials,
+            py2c_syscon_store_standard_Laurential,
+        )
         py2c_syscon_clear_standard_Laurent_system()
         py2c_solcon_clear_standard_solutions()
         py2c_syscon_initialize_number_of_standard_Laurentials(len(polys))

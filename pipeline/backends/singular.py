@@ -1,6 +1,6 @@
 """Singular back-end: scripts that call ``m2scripts/flexion.lib``.
 
-Only :class:`~pipeline.polysystem.PolySystem` objects come in; the script text is made of
+Only :class:`~pipeline.systems.polysystem.PolySystem` objects come in; the script text is made of
 generated names (``a``, ``z1``...) and rationals printed by :meth:`Poly.format`.
 """
 
@@ -11,8 +11,8 @@ from dataclasses import dataclass
 from math import factorial
 from typing import Any
 
-from ..polysystem import PolySystem
-from .runner import CasOutput, CasScriptError, run_script, scripts_dir
+from pipeline.backends.runner import CasOutput, CasScriptError, run_script, scripts_dir
+from pipeline.systems.polysystem import PolySystem
 
 NAME = "Singular"
 ERROR_MARKER = "   ? "
@@ -42,7 +42,7 @@ class GlobalAnswer:
     version: str
 
 
-def _version(out: CasOutput) -> str:
+def singular_version(out: CasOutput) -> str:
     v = out.one("version")
     return f"Singular {v[0]}.{v[1]}.{v[2]} ({v})" if len(v) == 4 and v.isdigit() else f"Singular {v}"
 
@@ -103,7 +103,7 @@ def local_germ(system: PolySystem, timeout: float) -> LocalGerm:
     """Local dimension and multiplicity at X by a local standard basis (``localGerm``)."""
     out = run(local_germ_script(system), timeout)
     d, mu = int(out.one("dim")), int(out.one("vdim"))
-    return LocalGerm(d, mu if d == 0 else None, out.seconds, _version(out))
+    return LocalGerm(d, mu if d == 0 else None, out.seconds, singular_version(out))
 
 
 def isolated_by_saturation(system: PolySystem, timeout: float) -> tuple[bool, float, str]:
@@ -111,7 +111,7 @@ def isolated_by_saturation(system: PolySystem, timeout: float) -> tuple[bool, fl
     script = (_header() + _global_ring(system) +
               'print("@@isolated " + string(isolatedBySaturation(I, mX)[1]));\n')
     out = run(script, timeout)
-    return out.one("isolated") == "1", out.seconds, _version(out)
+    return out.one("isolated") == "1", out.seconds, singular_version(out)
 
 
 def global_multiplicity_script(system: PolySystem) -> str:
@@ -127,7 +127,7 @@ def global_multiplicity(system: PolySystem, timeout: float) -> GlobalAnswer:
     iso = out.one("isolated") == "1"
     mult = int(out.one("mult"))
     return GlobalAnswer(out.one("route"), int(out.one("gdim")), iso, mult if iso else None,
-                        int(out.one("ncomp")), int(out.one("ndeg")), out.seconds, _version(out))
+                        int(out.one("ncomp")), int(out.one("ndeg")), out.seconds, singular_version(out))
 
 
 @dataclass(frozen=True)
@@ -198,7 +198,7 @@ def uresultant_data(system: PolySystem, forms: list[list[int]], timeout: float) 
     return UResultantData(int(out.one("gdim")), int(out.one("infdim")), iso,
                           int(out.one("e")) if iso else -1, int(out.one("r")) if iso else -1,
                           int(out.one("k")) if iso else -1, gens, out.one("chowof"),
-                          tuple(chow), out.seconds, _version(out))
+                          tuple(chow), out.seconds, singular_version(out))
 
 
 @dataclass(frozen=True)
@@ -220,7 +220,7 @@ def _gens(text: str) -> tuple[str, ...]:
     return tuple(g for g in (s.strip() for s in text.split(",")) if g and g != "0")
 
 
-def _linkage_head(ring: str, variables: str, screws: list[list[str]], minpoly: str | None) -> list[str]:
+def linkage_head_lines(ring: str, variables: str, screws: list[list[str]], minpoly: str | None) -> list[str]:
     """Libraries, version line, the ring (over Q or Q(a)) and the list Y of joint screws."""
     coeff = "0" if minpoly is None else "(0,a)"
     lines = [f'LIB "{scripts_dir() / "flexion_linkage.lib"}";\n', 'LIB "primdec.lib";\n',
@@ -234,12 +234,12 @@ def _linkage_head(ring: str, variables: str, screws: list[list[str]], minpoly: s
     return lines
 
 
-def _jets(n: int, max_order: int) -> str:
+def jet_variables(n: int, max_order: int) -> str:
     """The ring variables of the jets: ``d1(1..n),...,dk(1..n)``."""
     return ",".join(f"d{i}(1..{n})" for i in range(1, max_order + 1))
 
 
-def _loop_constraint_lines(cycles: list[list[tuple[int, int]]], k: int) -> list[str]:
+def loop_constraint_lines(cycles: list[list[tuple[int, int]]], k: int) -> list[str]:
     """``H = H + loopConstraints(...)`` for every cycle (joints 0-based in ``cycles``)."""
     lines = []
     for c in cycles:
@@ -249,11 +249,11 @@ def _loop_constraint_lines(cycles: list[list[tuple[int, int]]], k: int) -> list[
     return lines
 
 
-def _rx_ring(n: int, minpoly: str | None, bracket: tuple[str, str] | None) -> list[str]:
+def rx_ring_lines(n: int, minpoly: str | None, bracket: tuple[str, str] | None) -> list[str]:
     """The ring Rx of the joint rates and the ring Rq of the real radicals, with the variables
-    the cone loop (:func:`_order_loop`) uses; ends in ring R."""
+    the cone loop (:func:`order_loop_lines`) uses; ends in ring R."""
     coeff = "0" if minpoly is None else "(0,a)"
-    qring, _ = _real_ring(n, minpoly, bracket)
+    qring, _ = real_ring(n, minpoly, bracket)
     lines = [f"ring Rx = {coeff},(x(1..{n})),dp;\n"]
     if minpoly is not None:
         lines.append(f"minpoly = {minpoly};\n")
@@ -263,7 +263,7 @@ def _rx_ring(n: int, minpoly: str | None, bracket: tuple[str, str] | None) -> li
     return lines
 
 
-def _order_loop(n: int, max_order: int, bracket_extra: str, body) -> list[str]:
+def order_loop_lines(n: int, max_order: int, bracket_extra: str, body) -> list[str]:
     """For k = 1..max_order: ``body(k)`` builds H in ring R, then the cone of order k; stops
     after the first order whose real cone is {0} (every higher cone is {0} too)."""
     lines = []
@@ -283,10 +283,10 @@ def kinematic_cones_script(n: int, screws: list[list[str]], cycles: list[list[tu
     """Script for :func:`kinematic_cones`: K^k by eliminating every higher jet of the
     series (the definition).  ``screws`` are field elements printed by :meth:`Poly.format`
     (only the name ``a`` and rationals); joints are 0-based in ``cycles``."""
-    lines = _linkage_head("R", f"t,{_jets(n, max_order)}", screws, minpoly)
-    _, extra = _real_ring(n, minpoly, bracket)
-    lines += _rx_ring(n, minpoly, bracket)
-    lines += _order_loop(n, max_order, extra, lambda k: _loop_constraint_lines(cycles, k))
+    lines = linkage_head_lines("R", f"t,{jet_variables(n, max_order)}", screws, minpoly)
+    _, extra = real_ring(n, minpoly, bracket)
+    lines += rx_ring_lines(n, minpoly, bracket)
+    lines += order_loop_lines(n, max_order, extra, lambda k: loop_constraint_lines(cycles, k))
     return "".join(lines)
 
 
@@ -299,7 +299,7 @@ def kinematic_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int
     ``("+", "")`` if it is the only positive root, ``("-", "")`` the only negative one, else
     rationals (lo, hi) isolating it."""
     out = run(kinematic_cones_script(n, screws, cycles, minpoly, bracket, max_order), timeout)
-    return _parse_cones(out), out.seconds, _version(out)
+    return parse_cones(out), out.seconds, singular_version(out)
 
 
 def _cone_tail(k: int, n: int, extra: str) -> str:
@@ -350,7 +350,7 @@ def _cone_tail(k: int, n: int, extra: str) -> str:
         "kill C;\n")
 
 
-def _real_ring(n: int, minpoly: str | None, bracket: tuple[str, str] | None) -> tuple[str, str]:
+def real_ring(n: int, minpoly: str | None, bracket: tuple[str, str] | None) -> tuple[str, str]:
     """The ring over Q for realrad (``ring Rq = ...;`` text: the joint rates first, then a
     and the square roots that fix the real root a, block ordering) and the extra generators
     that fix a (see :func:`kinematic_cones`)."""
@@ -379,7 +379,7 @@ def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
     delta = len(lin["N"][0]) if lin["N"] else 0
     coeff = "0" if minpoly is None else "(0,a)"
     nu = max(1, delta * max(0, max_order - 2))
-    lines = _linkage_head("S", f"t,e(1..{n}),p(1..{max(delta, 1)}),u(1..{nu})", screws, minpoly)
+    lines = linkage_head_lines("S", f"t,e(1..{n}),p(1..{max(delta, 1)}),u(1..{nu})", screws, minpoly)
     cyc = ", ".join(f"list(intvec({','.join(str(j + 1) for j, _ in c)}), "
                     f"intvec({','.join(str(s) for _, s in c)}))" for c in cycles)
     lines.append(f"list cyc = {cyc};\n")
@@ -418,7 +418,7 @@ def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
                          "ideal allc = " + " + ".join(f"cond[{t}]" for t in range(2, i + 1)) + ";\n"
                          f'print("@@check {i} " + string(size(reduce(ideal(ck), std(allc))) == 0));\n'
                          "kill ck; kill allc;\n")
-    qring, extra = _real_ring(n, minpoly, bracket)
+    qring, extra = real_ring(n, minpoly, bracket)
     pimg = []
     for m in range(delta):
         terms = [f"({lin['L'][m][l]})*x({lin['RN'][l] + 1})" for l in range(delta) if lin["L"][m][l] != "0"]
@@ -451,10 +451,10 @@ def reduced_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, 
     """The cones K^1..K^max_order with the jets solved for by linear algebra (see
     :func:`reduced_cones_script`); same output as :func:`kinematic_cones`."""
     out = run(reduced_cones_script(n, screws, cycles, minpoly, bracket, max_order, lin), timeout)
-    return _parse_cones(out), out.seconds, _version(out)
+    return parse_cones(out), out.seconds, singular_version(out)
 
 
-def _parse_cones(out: CasOutput) -> list[ConeData]:
+def parse_cones(out: CasOutput) -> list[ConeData]:
     cones, comps = [], {}
     it = iter(out.tags.get("compgens", []))
     for line in out.tags.get("comp", []):
@@ -481,7 +481,7 @@ def intersection_dimensions(n: int, minpoly: str | None, bracket: tuple[str, str
     """Real dimension of each cone component (generators in x1..xn, linear or not) cut by
     the linear forms ``forms`` (texts in x1..xn; only generated names, rationals and a)."""
     coeff = "0" if minpoly is None else "(0,a)"
-    qring, extra = _real_ring(n, minpoly, bracket)
+    qring, extra = real_ring(n, minpoly, bracket)
     px = lambda g: re.sub(r"x(\d+)", r"x(\1)", g)  # noqa: E731 - our own x1.. names
     lines = ['LIB "realrad.lib";\n', f"ring Rx = {coeff},(x(1..{n})),dp;\n"]
     if minpoly is not None:

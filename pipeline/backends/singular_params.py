@@ -20,8 +20,15 @@ from __future__ import annotations
 import time
 from dataclasses import replace
 
-from .runner import CasTimeout, scripts_dir
-from .singular import ConeData, _jets, _loop_constraint_lines, _parse_cones, _version, run
+from pipeline.backends.runner import CasTimeout, scripts_dir
+from pipeline.backends.singular import (
+    ConeData,
+    jet_variables,
+    loop_constraint_lines,
+    parse_cones,
+    run,
+    singular_version,
+)
 
 
 def parametric_cone_script(n: int, m: int, screws: list[list[str]],
@@ -31,7 +38,7 @@ def parametric_cone_script(n: int, m: int, screws: list[list[str]],
     ``p(1..m)`` printed by :meth:`Poly.format`; ``minpoly`` the field generator's minimal
     polynomial in ``a`` (or ``None``).  The x variables come before ``a`` in a block order,
     so the reduced bases of linear components are linear in x."""
-    jets = _jets(n, k)
+    jets = jet_variables(n, k)
     extra = ",a" if minpoly else ""
     order = f"(dp({1 + n * k}),dp(1))" if minpoly else "dp"
     xorder = f"(dp({n}),dp(1))" if minpoly else "dp"
@@ -44,7 +51,7 @@ def parametric_cone_script(n: int, m: int, screws: list[list[str]],
     higher = "*".join(["t"] + [f"d{i}({j})" for i in range(2, k + 1) for j in range(1, n + 1)])
     zeros = "".join(", 0" for _ in range(n * (k - 1)))
     lines.append("ideal H = " + (f"{minpoly}" if minpoly else "0") + ";\n")
-    lines += _loop_constraint_lines(cycles, k)
+    lines += loop_constraint_lines(cycles, k)
     lines.append(("ideal Kk = std(H);\n" if k == 1 else f"ideal Kk = eliminate(H, {higher});\n")
                  + f"ring Rx = (0,p(1..{m})),(x(1..{n}){extra}),{xorder};\n"
                  f"intvec wx = 1:{n}" + (", 0" if minpoly else "") + ";\n"
@@ -90,8 +97,8 @@ def parametric_cones(n: int, m: int, screws: list[list[str]], cycles: list[list[
             out = run(parametric_cone_script(n, m, screws, cycles, minpoly, k), left)
         except CasTimeout:
             return cones, version, f"K^{k} did not finish within the time limit of {timeout:g} s"
-        version = _version(out)
-        (cone,) = _parse_cones(out)
+        version = singular_version(out)
+        (cone,) = parse_cones(out)
         same = bool(cones) and set(cones[-1].generators) == set(cone.generators)
         cones.append(replace(cone, same_as_previous=same))
         if cone.complex_dimension <= 0:

@@ -19,25 +19,35 @@ from __future__ import annotations
 
 from math import factorial
 
-from .runner import CasOutput
-from .singular import (ConeData, _jets, _linkage_head, _loop_constraint_lines, _order_loop,
-                       _parse_cones, _real_ring, _rx_ring, _version, run)
+from pipeline.backends.runner import CasOutput
+from pipeline.backends.singular import (
+    ConeData,
+    jet_variables,
+    linkage_head_lines,
+    loop_constraint_lines,
+    order_loop_lines,
+    parse_cones,
+    real_ring,
+    run,
+    rx_ring_lines,
+    singular_version,
+)
 
 
 def stratum_cones_script(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
                          rows: list[list[int]], minpoly: str | None,
                          bracket: tuple[str, str] | None, max_order: int, s: int) -> str:
     """Script for :func:`stratum_cones`.  ``rows[l]`` are the screw coordinates (0-based) kept
-    for cycle l (:func:`pipeline.linkage.motion_rows`); joints are 0-based in ``cycles``."""
-    lines = _linkage_head("R", f"t,{_jets(n, max_order)}", screws, minpoly)
-    _, extra = _real_ring(n, minpoly, bracket)
-    lines += _rx_ring(n, minpoly, bracket)
+    for cycle l (:func:`pipeline.linkages.screws.motion_rows`); joints are 0-based in ``cycles``."""
+    lines = linkage_head_lines("R", f"t,{jet_variables(n, max_order)}", screws, minpoly)
+    _, extra = real_ring(n, minpoly, bracket)
+    lines += rx_ring_lines(n, minpoly, bracket)
     height = sum(len(r) for r in rows)
 
     def body(k: int) -> list[str]:
         out = [f"matrix JJ[{height}][{n}];\n"]
         offset = 0
-        out += _loop_constraint_lines(cycles, k)
+        out += loop_constraint_lines(cycles, k)
         for c, keep in zip(cycles, rows):
             js = ",".join(str(j + 1) for j, _ in c)
             ss = ",".join(str(sg) for _, sg in c)
@@ -50,7 +60,7 @@ def stratum_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
         out.append(f"H = H + minorConditions(JJ, {s}, {k});\nkill JJ;\n")
         return out
 
-    lines += _order_loop(n, max_order, extra, body)
+    lines += order_loop_lines(n, max_order, extra, body)
     return "".join(lines)
 
 
@@ -61,7 +71,7 @@ def stratum_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, 
     format of :func:`pipeline.backends.singular.kinematic_cones`."""
     out = run(stratum_cones_script(n, screws, cycles, rows, minpoly, bracket, max_order, s),
               timeout)
-    return _parse_cones(out), out.seconds, _version(out)
+    return parse_cones(out), out.seconds, singular_version(out)
 
 
 def _cspace_head(n: int, equations: list[str], point: list[str], minpoly: str | None,
@@ -74,7 +84,7 @@ def _cspace_head(n: int, equations: list[str], point: list[str], minpoly: str | 
              'print("@@version " + string(system("version")));\n',
              f"ring B = {coeff},(q(1..{n})),dp;\n", *mp,
              f"ideal h = {', '.join(equations)};\n", "matrix Jh = jacob(h);\n",
-             f"ring R = {coeff},(t,{_jets(n, max_order)}),dp;\n", *mp]
+             f"ring R = {coeff},(t,{jet_variables(n, max_order)}),dp;\n", *mp]
     images = []
     for j in range(n):
         # 1/i! in front: Singular reads t^i/m as t^(i/m)
@@ -88,7 +98,7 @@ def _cspace_head(n: int, equations: list[str], point: list[str], minpoly: str | 
 
 
 def _lib() -> str:
-    from .runner import scripts_dir
+    from pipeline.backends.runner import scripts_dir
 
     return str(scripts_dir() / "flexion_linkage.lib")
 
@@ -98,8 +108,8 @@ def cspace_cones_script(n: int, equations: list[str], point: list[str], minpoly:
     """Script for :func:`cspace_cones`: ``equations`` and ``point`` are texts in ``q(1..n)``
     and ``a`` only (printed by :meth:`Poly.format`)."""
     lines = _cspace_head(n, equations, point, minpoly, max_order)
-    _, extra = _real_ring(n, minpoly, bracket)
-    lines += _rx_ring(n, minpoly, bracket)
+    _, extra = real_ring(n, minpoly, bracket)
+    lines += rx_ring_lines(n, minpoly, bracket)
 
     def body(k: int) -> list[str]:
         out = [f"for (i = 1; i <= ncols(hh); i++) {{ H = H + tCoefficients(jet(hh[i], {k}, wt), 1, {k}); }}\n"]
@@ -107,7 +117,7 @@ def cspace_cones_script(n: int, equations: list[str], point: list[str], minpoly:
             out.append(f"H = H + minorConditions(truncateT(JT, {k}), {s}, {k});\n")
         return out
 
-    lines += _order_loop(n, max_order, extra, body)
+    lines += order_loop_lines(n, max_order, extra, body)
     return "".join(lines)
 
 
@@ -117,7 +127,7 @@ def cspace_cones(n: int, equations: list[str], point: list[str], minpoly: str | 
     """The cones ``K^k`` of ``V = {h = 0}`` at ``q0`` (``s = None``) or of its stratum
     ``L_s = {q in V | rank dh/dq < s}`` (module docstring)."""
     out = run(cspace_cones_script(n, equations, point, minpoly, bracket, max_order, s), timeout)
-    return _parse_cones(out), out.seconds, _version(out)
+    return parse_cones(out), out.seconds, singular_version(out)
 
 
 def local_dimensions_script(n: int, equations: list[str], point: list[str], minpoly: str | None,
@@ -156,7 +166,7 @@ def real_tangent_cone_script(n: int, equations: list[str], point: list[str],
     coeff = "0" if minpoly is None else "(0,a)"
     mp = "" if minpoly is None else f"minpoly = {minpoly};\n"
     shift = ", ".join(f"q({j + 1}) + ({point[j]})" for j in range(n))
-    qring, extra = _real_ring(n, minpoly, bracket)
+    qring, extra = real_ring(n, minpoly, bracket)
     qring = qring.replace(f"x(1..{n})", f"q(1..{n})")
     return "".join([
         'LIB "sing.lib";\n', 'LIB "realrad.lib";\n',

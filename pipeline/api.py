@@ -1,0 +1,178 @@
+"""The public Python API: build or load a structure, then ask for its flexion order or its
+local kinematic analysis.  The ``flexion`` command is a thin layer over these functions.
+
+>>> from pipeline import framework, flexion_order
+>>> fw = framework([(0, 1), (1, 2)], {0: [0, 0], 1: [1, 0], 2: [2, 0]}, pinned=[0, 2])
+>>> fw.bars
+(('v0', 'v1'), ('v1', 'v2'))
+
+The flexion order of a configuration X is its multiplicity among the realizations minus 1,
+or infinity when X lies on a continuous flex (``docs/background.md``, "Flexion order").
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from pathlib import Path
+from typing import Any, Iterable, Mapping, Sequence
+
+from pipeline.cspaces.model import ConstraintSpace
+from pipeline.cspaces.system import cspace_system
+from pipeline.errors import DefinitionError
+from pipeline.frameworks.model import Framework
+from pipeline.frameworks.system import framework_system
+from pipeline.io.definition import Model, load_definition, model_from_dict
+from pipeline.io.values import is_name
+from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult
+from pipeline.linkages.model import Linkage
+from pipeline.linkages.system import NotAlgebraic, linkage_system
+from pipeline.methods.registry import flexion_order_of_system, methods_named
+from pipeline.methods.results import FlexionResult
+from pipeline.systems.polysystem import PolySystem
+
+__all__ = ["load", "from_dict", "framework", "polynomial_system", "flexion_order",
+           "kinematic_analysis"]
+
+Number = int | Fraction | str
+
+
+def load(path: str | Path) -> Model:
+    """The model in a definition file: a :class:`Framework`, a :class:`Linkage` or a
+    :class:`ConstraintSpace`.  Raises :class:`~pipeline.errors.DefinitionError` (naming the
+    file, the field and the problem) for bad input."""
+    return load_definition(path)
+
+
+def from_dict(data: dict[str, Any], name: str = "<python>") -> Model:
+    """The model of definition-file data given as a dict (the same keys as a TOML file);
+    ``name`` stands for the file in messages."""
+    return model_from_dict(data, name)
+
+
+def _vertex_names(vertices: Iterable[Any]) -> dict[Any, str]:
+    """Point names for graph vertices: a string that is a name stays; a non-negative integer
+    ``k`` becomes ``vk``."""
+    names: dict[Any, str] = {}
+    for v in vertices:
+        if isinstance(v, str) and is_name(v):
+            names[v] = v
+        elif isinstance(v, int) and not isinstance(v, bool) and v >= 0:
+            names[v] = f"v{v}"
+        else:
+            raise ValueError(f"graph: vertex {v!r} must be a non-negative integer or a name of "
+                             "letters, digits and _")
+    if len(set(names.values())) != len(names):
+        raise ValueError("graph: two vertices get the same point name (an integer k and the "
+                         "string 'vk')")
+    return names
+
+
+def _exact(where: str, x: Any) -> int | str:
+    if isinstance(x, bool) or not isinstance(x, (int, Fraction, str)):
+        raise ValueError(f"positions: {where} is {x!r}; coordinates are exact: give an int, a "
+                         "Fraction or a string such as '1/3' or 'sqrt(2)/2'")
+    return str(x) if isinstance(x, Fraction) else x
+
+
+def framework(graph: Any, positions: Mapping[Any, Sequence[Number]], *,
+              pinned: Iterable[Any] | None = None, name: str = "framework",
+              equations: Sequence[str] = (), derived: Mapping[str, str] | None = None
+              ) -> Framework:
+    """A bar-joint framework in the configuration ``positions``.
+
+    ``graph`` is a networkx graph or any iterable of edges ``(u, v)``; vertices are
+    non-negative integers (point ``vk``) or names.  ``positions`` maps every vertex to its 2 or
+    3 exact coordinates.  ``pinned`` lists vertices whose coordinates are fixed (otherwise the
+    trivial motions are removed by a slice through X); ``equations`` and ``derived`` are as in
+    a definition file (``docs/background.md``, "Frameworks and their constraint system").
+    """
+    edges = list(graph.edges()) if hasattr(graph, "edges") else [tuple(e) for e in graph]
+    nodes = list(graph.nodes()) if hasattr(graph, "nodes") else []
+    for e in edges:
+        if len(e) != 2:
+            raise ValueError(f"graph: the edge {e!r} must join two vertices")
+    vertices = list(dict.fromkeys(nodes + [v for e in edges for v in e] + list(positions)))
+    names = _vertex_names(vertices)
+    missing = [v for v in vertices if v not in positions]
+    if missing:
+        raise ValueError(f"positions: vertex {missing[0]!r} has no position")
+    dims = {len(positions[v]) for v in vertices}
+    if len(dims) != 1:
+        raise ValueError("positions: every vertex needs the same number (2 or 3) of coordinates")
+    data: dict[str, Any] = {
+        "name": name, "dimension": dims.pop(),
+        "points": {names[v]: [_exact(f"the coordinate {k} of {v!r}", x)
+                              for k, x in enumerate(positions[v])] for v in vertices},
+        "bars": [[names[u], names[v]] for u, v in edges],
+        "equations": list(equations), "derived": dict(derived or {})}
+    if pinned is not None:
+        pins = list(pinned)
+        unknown = [p for p in pins if p not in names]
+        if unknown:
+            raise ValueError(f"pinned: {unknown[0]!r} is not a vertex of the graph")
+        data["pinned"] = [names[p] for p in pins]
+    return _framework_or_value_error(data)
+
+
+def _framework_or_value_error(data: dict[str, Any]) -> Framework:
+    from pipeline.io.framework_file import framework_from_dict
+
+    try:
+        return framework_from_dict(data, "<python>")
+    except DefinitionError as e:
+        raise ValueError(f"{e.field}: {e.problem}") from None
+
+
+def polynomial_system(model: Model) -> PolySystem:
+    """The exact polynomial system of a model at its point X: distance equations and guidance
+    for a framework, the loop closures in the polynomial form for a linkage, the equations of a
+    constraint-equation file."""
+    if isinstance(model, Framework):
+        return framework_system(model)
+    if isinstance(model, ConstraintSpace):
+        return cspace_system(model)
+    if isinstance(model, Linkage):
+        try:
+            return linkage_system(model)
+        except NotAlgebraic as e:
+            raise DefinitionError(model.file, "joints",
+                                  f"flexion order needs a polynomial form: {e}") from None
+    raise TypeError(f"model: expected a Framework, Linkage or ConstraintSpace, got "
+                    f"{type(model).__name__}")
+
+
+def _model(model_or_path: Model | str | Path) -> Model:
+    return load(model_or_path) if isinstance(model_or_path, (str, Path)) else model_or_path
+
+
+def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str] = "local",
+                  timeout: float = 120.0) -> FlexionResult:
+    """Run the flexion-order ``methods`` (a name of ``flexion order --method``, or a list of
+    method names) independently on the model's system at X, each within ``timeout`` seconds;
+    the result says what each answered, with its evidence, and whether they agree."""
+    model = _model(model_or_path)
+    return flexion_order_of_system(model.file, model.name, polynomial_system(model),
+                                   methods_named(methods), timeout)
+
+
+def kinematic_analysis(model_or_path: Linkage | ConstraintSpace | str | Path,
+                       order: int = DEFAULT_MAX_ORDER, timeout: float = 120.0) -> LinkageResult:
+    """The local kinematic analysis (``flexion linkage``) of a linkage at q = 0 or of a
+    constraint-equation file at its point: the cones K^1 ⊃ ... ⊃ K^order, δ_diff, δ_loc,
+    shakiness, rank strata and the singularity statements (``docs/background.md``,
+    "Linkages")."""
+    model = _model(model_or_path)
+    if order < 1:
+        raise ValueError("order: must be at least 1")
+    if isinstance(model, ConstraintSpace):
+        from pipeline.kinematics.cspace import cspace_analysis
+        return cspace_analysis(model, order, timeout)
+    if isinstance(model, Linkage):
+        from pipeline.kinematics.cones import linkage_analysis
+        return linkage_analysis(model, order, timeout)
+    if isinstance(model, Framework):
+        raise DefinitionError(model.file, "", "a framework file: the kinematic analysis needs a "
+                                              "linkage file ([[joints]]) or a constraint-equation "
+                                              "file (variables, equations, point)")
+    raise TypeError(f"model: expected a Linkage or a ConstraintSpace, got "
+                    f"{type(model).__name__}")

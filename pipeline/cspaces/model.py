@@ -1,0 +1,52 @@
+"""The model of a constraint-equation file: a configuration space ``V = {h(q) = 0}`` given
+directly by its equations, and a point of it (``docs/background.md``, "Constraint-equation files")."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from pipeline.algebra.numberfield import NumberField
+from pipeline.algebra.poly import Poly
+
+
+@dataclass(frozen=True)
+class CspaceExpectation:
+    delta_diff: int | None
+    delta_loc: int | None
+    shaky_order: int | None
+    c_space_singularity: bool | None
+    kinematic_singularity: bool | None
+    source: str
+
+
+@dataclass(frozen=True)
+class ConstraintSpace:
+    """``V = {h = 0}`` at ``point``: ``equations`` are polynomials in ``a, q1..qn``,
+    ``point`` holds field elements (polynomials in ``a`` alone, one variable)."""
+
+    file: str
+    name: str
+    variables: tuple[str, ...]
+    equations: tuple[Poly, ...]
+    point: tuple[Poly, ...]
+    field: NumberField | None
+    expect: CspaceExpectation | None
+    source: str = ""
+    description: str = ""
+
+    @property
+    def n(self) -> int:
+        return len(self.variables)
+
+    def names(self) -> list[str]:
+        return ["a"] + [f"q({i})" for i in range(1, self.n + 1)]
+
+    def equation_texts(self) -> list[str]:
+        return [h.format(self.names()) for h in self.equations]
+
+    def point_texts(self) -> list[str]:
+        return [p.format(["a"]) for p in self.point]
+
+    def minpoly_text(self) -> str | None:
+        return None if self.field is None else self.field.minpoly_poly(1).format(["a"])
+

@@ -1,0 +1,57 @@
+"""The model of a bar-joint framework in a configuration X (``docs/background.md``,
+"Frameworks and their constraint system")."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+from pipeline.algebra.expr import Node
+from pipeline.algebra.numberfield import NumberField
+from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+
+
+@dataclass(frozen=True)
+class Expectation:
+    """Published values for the regression suite (``[expect]``)."""
+
+    flexion_order: int | str | None  # integer or "inf"
+    multiplicity: int | None
+    source: str
+
+
+@dataclass(frozen=True)
+class Framework:
+    """A bar-joint framework in a configuration X, with exact coordinates in Q or Q(a).
+
+    Coordinates are field elements (polynomials in the single variable ``a``).  ``derived``
+    maps a name to its affine combination ``{point: weight}`` (weights sum to 1).
+    """
+
+    file: str
+    name: str
+    dimension: int
+    points: dict[str, tuple[Poly, ...]]
+    field: NumberField | None
+    derived: dict[str, dict[str, Fraction]]
+    bars: tuple[tuple[str, str], ...]
+    equations: tuple[tuple[str, Node], ...]
+    radicals: dict[Node, Poly]
+    pinned: tuple[str, ...] | None
+    expect: Expectation | None
+    source: str = ""
+    description: str = ""
+    accuracy: Fraction | None = None
+
+    def coordinates(self, name: str) -> tuple[Poly, ...]:
+        """Coordinates at X of a point or a derived point."""
+        if name in self.points:
+            return self.points[name]
+        mp = self.field.minpoly if self.field else None
+        out = []
+        for k in range(self.dimension):
+            v = Poly(1)
+            for p, w in self.derived[name].items():
+                v = v + self.points[p][k].scale(w)
+            out.append(reduce_mod_minpoly(v, mp))
+        return tuple(out)

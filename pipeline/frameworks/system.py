@@ -1,0 +1,160 @@
+"""Turning a :class:`~pipeline.io.framework_file.Framework` into a :class:`~pipeline.systems.polysystem.PolySystem`.
+
+Equations (seed 001, "Algebraic approach to rigidity theory"):
+
+- a bar ``{p, q}``: ``||x_p - x_q||^2 - L_pq^2 = 0`` with ``L_pq`` taken from X;
+- every extra equation of the file, with derived points replaced by their affine
+  combinations;
+- removal of the trivial motions: either the ``pinned`` points are constants, or (no
+  ``pinned`` key) the linear slice ``sum_i <x_i - X_i, t_i(X)> = 0`` for a basis ``t`` of the
+  trivial infinitesimal motions at X (translations and rotations), which is transversal to
+  the orbit of the rigid motions through X.  See ``docs/background.md``, "Trivial motions".
+"""
+
+from __future__ import annotations
+
+from pipeline.algebra.expr import Node, evaluate
+from pipeline.algebra.numberfield import approx_value, independent_rows, inverse
+from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.errors import DefinitionError
+from pipeline.frameworks.model import Framework
+from pipeline.systems.polysystem import PolySystem
+
+
+def _lift(p: Poly, nvars: int) -> Poly:
+    """A field element (1 variable) as a constant of the ``nvars``-variable ring."""
+    return Poly(nvars, {(e[0],) + (0,) * (nvars - 1): c for e, c in p.terms.items()})
+
+
+def trivial_motions(fw: Framework, names: list[str]) -> list[list[Poly]]:
+    """The standard trivial infinitesimal motions at X, restricted to the points ``names``:
+    each a flat list of velocity components (field elements), translations first."""
+    d = fw.dimension
+    zero, one = Poly(1), Poly.const(1, 1)
+    motions: list[list[Poly]] = []
+    for k in range(d):  # translations
+        motions.append([one if j == k else zero for _ in names for j in range(d)])
+    if d == 2:
+        motions.append([c for p in names for c in (-fw.points[p][1], fw.points[p][0])])
+    else:
+        for k in range(3):  # rotation about axis e_k: e_k x p
+            row = []
+            for p in names:
+                x = fw.points[p]
+                e = [0, 0, 0]
+                e[k] = 1
+                cross = [e[1] * x[2] - e[2] * x[1], e[2] * x[0] - e[0] * x[2], e[0] * x[1] - e[1] * x[0]]
+                row.extend(c if isinstance(c, Poly) else Poly.const(1, c) for c in cross)
+            motions.append(row)
+    return motions
+
+
+def framework_system(fw: Framework) -> PolySystem:
+    """The constraint system of ``fw`` at its configuration X (see the module docstring)."""
+    mp = fw.field.minpoly if fw.field else None
+    free = [p for p in fw.points if fw.pinned is None or p not in fw.pinned]
+    m = fw.dimension * len(free)
+    nvars = m + 1
+    axes = "xyz"[: fw.dimension]
+    labels = tuple(f"{ax}_{p}" for p in free for ax in axes)
+
+    coord: dict[str, list[Poly]] = {}
+    index = 1
+    for p in fw.points:
+        if p in free:
+            coord[p] = [Poly.var(nvars, index + k) for k in range(fw.dimension)]
+            index += fw.dimension
+        else:
+            coord[p] = [_lift(c, nvars) for c in fw.points[p]]
+    for d, weights in fw.derived.items():
+        coord[d] = [sum((coord[p][k].scale(w) for p, w in weights.items()), Poly(nvars))
+                    for k in range(fw.dimension)]
+    point = tuple(_lift(c, nvars) for p in free for c in fw.points[p])
+
+    equations, eq_labels = [], []
+    for p, q in fw.bars:
+        xp, xq = fw.coordinates(p), fw.coordinates(q)
+        length2 = reduce_mod_minpoly(sum(((a - b) ** 2 for a, b in zip(xp, xq)), Poly(1)), mp)
+        f = sum(((a - b) ** 2 for a, b in zip(coord[p], coord[q])), Poly(nvars)) - _lift(length2, nvars)
+        equations.append(reduce_mod_minpoly(f, mp))
+        eq_labels.append(f"bar {p}-{q}")
+
+    for k, (text, tree) in enumerate(fw.equations):
+        f = reduce_mod_minpoly(_equation_poly(fw, tree, coord, nvars), mp)
+        equations.append(f)
+        eq_labels.append(f"equation {text}")
+        residual = reduce_mod_minpoly(f.substitute([None] + list(point)), mp)
+        if fw.accuracy is not None and _within_accuracy(residual, fw):
+            pass
+        elif not residual.is_zero():
+            r = Poly(1, {(e[0],): c for e, c in residual.terms.items()})
+            shown = r.format(["a"])
+            raise DefinitionError(
+                fw.file, f"equations[{k}]",
+                f"the configuration does not satisfy {text!r} = 0: the residual at X is {shown}"
+                + (f" (about {approx_value(r, fw.field):.6g}, a = {fw.field.generator})" if fw.field else ""))
+
+    slice_count = 0
+    if fw.pinned is None:
+        motions = trivial_motions(fw, free)
+        chosen = independent_rows(motions, fw.field)
+        names = ["translation " + axes[k] for k in range(fw.dimension)]
+        names += ["rotation"] if fw.dimension == 2 else [f"rotation about {ax}" for ax in axes]
+        for k in chosen:
+            t = motions[k]
+            f = sum(((Poly.var(nvars, i + 1) - point[i]) * _lift(t[i], nvars)
+                     for i in range(m)), Poly(nvars))
+            equations.append(reduce_mod_minpoly(f, mp))
+            eq_labels.append(f"slice orthogonal to {names[k]}")
+            slice_count += 1
+        how = (f"slice through X orthogonal to the {len(chosen)} independent trivial "
+               f"infinitesimal motions at X ({', '.join(names[k] for k in chosen)})")
+    else:
+        _check_pinning(fw)
+        how = f"pinned points {', '.join(fw.pinned)} (coordinates fixed)"
+
+    return PolySystem(tuple(equations), point, fw.field, labels, tuple(eq_labels), how,
+                      slice_count, fw.accuracy)
+
+
+def _within_accuracy(residual: Poly, fw: Framework) -> bool:
+    """For approximate coordinates: is the residual of an equation at X explained by
+    coordinate errors of size ``accuracy``?  The bound ``1000 * accuracy * (1 + c)^2`` with
+    ``c`` the largest coordinate covers a quadratic equation with moderate coefficients; it is
+    deliberately generous, since the numerical methods judge the data again."""
+    r = abs(approx_value(Poly(1, {(e[0],): c for e, c in residual.terms.items()}), fw.field))
+    c = max((abs(approx_value(x, fw.field)) for xs in fw.points.values() for x in xs), default=0.0)
+    return r <= 1000 * float(fw.accuracy) * (1 + c) ** 2
+
+
+def _check_pinning(fw: Framework) -> None:
+    """The pinned points must see every trivial motion that moves the framework."""
+    everything = independent_rows(trivial_motions(fw, list(fw.points)), fw.field)
+    seen = independent_rows(trivial_motions(fw, list(fw.pinned)), fw.field)
+    if len(seen) < len(everything):
+        need = "two distinct points" if fw.dimension == 2 else "three points not on a line"
+        raise DefinitionError(fw.file, "pinned",
+                              f"{', '.join(fw.pinned) or 'no point'} leave rigid motions of the "
+                              f"framework free (pin {need}, or leave out 'pinned')")
+
+
+def _equation_poly(fw: Framework, tree: Node, coord: dict[str, list[Poly]], nvars: int) -> Poly:
+    def leaf(n: Node) -> Poly:
+        if n[0] == "num":
+            return Poly.const(nvars, n[1])
+        if n[0] == "sqrt":
+            return _lift(fw.radicals[n], nvars)
+        axis, _, p = n[1].partition("_")
+        return coord[p]["xyz".index(axis)]
+
+    def divide(a: Poly, b: Poly) -> Poly:
+        if not b.uses_only([0]):
+            raise DefinitionError(fw.file, "equations", "can only divide by a number")
+        inv = inverse(Poly(1, {(e[0],): c for e, c in b.terms.items()}), fw.field)
+        return a * _lift(inv, nvars)
+
+    try:
+        return evaluate(tree, leaf, divide)
+    except ZeroDivisionError:
+        raise DefinitionError(fw.file, "equations", "division by zero") from None
+

@@ -1,0 +1,237 @@
+"""Reading and validating framework definition files (TOML).
+
+The format is a contract with users (README, "Definition files").  Every problem raises a
+:class:`~pipeline.errors.DefinitionError` naming the file, the field and the problem; nothing
+is sent to a computer algebra system before a file is valid.
+
+Rule for numbers: coordinates are exact.  TOML integers, strings with integers, fractions
+(``"3/7"``), decimal literals (``"0.25"`` is exactly 1/4) and radicals (``"sqrt(2)/2"``) are
+accepted; TOML floats (``0.5`` without quotes) are rejected, since a binary float is not the
+number its author meant.  The one exception: a file with ``accuracy = "1e-9"`` declares its
+coordinates approximate (known to within that absolute error); then TOML floats are taken
+as the decimal they print as, and only numerical methods run on it.
+"""
+
+from __future__ import annotations
+
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+from pipeline.algebra.expr import Node, names_in, parse, sqrt_nodes, walk
+from pipeline.algebra.numberfield import radical_field
+from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.errors import DefinitionError, ExpressionError
+from pipeline.frameworks.model import Expectation, Framework
+from pipeline.io.values import check_header, coordinate_tree, field_value, is_name, read_toml
+
+TOP_KEYS = {"name", "dimension", "source", "description", "pinned", "bars", "equations",
+            "points", "derived", "expect", "accuracy"}
+EXPECT_KEYS = {"flexion_order", "multiplicity", "source", "note"}
+COORDINATE_PREFIXES = ("x_", "y_", "z_")
+
+
+def _fail(file: str, fieldname: str, problem: str) -> DefinitionError:
+    return DefinitionError(file, fieldname, problem)
+
+
+def load_framework(path: str | Path) -> Framework:
+    """Read and validate a framework definition file."""
+    return framework_from_dict(read_toml(path), str(path))
+
+
+def framework_from_dict(data: dict[str, Any], file: str = "<input>") -> Framework:
+    """Validate parsed TOML data (see :func:`load_framework`)."""
+    name = check_header(file, data, TOP_KEYS)
+    dim = data.get("dimension")
+    if dim not in (2, 3) or isinstance(dim, bool):
+        raise _fail(file, "dimension", f"must be 2 or 3, got {dim!r}")
+    accuracy = _accuracy(file, data.get("accuracy"))
+
+    # points ---------------------------------------------------------------------------
+    pts = data.get("points")
+    if not isinstance(pts, dict) or not pts:
+        raise _fail(file, "points", "missing or empty table of point coordinates")
+    trees: dict[str, list[Node]] = {}
+    for p, coords in pts.items():
+        if not is_name(p):
+            raise _fail(file, f"points.{p}", "a point name must be letters, digits and _")
+        if not isinstance(coords, list):
+            raise _fail(file, f"points.{p}", f"expected a list of {dim} coordinates")
+        if len(coords) != dim:
+            raise _fail(file, f"points.{p}", f"expected {dim} coordinates, got {len(coords)}")
+        trees[p] = [coordinate_tree(file, f"points.{p}[{k}]", c, accuracy is not None)
+                    for k, c in enumerate(coords)]
+
+    # derived points -------------------------------------------------------------------
+    der_raw = data.get("derived", {})
+    if not isinstance(der_raw, dict):
+        raise _fail(file, "derived", "must be a table name = \"affine combination\"")
+    derived: dict[str, dict[str, Fraction]] = {}
+    point_index = {p: i for i, p in enumerate(pts)}
+    for d, text in der_raw.items():
+        where = f"derived.{d}"
+        if not is_name(d):
+            raise _fail(file, where, "a derived point name must be letters, digits and _")
+        if d in pts:
+            raise _fail(file, where, "name already used by a point")
+        if not isinstance(text, str):
+            raise _fail(file, where, 'expected a string such as "(M0 + M1)/2"')
+        derived[d] = _affine_combination(file, where, text, point_index)
+
+    # equations (parsed now, evaluated after the field is known) -----------------------
+    eq_raw = data.get("equations", [])
+    if not isinstance(eq_raw, list):
+        raise _fail(file, "equations", "must be a list of strings (each meaning '= 0')")
+    known = set(pts) | set(derived)
+    equations = []
+    for k, text in enumerate(eq_raw):
+        where = f"equations[{k}]"
+        if not isinstance(text, str):
+            raise _fail(file, where, "must be a string (a polynomial meaning '= 0')")
+        try:
+            tree = parse(text)
+        except ExpressionError as e:
+            raise _fail(file, where, f"cannot read {text!r}: {e}") from None
+        for n in sorted(names_in(tree)):
+            prefix, _, point = n.partition("_")
+            if n[:2] not in COORDINATE_PREFIXES[:dim] or point not in known:
+                allowed = "/".join(p + "P" for p in COORDINATE_PREFIXES[:dim])
+                raise _fail(file, where, f"unknown symbol {n!r} (use {allowed} for a point or "
+                                         "derived point P)")
+        for node in walk(tree):
+            if node[0] == "sqrt" and names_in(node[1]):
+                raise _fail(file, where, "sqrt may only be taken of a number")
+        equations.append((text, tree))
+
+    # the number field and the exact coordinates ----------------------------------------
+    radicals = [n for ts in trees.values() for t in ts for n in sqrt_nodes(t)]
+    radicals += [n for _, t in equations for n in sqrt_nodes(t)]
+    try:
+        fld, values = radical_field(radicals, 1)
+    except ExpressionError as e:
+        raise _fail(file, "points", str(e)) from None
+    points = {p: tuple(field_value(file, f"points.{p}[{k}]", t, values, fld)
+                       for k, t in enumerate(ts)) for p, ts in trees.items()}
+
+    # bars ---------------------------------------------------------------------------------
+    bars_raw = data.get("bars", [])
+    if not isinstance(bars_raw, list):
+        raise _fail(file, "bars", 'must be a list of pairs such as ["A", "B"]')
+    bars, seen = [], {}
+    fw_partial = Framework(file, name, dim, points, fld, derived, (), (), values, None, None)
+    for k, bar in enumerate(bars_raw):
+        where = f"bars[{k}]"
+        if not (isinstance(bar, list) and len(bar) == 2 and all(isinstance(b, str) for b in bar)):
+            raise _fail(file, where, f'expected a pair of names such as ["A", "B"], got {bar!r}')
+        p, q = bar
+        for n in (p, q):
+            if n not in known:
+                raise _fail(file, where, f"unknown point {n!r}")
+        key = frozenset((p, q))
+        if p == q:
+            raise _fail(file, where, f"joins {p!r} to itself")
+        if key in seen:
+            raise _fail(file, where, f"duplicate bar {p}-{q} (same as bars[{seen[key]}])")
+        seen[key] = k
+        xp, xq = fw_partial.coordinates(p), fw_partial.coordinates(q)
+        if all(reduce_mod_minpoly(a - b, fld.minpoly if fld else None).is_zero()
+               for a, b in zip(xp, xq)):
+            raise _fail(file, where, f"bar {p}-{q} has length zero ({p} and {q} coincide at X)")
+        bars.append((p, q))
+
+    # pinned -----------------------------------------------------------------------------
+    pinned = data.get("pinned")
+    if pinned is not None:
+        if not isinstance(pinned, list) or not all(isinstance(p, str) for p in pinned):
+            raise _fail(file, "pinned", "must be a list of point names")
+        for p in pinned:
+            if p not in pts:
+                raise _fail(file, "pinned", f"unknown point {p!r}" +
+                            (" (derived points cannot be pinned)" if p in derived else ""))
+        if len(set(pinned)) != len(pinned):
+            raise _fail(file, "pinned", "lists a point twice")
+        pinned = tuple(pinned)
+
+    expect = _expectation(file, data.get("expect"))
+    return Framework(file, name, dim, points, fld, derived, tuple(bars), tuple(equations),
+                     values, pinned, expect, data.get("source", ""), data.get("description", ""),
+                     accuracy)
+
+
+def _accuracy(file: str, raw: Any) -> Fraction | None:
+    """``accuracy``: a positive number below 1, as a string ("1e-9") or a TOML float."""
+    if raw is None:
+        return None
+    if isinstance(raw, bool) or not isinstance(raw, (str, float, int)):
+        raise _fail(file, "accuracy", f'expected a number such as "1e-9", got {raw!r}')
+    try:
+        value = Fraction(repr(raw) if isinstance(raw, float) else str(raw).strip())
+    except (ValueError, ZeroDivisionError):
+        raise _fail(file, "accuracy", f'cannot read {raw!r} (write it like "1e-9")') from None
+    if not 0 < value < 1:
+        raise _fail(file, "accuracy", f"must be between 0 and 1 (exclusive), got {raw!r}")
+    return value
+
+
+def _affine_combination(file: str, where: str, text: str, index: dict[str, int]) -> dict[str, Fraction]:
+    from pipeline.algebra.expr import evaluate
+
+    try:
+        tree = parse(text)
+    except ExpressionError as e:
+        raise _fail(file, where, f"cannot read {text!r}: {e}") from None
+    n = len(index)
+
+    def leaf(node: Node) -> Poly:
+        if node[0] == "num":
+            return Poly.const(n, node[1])
+        if node[0] == "sqrt":
+            raise ExpressionError("weights must be rational (no sqrt)")
+        if node[1] not in index:
+            raise ExpressionError(f"unknown point {node[1]!r} (derived points combine points)")
+        return Poly.var(n, index[node[1]])
+
+    def divide(a: Poly, b: Poly) -> Poly:
+        if not b.is_constant() or b.constant_value() == 0:
+            raise ExpressionError("can only divide by a nonzero number")
+        return a.scale(1 / b.constant_value())
+
+    try:
+        v = evaluate(tree, leaf, divide)
+    except ExpressionError as e:
+        raise _fail(file, where, f"cannot read {text!r}: {e}") from None
+    if v.total_degree() > 1 or (0,) * n in v.terms:
+        raise _fail(file, where, f"{text!r} is not a linear combination of points")
+    weights = {p: v.terms.get(tuple(int(j == i) for j in range(n)), Fraction(0)) for p, i in index.items()}
+    weights = {p: w for p, w in weights.items() if w}
+    if sum(weights.values()) != 1:
+        raise _fail(file, where, f"weights of {text!r} sum to {sum(weights.values())}, not 1 "
+                                 "(an affine combination is needed)")
+    return weights
+
+
+def _expectation(file: str, raw: Any) -> Expectation | None:
+    if raw is None:
+        return None
+    if not isinstance(raw, dict):
+        raise _fail(file, "expect", "must be a table")
+    unknown = sorted(set(raw) - EXPECT_KEYS)
+    if unknown:
+        raise _fail(file, f"expect.{unknown[0]}", f"unknown key (allowed: {', '.join(sorted(EXPECT_KEYS))})")
+    order = raw.get("flexion_order")
+    if order is not None and not (order == "inf" or (isinstance(order, int) and not isinstance(order, bool) and order >= 0)):
+        raise _fail(file, "expect.flexion_order", f'must be a non-negative integer or "inf", got {order!r}')
+    mult = raw.get("multiplicity")
+    if mult is not None and not (isinstance(mult, int) and not isinstance(mult, bool) and mult >= 1):
+        raise _fail(file, "expect.multiplicity", f"must be a positive integer, got {mult!r}")
+    if isinstance(order, int) and mult is not None and order != mult - 1:
+        raise _fail(file, "expect", f"flexion_order {order} is not multiplicity {mult} minus 1")
+    if order == "inf" and mult is not None:
+        raise _fail(file, "expect", 'a multiplicity cannot go with flexion_order "inf"')
+    if order is None and mult is not None:
+        order = mult - 1
+    source = raw.get("source")
+    if not isinstance(source, str) or not source.strip():
+        raise _fail(file, "expect.source", "published values need a citation")
+    return Expectation(order, mult, source)

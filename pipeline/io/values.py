@@ -1,0 +1,121 @@
+"""What every definition-file reader shares: reading the TOML, the header (``name``,
+``source``, ``description``), names, exact numbers (integers, fractions, decimals, radicals;
+binary floats only where a file declares ``accuracy``), and polynomial strings evaluated to
+field elements.  Every problem is a :class:`~pipeline.errors.DefinitionError` naming the file,
+the field and the problem."""
+
+from __future__ import annotations
+
+import re
+import tomllib
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+from pipeline.algebra.expr import Node, evaluate, names_in, parse, walk
+from pipeline.algebra.numberfield import NumberField, inverse
+from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.errors import DefinitionError, ExpressionError
+
+
+def _fail(file: str, fieldname: str, problem: str) -> DefinitionError:
+    return DefinitionError(file, fieldname, problem)
+
+
+def is_name(s: Any) -> bool:
+    return isinstance(s, str) and re.fullmatch(r"[A-Za-z_][A-Za-z0-9_]*", s) is not None
+
+
+def coordinate_tree(file: str, where: str, value: Any, approximate: bool = False) -> Node:
+    if isinstance(value, bool):
+        raise _fail(file, where, f"expected an exact number, got {value!r}")
+    if isinstance(value, int):
+        return ("num", Fraction(value))
+    if isinstance(value, float) and approximate:
+        if value != value or value in (float("inf"), float("-inf")):
+            raise _fail(file, where, f"{value!r} is not a number")
+        return ("num", Fraction(repr(value)))
+    if isinstance(value, float):
+        raise _fail(file, where, f"float {value!r} is not exact; write it as a string such as "
+                                 f'"{Fraction(value).limit_denominator(10**6)}" or "sqrt(2)/2"')
+    if isinstance(value, str):
+        try:
+            tree = parse(value)
+        except ExpressionError as e:
+            raise _fail(file, where, f"cannot read {value!r}: {e}") from None
+        if names_in(tree):
+            raise _fail(file, where, f"{value!r} is not a number (names are not allowed here)")
+        return tree
+    raise _fail(file, where, f"expected an exact number, got {type(value).__name__}")
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """The parsed TOML of a definition file; a problem reading it is a DefinitionError."""
+    file = str(path)
+    try:
+        raw = Path(path).read_bytes()
+    except OSError as e:
+        raise _fail(file, "", f"cannot read the file ({e.strerror})") from None
+    try:
+        return tomllib.loads(raw.decode("utf-8"))
+    except UnicodeDecodeError:
+        raise _fail(file, "", "not UTF-8 text") from None
+    except tomllib.TOMLDecodeError as e:
+        raise _fail(file, "", f"TOML syntax error: {e}") from None
+
+
+def check_header(file: str, data: dict[str, Any], allowed: set[str]) -> str:
+    """Unknown top-level keys, ``name`` (returned), ``source`` and ``description``."""
+    unknown = sorted(set(data) - allowed)
+    if unknown:
+        raise _fail(file, unknown[0], f"unknown key (allowed: {', '.join(sorted(allowed))})")
+    name = data.get("name")
+    if not isinstance(name, str) or not name.strip():
+        raise _fail(file, "name", "missing or not a non-empty string")
+    for key in ("source", "description"):
+        if key in data and not isinstance(data[key], str):
+            raise _fail(file, key, "must be a string")
+    return name
+
+
+def field_value(file: str, where: str, tree: Node, radicals: dict[Node, Poly],
+                 fld: NumberField | None, names: dict[str, int] | None = None,
+                 nvars: int = 1, what: str = "names") -> Poly:
+    """The exact value of ``tree``: a field element (variable 0 is the generator ``a``), or
+    with ``names`` a polynomial whose variable ``names[n]`` is the name n (``nvars`` variables
+    in all; ``radicals`` must have that many too).  Division only by field elements."""
+
+    def leaf(n: Node) -> Poly:
+        if n[0] == "num":
+            return Poly.const(nvars, n[1])
+        if n[0] == "name":
+            return Poly.var(nvars, names[n[1]])
+        return radicals[n]
+
+    def divide(a: Poly, b: Poly) -> Poly:
+        if not b.uses_only([0]):
+            raise _fail(file, where, f"division by an expression in the {what} (it must be a "
+                                     "polynomial in them)")
+        return a * inverse(b, fld)
+
+    try:
+        v = evaluate(tree, leaf, divide)
+    except ZeroDivisionError:
+        raise _fail(file, where, "division by zero") from None
+    return reduce_mod_minpoly(v, fld.minpoly if fld else None)
+
+
+def polynomial_tree(file: str, where: str, text: str, allowed: set[str], describe: str) -> Node:
+    """The parsed string ``text``: a polynomial in the names ``allowed`` (``describe`` says
+    what they are, for the message), ``sqrt`` only of numbers."""
+    try:
+        tree = parse(text)
+    except ExpressionError as e:
+        raise _fail(file, where, f"cannot read {text!r}: {e}") from None
+    bad = sorted(names_in(tree) - allowed)
+    if bad:
+        raise _fail(file, where, f"unknown symbol {bad[0]!r} ({describe})")
+    for node in walk(tree):
+        if node[0] == "sqrt" and names_in(node[1]):
+            raise _fail(file, where, "sqrt may only be taken of a number")
+    return tree

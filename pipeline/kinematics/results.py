@@ -1,0 +1,150 @@
+"""Result types of the local kinematic analysis (linkages and constraint-equation files):
+the cones K^k with their prime components, and :class:`LinkageResult`; and the translation of
+the back-end's cone data into them for people (``docs/background.md``, "Linkages")."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+from typing import Any
+
+from pipeline.linkages.model import Linkage
+
+DEFAULT_MAX_ORDER = 4
+
+
+@dataclass
+class ConeComponent:
+    """A prime component over the file's field (Q, Q(a), or Q(a)(p) with parameters; it may
+    be a union of conjugate components over C).  ``equations`` are for people (``x3``, the
+    user's parameter names); ``cas_equations`` are the back-end's own generators in
+    generated names, the only form sent back to a CAS."""
+
+    equations: list[str]
+    complex_dimension: int
+    real_dimension: int
+    real_how: str
+    cas_equations: list[str] = field(default_factory=list)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"equations": self.equations, "complex_dimension": self.complex_dimension,
+                "real_dimension": self.real_dimension, "real_dimension_by": self.real_how}
+
+
+@dataclass
+class Cone:
+    order: int
+    equations: list[str]
+    complex_dimension: int
+    real_dimension: int
+    components: list[ConeComponent]
+
+    def to_json(self) -> dict[str, Any]:
+        return {"order": self.order, "equations": self.equations,
+                "complex_dimension": self.complex_dimension, "real_dimension": self.real_dimension,
+                "components": [c.to_json() for c in self.components]}
+
+
+@dataclass
+class LinkageResult:
+    """Everything ``flexion linkage`` reports for one file (keys in the README)."""
+
+    file: str
+    name: str
+    field: str
+    joints: int
+    cycles: list[list[str]]
+    rank_j: int
+    delta_diff: int
+    mobility: dict[str, int]
+    status: str = "ok"
+    message: str = ""
+    cones: list[Cone] = field(default_factory=list)
+    kappa: int | None = None
+    kappa_proven: bool | None = None
+    if_stable: dict[str, Any] | None = None
+    delta_loc: int | None = None
+    shaky_order: int | None = None
+    c_space_singularity: bool | None = None
+    kinematic_singularity: bool | str | None = None
+    underconstrained: bool | str | None = None
+    constraint_singularity: bool = False
+    input_singularity: bool | str | None = None
+    output_singularity: bool | str | None = None
+    rank_strata: list = field(default_factory=list)
+    overconstrained: bool | str | None = None
+    rank_deficient: bool | str | None = None
+    kind: str = "linkage"            # or "constraints" (a constraint-equation file)
+    variables: list[str] = field(default_factory=list)
+    complex_local_dimension: int | None = None
+    plane_curve: Any = None
+    proof: str = ""
+    isolated: bool = False           # q proven to be an isolated point of V
+    strata_seconds: float = 0.0      # of ``seconds``: the rank strata (for the benchmark)
+    parameters: list[str] = field(default_factory=list)
+    backend: str = ""
+    seconds: float = 0.0
+    evidence: list[str] = field(default_factory=list)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "kind": self.kind, "variables": self.variables, "parameters": self.parameters,
+            "file": self.file, "name": self.name, "field": self.field, "joints": self.joints,
+            "cycles": self.cycles,
+            "rank_J": self.rank_j, "delta_diff": self.delta_diff, "mobility_ckg": self.mobility,
+            "status": self.status, "message": self.message,
+            "cones": [c.to_json() for c in self.cones], "kappa": self.kappa,
+            "kappa_proven": self.kappa_proven, "if_stable": self.if_stable,
+            "delta_loc": self.delta_loc, "shaky_order": self.shaky_order,
+            "c_space_singularity": self.c_space_singularity,
+            "kinematic_singularity": self.kinematic_singularity,
+            "underconstrained": self.underconstrained,
+            "constraint_singularity": self.constraint_singularity,
+            "input_singularity": self.input_singularity,
+            "output_singularity": self.output_singularity,
+            "rank_strata": [s.to_json() for s in self.rank_strata],
+            "overconstrained": self.overconstrained, "rank_deficient": self.rank_deficient,
+            "complex_local_dimension": self.complex_local_dimension,
+            "plane_curve": None if self.plane_curve is None else self.plane_curve.to_json(),
+            "proof": self.proof, "isolated": self.isolated,
+            "backend": self.backend, "seconds": round(self.seconds, 4), "evidence": self.evidence,
+        }
+
+
+def cones_from_data(data: list, evidence: list[str] | None = None, label: str = "",
+                    lk: Linkage | None = None) -> list[Cone]:
+    """:class:`Cone` objects from the back-end's cone data (and a line of evidence each).
+    With a linkage with symbolic parameters, the names are the user's and the generator
+    relation of a number field (no joint rate in it) is left out."""
+    parametric = lk is not None and bool(lk.parameters)
+    rename = (lambda g: parametric_pretty_generator(g, lk)) if parametric else pretty_generator  # noqa: E731
+    keep = (lambda g: "x(" in g) if parametric else (lambda g: True)  # noqa: E731
+    nonlinear = ("upper bound: the complex dimension (symbolic parameters, realrad not run)"
+                 if parametric else "real radical (realrad)")
+    linear = "linear over the reals" + (" (generic parameters)" if parametric else "")
+    cones = []
+    for c in data:
+        comps = [ConeComponent([rename(g) for g in gens if keep(g)], cd, rd,
+                               linear if lin else nonlinear, list(gens))
+                 for cd, rd, lin, gens in c.components]
+        cones.append(Cone(c.order, [rename(g) for g in c.generators if keep(g)],
+                          c.complex_dimension, c.real_dimension, comps))
+        if evidence is not None:
+            evidence.append(f"K^{c.order}{label}: real dimension {c.real_dimension} (complex "
+                            f"{c.complex_dimension}), {len(comps)} prime component(s) over the "
+                            "field of the file"
+                            + (f"; same real points as K^{c.order - 1}{label}"
+                               if c.same_as_previous else ""))
+    return cones
+
+
+def pretty_generator(gen: str) -> str:
+    """Singular's ``x(3)`` as ``x3``."""
+    return re.sub(r"x\((\d+)\)", r"x\1", gen)
+
+
+def parametric_pretty_generator(gen: str, lk: Linkage) -> str:
+    """``x(3)`` as ``x3``, ``p(i)`` as the i-th parameter's name, ``a`` as the generator's
+    display name (display only; these strings never go back to a CAS)."""
+    text = re.sub(r"\ba\b", lk.generator_display(), pretty_generator(gen))
+    return re.sub(r"p\((\d+)\)", lambda m: lk.parameters[int(m.group(1)) - 1], text)

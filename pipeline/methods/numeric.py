@@ -1,0 +1,97 @@
+"""Numerical methods: homotopy continuation (``numeric``) and the dual space (``dual``).
+
+``numeric`` (seed 001: "by a slight perturbation of the system of equations one also
+obtains 6 solutions in the neighborhood of X"): the perturbation count of
+:func:`~pipeline.methods.homotopy.perturbation_count`.  A count cannot decide infinity (a
+positive-dimensional component breaks up under perturbation), so a system with fewer
+equations than unknowns, or a count that finds no cluster, is handed to the numerical local
+dimension test; when that finds a curve through X, the real-branch check says whether a real
+flex passes through X ("real flex", "complex only", "not decided").
+
+``dual``: the numerical local multiplicity of :func:`~pipeline.methods.dual_space.local_multiplicity`
+(Macaulay inverse system by Mourrain's integration method), with its Hilbert function.  It
+works where X is only known in floating point (definition files with ``accuracy``).
+
+Both report their tolerances in the evidence (``docs/background.md``, "Numerical methods").
+"""
+
+from __future__ import annotations
+
+import time
+
+from pipeline.methods.dual_space import local_multiplicity
+from pipeline.methods.homotopy import (
+    local_dimension_test,
+    perturbation_count,
+    real_branch_check,
+)
+from pipeline.methods.results import MethodResult
+from pipeline.systems.floatsystem import float_system
+from pipeline.systems.polysystem import PolySystem
+
+REAL_BRANCH_WORDS = {"real-flex": "real flex", "complex-only": "complex only",
+                     "not-decided": "not decided"}
+
+
+def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
+    """Perturbation count; local dimension test and real-branch check for a curve through X."""
+    start = time.perf_counter()
+    fs = float_system(system)
+    evidence: list[str] = []
+    # at most 15 solves: 6 for the perturbation count (3 eps x 2 seeds), 3 for the local
+    # dimension test, 6 for the real-branch check (3 deltas x 2 signs); the limit is per solve
+    per_solve = max(2.0, timeout / 15)
+    count = None
+    if len(fs.polys) == fs.m:
+        count = perturbation_count(fs, timeout=per_solve)
+        evidence += [f"perturbation count: {e}" for e in count.evidence]
+        backend = count.version
+        if count.status == "ok" and count.count:
+            evidence.append(f"perturbation count: {count.count} solutions converge to X, the same "
+                            "for every eps and seed")
+            return MethodResult("numeric", f"PHCpack {backend}".strip(), multiplicity=count.count,
+                                local_dimension=0, seconds=time.perf_counter() - start,
+                                evidence=evidence)
+        evidence.append(f"perturbation count: {count.status}" +
+                        (f" ({count.message})" if count.message else ""))
+    else:
+        evidence.append(f"perturbation count: not run ({len(fs.polys)} equations for {fs.m} "
+                        "unknowns: the system is not square, so X cannot be isolated in a "
+                        "square perturbation; a count could not decide infinity anyway)")
+    dim = local_dimension_test(fs, timeout=per_solve)
+    evidence += [f"local dimension: {e}" for e in dim.evidence]
+    backend = f"PHCpack {dim.version}".strip()
+    seconds = time.perf_counter() - start
+    if dim.status == "positive-dimensional":
+        real = real_branch_check(fs, timeout=per_solve)
+        evidence += [f"real branch: {e}" for e in real.evidence]
+        result = MethodResult("numeric", backend, infinite=True, local_dimension=None,
+                              seconds=time.perf_counter() - start, evidence=evidence,
+                              real_branch=REAL_BRANCH_WORDS.get(real.status, "not decided"))
+        return result
+    status = "not-decided"
+    why = (f"the perturbation count gave {count.status}" if count else "no perturbation count")
+    return MethodResult("numeric", backend, status=status, seconds=seconds, evidence=evidence,
+                        message=f"{why}, and the local dimension test says {dim.status}"
+                                + (f" ({dim.message})" if dim.message else ""))
+
+
+def dual_method(system: PolySystem, timeout: float) -> MethodResult:
+    """Numerical local multiplicity by the dual space, with the Hilbert function."""
+    fs = float_system(system)
+    res = local_multiplicity(fs.polys, fs.point, fs.accuracy, timeout=min(timeout, 60.0))
+    evidence = [f"tolerance {res.tolerance:.3g} (from the data accuracy {fs.accuracy:.2g}), "
+                f"smallest gap {res.gap:.3g}"] + list(res.evidence)
+    if res.status == "isolated":
+        evidence.append(f"dual space stabilised: Hilbert function {res.hilbert_function}, "
+                        f"depth {res.depth}, multiplicity {res.multiplicity}")
+        return MethodResult("dual", "numpy", multiplicity=res.multiplicity, local_dimension=0,
+                            seconds=res.seconds, evidence=evidence)
+    messages = {"not-stabilised": "the dual space did not stabilise within the caps: X may lie "
+                                  "on a positive-dimensional component (this method cannot "
+                                  "decide infinity)",
+                "not-decided": "a rank decision had no clear singular-value gap",
+                "not-a-zero": "X is not a zero of the system within the tolerance"}
+    return MethodResult("dual", "numpy", status=res.status if res.status != "not-stabilised"
+                        else "not-decided", seconds=res.seconds, evidence=evidence,
+                        message=messages.get(res.status, res.status))

@@ -1,0 +1,70 @@
+"""The flexion-order methods by name, and running several of them on one system.
+
+Each method is a function ``(system, timeout) -> MethodResult`` that answers or says why it
+could not; the methods are independent, so their agreement is a cross-check
+(``docs/architecture.md``, "How a method is registered").  The method modules are imported on
+first use: the exact methods never import numpy.
+"""
+
+from __future__ import annotations
+
+from typing import Sequence
+
+from pipeline.methods.results import FlexionResult, MethodResult
+from pipeline.systems.polysystem import PolySystem
+
+METHODS = ("local", "global", "global-m2", "uresultant", "numeric", "dual")
+EXACT_METHODS = METHODS[:4]
+METHOD_CHOICES = {m: (m,) for m in METHODS}
+METHOD_CHOICES["all"] = METHODS
+METHOD_CHOICES["exact"] = EXACT_METHODS
+
+
+def run_method(method: str, system: PolySystem, timeout: float) -> MethodResult:
+    """The answer of the method named ``method`` (one of :data:`METHODS`) on ``system``."""
+    if method == "local":
+        from pipeline.methods.exact_local import local_method
+        return local_method(system, timeout)
+    if method in ("global", "global-m2"):
+        from pipeline.methods.exact_global import global_method
+        return global_method(system, timeout, method)
+    if method == "uresultant":
+        from pipeline.methods.uresultant import uresultant_method
+        return uresultant_method(system, timeout)
+    if method == "numeric":
+        from pipeline.methods.numeric import numeric_method
+        return numeric_method(system, timeout)
+    if method == "dual":
+        from pipeline.methods.numeric import dual_method
+        return dual_method(system, timeout)
+    raise ValueError(f"method: unknown method {method!r} (one of {', '.join(METHODS)})")
+
+
+def methods_named(methods: str | Sequence[str]) -> tuple[str, ...]:
+    """``"local"``, ``"all"``, ``"exact"`` or a sequence of method names, as a tuple of names.
+
+    >>> methods_named("exact")
+    ('local', 'global', 'global-m2', 'uresultant')
+    >>> methods_named(["dual", "local"])
+    ('dual', 'local')
+    """
+    names = METHOD_CHOICES.get(methods) if isinstance(methods, str) else tuple(methods)
+    if names is None:
+        raise ValueError(f"methods: unknown method {methods!r} (one of "
+                         f"{', '.join(sorted(METHOD_CHOICES))})")
+    bad = [m for m in names if m not in METHODS]
+    if bad or not names:
+        raise ValueError(f"methods: unknown method {bad[0] if bad else '(none given)'!r} "
+                         f"(one of {', '.join(METHODS)})")
+    return names
+
+
+def flexion_order_of_system(file: str, name: str, system: PolySystem,
+                            methods: tuple[str, ...] = METHODS,
+                            timeout: float = 120.0) -> FlexionResult:
+    """Run ``methods`` independently on ``system`` at its point X and gather their answers
+    (``file`` and ``name`` say where the system came from, for the report)."""
+    results = [run_method(m, system, timeout) for m in methods]
+    field = "Q" if system.field is None else f"Q(a), a = {system.field.generator}"
+    return FlexionResult(file, name, system.m, len(system.equations), field,
+                         system.trivial_motions, results)

@@ -1,0 +1,188 @@
+"""The second part of the main job: every linkage and constraint-equation file under a
+folder with published values (``[expect]``), analysed by ``flexion linkage`` and compared
+value by value: delta_diff, delta_loc, the shakiness order, the singularity statements and
+the printed cones (as sets over C, :func:`pipeline.reports.published_cones.same_component_sets`).
+
+A published delta_loc or singularity statement is compared with the proven value, or, when
+the tool gives it only under ``C^K V = K^kappa``, with that value (the row says so: "if
+stable").  Files with symbolic parameters are analysed up to their highest published cone
+(higher orders over Q(a, b) can take minutes).
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable
+
+from pipeline.backends.runner import CasError
+from pipeline.errors import DefinitionError
+from pipeline.io.cspace_file import cspace_from_dict, is_cspace_data
+from pipeline.io.linkage_file import linkage_from_dict
+from pipeline.kinematics.cones import linkage_analysis
+from pipeline.kinematics.cspace import cspace_analysis
+from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult
+from pipeline.linkages.model import SINGULARITY_FLAGS
+from pipeline.reports.published_cones import same_component_sets
+from pipeline.reports.text import table
+
+
+@dataclass
+class KinematicCheck:
+    """One published value against the computed one: ``ok`` is True, False, or None when the
+    tool does not decide the value (it says why in ``computed``)."""
+
+    what: str
+    published: Any
+    computed: Any
+    ok: bool | None
+    note: str = ""
+
+    def to_json(self) -> dict[str, Any]:
+        return {"what": self.what, "published": self.published, "computed": self.computed,
+                "ok": self.ok, "note": self.note}
+
+
+@dataclass
+class KinematicRow:
+    file: str
+    name: str
+    source: str
+    result: LinkageResult | None
+    checks: list[KinematicCheck] = field(default_factory=list)
+    error: str = ""
+
+    @property
+    def status(self) -> str:
+        """``INVALID``, ``MISMATCH`` (a value differs), ``NOT DECIDED`` (the tool leaves a
+        published value open, saying why; not a failure) or ``ok``."""
+        if self.result is None:
+            return "INVALID"
+        if any(c.ok is False for c in self.checks):
+            return "MISMATCH"
+        if any(c.ok is None for c in self.checks):
+            return "NOT DECIDED"
+        return "ok"
+
+    @property
+    def failed(self) -> bool:
+        return self.status in ("INVALID", "MISMATCH")
+
+    def to_json(self) -> dict[str, Any]:
+        return {"file": self.file, "name": self.name, "source": self.source,
+                "status": self.status, "error": self.error,
+                "checks": [c.to_json() for c in self.checks],
+                "result": self.result.to_json() if self.result else None}
+
+
+def kinematic_reference_files(root: str | Path) -> list[Path]:
+    """Linkage (``[[joints]]``) and constraint-equation (``variables``) files under ``root``
+    with an ``[expect]`` table."""
+    out = []
+    for path in sorted(Path(root).rglob("*.toml")):
+        try:
+            data = tomllib.loads(path.read_text())
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError):
+            continue  # the framework part reports unreadable files
+        if "expect" in data and ("joints" in data or is_cspace_data(data)):
+            out.append(path)
+    return out
+
+
+def _value(res: LinkageResult, key: str) -> tuple[Any, str]:
+    """The proven value of ``key``, else the value under C^K V = K^kappa (noted)."""
+    v = getattr(res, key)
+    if key in ("delta_loc", "shaky_order"):
+        return v, "" if res.kappa_proven else "if stable"
+    if isinstance(v, bool):
+        return v, ""
+    if res.if_stable and key in res.if_stable:
+        return res.if_stable[key], "if stable"
+    return v, ""
+
+
+def check_kinematic_file(path: Path, timeout: float = 300.0) -> KinematicRow:
+    """Analyse one file and compare every published value (module docstring)."""
+    try:
+        data = tomllib.loads(path.read_text())
+        if is_cspace_data(data):
+            model = cspace_from_dict(data, str(path))
+            res = cspace_analysis(model, DEFAULT_MAX_ORDER, timeout)
+            cones, flags = [], ("c_space_singularity", "kinematic_singularity")
+        else:
+            model = linkage_from_dict(data, str(path))
+            cones, flags = model.expect.cones, SINGULARITY_FLAGS
+            order = max((c.order for c in cones), default=DEFAULT_MAX_ORDER) \
+                if model.parameters else DEFAULT_MAX_ORDER
+            res = linkage_analysis(model, order, timeout)
+    except DefinitionError as e:
+        return KinematicRow(str(path), path.stem, "", None, error=str(e))
+    exp = model.expect
+    row = KinematicRow(str(path), model.name, exp.source, res)
+    acceptable = res.status == "ok" or (getattr(model, "parameters", ()) and
+                                        res.status == "not-stabilised")
+    if not acceptable:
+        row.checks.append(KinematicCheck("analysis", "ok", res.status, False, res.message))
+        return row
+    for key in ("delta_diff", "delta_loc", "shaky_order") + flags:
+        published = getattr(exp, key)
+        if published is None:
+            continue
+        computed, note = _value(res, key) if key != "delta_diff" else (res.delta_diff, "")
+        if isinstance(computed, str) or computed is None:
+            row.checks.append(KinematicCheck(key, published, "not decided", None,
+                                             str(computed or "")[:200]))
+            continue
+        row.checks.append(KinematicCheck(key, published, computed, computed == published
+                                         and type(computed) is type(published), note))
+    by_order = {c.order: c for c in res.cones}
+    for pub in cones:
+        # the computation stops after the first cone {0}: every higher cone is {0} too
+        cone = by_order.get(pub.order, res.cones[-1] if res.cones else None)
+        if cone is None or (pub.order not in by_order and cone.real_dimension != 0):
+            row.checks.append(KinematicCheck(f"K^{pub.order}", "printed", "not computed", False))
+            continue
+        try:
+            same = same_component_sets(model, pub.components, cone.components)
+        except CasError as e:
+            row.checks.append(KinematicCheck(f"K^{pub.order}", "printed", "not compared", False,
+                                             str(e)))
+            continue
+        row.checks.append(KinematicCheck(f"K^{pub.order}", f"{len(pub.components)} component(s)",
+                                         f"{len(cone.components)} component(s)", same,
+                                         "" if same else "different sets over C"))
+    return row
+
+
+def run_kinematic_regression(root: str | Path, timeout: float = 300.0,
+                             progress: Callable[[str], None] | None = None) -> list[KinematicRow]:
+    files = kinematic_reference_files(root)
+    rows = []
+    for i, path in enumerate(files, 1):
+        if progress:
+            progress(f"[linkage {i}/{len(files)}] {path}")
+        rows.append(check_kinematic_file(path, timeout))
+    return rows
+
+
+def kinematic_regression_text(rows: list[KinematicRow]) -> str:
+    body = []
+    for r in rows:
+        checks = "; ".join(f"{c.what} {c.computed}"
+                           + (f" ({c.note})" if c.note and c.ok is not None else "")
+                           + ("" if c.ok else f" (published {c.published})") for c in r.checks)
+        seconds = f"{r.result.seconds:.2f}" if r.result else "-"
+        body.append([Path(r.file).name, seconds, checks or r.error, r.status])
+    lines = [table(body, ["file", "seconds", "published values, computed", "verdict"])]
+    for r in rows:
+        if r.error:
+            lines.append(f"{r.file}: {r.error}")
+    bad = [r for r in rows if r.failed]
+    open_ = [r for r in rows if r.status == "NOT DECIDED"]
+    lines.append(f"{len(rows) - len(bad)} of {len(rows)} linkage and constraint files agree with "
+                 "their published values" + ("" if not bad else "; not ok: " + ", ".join(
+                     f"{Path(r.file).name} ({r.status})" for r in bad))
+                 + ("" if not open_ else "; some values not decided by the tool in "
+                    + ", ".join(Path(r.file).name for r in open_)))
+    return "\n".join(lines)

@@ -1,0 +1,69 @@
+"""Comparing published cones with computed ones, as sets over C (seed 000's printed cones
+are lists of generators whose radicals are the components).
+
+:func:`same_component_sets` decides, in Singular, whether every published component equals
+one computed prime and vice versa: the radical of each published ideal against each computed
+prime, both ways.  Published equations are parsed trees of the definition file (printed from
+the numbers parsed there); computed components come back as the tool prints them and are
+turned back into generated names.
+"""
+
+from __future__ import annotations
+
+from pipeline.algebra.expr import Node, evaluate
+from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.backends import singular
+from pipeline.linkages.model import Linkage
+
+
+def published_text(lk: Linkage, tree: Node) -> str:
+    """A published equation as Singular text in ``x(1..n)`` over Q(a), the parameters as
+    ``p(1..m)``."""
+    m = len(lk.parameters)
+    nv = 1 + m + lk.n
+    index = {name: 1 + i for i, name in enumerate(lk.parameters)}
+
+    def leaf(node: Node) -> Poly:
+        if node[0] == "num":
+            return Poly.const(nv, node[1])
+        if node[0] == "sqrt":
+            v = lk.radicals[node]
+            return Poly(nv, {tuple(e) + (0,) * (nv - len(e)): c for e, c in v.terms.items()})
+        if node[1] in index:
+            return Poly.var(nv, index[node[1]])
+        return Poly.var(nv, m + int(node[1][1:]))
+
+    p = evaluate(tree, leaf, lambda a, b: a.scale(1 / b.constant_value()))
+    p = reduce_mod_minpoly(p, lk.field.minpoly if lk.field else None)
+    return p.format(lk.cas_names() + [f"x({i})" for i in range(1, lk.n + 1)])
+
+
+def same_component_sets(lk: Linkage, published, computed, timeout: float = 60.0) -> bool:
+    """Do the published components (each a tuple of ``(text, tree)`` equations) and the
+    computed ones (:class:`~pipeline.kinematics.cones.ConeComponent`) define the same
+    sets over C?  With parameters: over Q(p), the field generator a variable whose minimal
+    polynomial is added to every ideal."""
+    mp = "" if lk.field is None else lk.field.minpoly_poly(1).format(["a"])
+    if lk.parameters:
+        variables = f"x(1..{lk.n})" + (",a" if mp else "")
+        ring = f"ring R = (0,p(1..{len(lk.parameters)})),({variables}),dp;\n"
+        extra = f", {mp}" if mp else ""
+    else:
+        ring = f"ring R = {'0' if lk.field is None else '(0,a)'},(x(1..{lk.n})),dp;\n"
+        if mp:
+            ring += f"minpoly = {mp};\n"
+        extra = ""
+    script = 'LIB "primdec.lib";\n' + ring + "int ok = 1; int found; int i; int j;\n"
+    script += "list pub;\n" + "".join(
+        f"pub[{i + 1}] = std(radical(ideal({', '.join(published_text(lk, t) for _, t in comp)}{extra})));\n"
+        for i, comp in enumerate(published))
+    script += "list com;\n"
+    gens = [", ".join(c.cas_equations) or "0" for c in computed]
+    script += "".join(f"com[{i + 1}] = std(ideal({g}{extra}));\n" for i, g in enumerate(gens))
+    script += ("if (size(pub) != size(com)) { ok = 0; }\n"
+               "for (i = 1; i <= size(pub); i++) { found = 0;\n"
+               "  for (j = 1; j <= size(com); j++) {\n"
+               "    if (size(reduce(pub[i], com[j])) == 0 && size(reduce(com[j], pub[i])) == 0) { found = 1; } }\n"
+               "  if (!found) { ok = 0; } }\n"
+               'print("@@same " + string(ok));\n')
+    return singular.run(script, timeout).one("same") == "1"

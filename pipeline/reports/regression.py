@@ -1,0 +1,118 @@
+"""The main job: every definition file under a folder that carries published values
+(``[expect]``), analysed by every method and compared with the published flexion order."""
+
+from __future__ import annotations
+
+import sys
+import tomllib
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from pipeline.api import flexion_order
+from pipeline.errors import DefinitionError
+from pipeline.io.framework_file import load_framework
+from pipeline.methods.registry import METHODS
+from pipeline.methods.results import FlexionResult
+from pipeline.reports.text import answer_text, table
+
+
+@dataclass
+class RegressionRow:
+    """One reference file: the published value, the computed result, and the verdict."""
+
+    file: str
+    name: str
+    published: int | str | None
+    source: str
+    result: FlexionResult | None
+    error: str = ""
+
+    @property
+    def mismatches(self) -> list[str]:
+        if self.result is None:
+            return []
+        return [m.method for m in self.result.answers if m.flexion_order != self.published]
+
+    @property
+    def status(self) -> str:
+        if self.result is None:
+            return "INVALID"
+        if self.mismatches:
+            return "MISMATCH"
+        if not self.result.answers:
+            return "NO ANSWER"
+        return "ok"
+
+    def to_json(self) -> dict[str, Any]:
+        return {"file": self.file, "name": self.name, "published_flexion_order": self.published,
+                "source": self.source, "status": self.status, "error": self.error,
+                "mismatching_methods": self.mismatches,
+                "result": self.result.to_json() if self.result else None}
+
+
+def reference_files(root: str | Path) -> list[Path]:
+    """Framework definition files under ``root`` (recursively) that have an ``[expect]``
+    table (linkage files, with ``[[joints]]``, and constraint-equation files, with
+    ``variables``, are the job of :mod:`pipeline.reports.kinematic_regression`)."""
+    out = []
+    for path in sorted(Path(root).rglob("*.toml")):
+        try:
+            data = tomllib.loads(path.read_text())
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError):
+            out.append(path)  # reported as INVALID by run_regression
+            continue
+        if "expect" in data and "joints" not in data and "variables" not in data:
+            out.append(path)  # linkage and constraint files: pipeline.reports.kinematic_regression
+    return out
+
+
+def run_regression(root: str | Path, methods: tuple[str, ...] = METHODS, timeout: float = 300.0,
+                   progress: Callable[[str], None] | None = None) -> list[RegressionRow]:
+    files = reference_files(root)
+    rows = []
+    for i, path in enumerate(files, 1):
+        if progress:
+            progress(f"[{i}/{len(files)}] {path}")
+        try:
+            fw = load_framework(path)
+        except DefinitionError as e:
+            rows.append(RegressionRow(str(path), path.stem, None, "", None, str(e)))
+            continue
+        exp = fw.expect
+        rows.append(RegressionRow(str(path), fw.name, exp.flexion_order, exp.source,
+                                  flexion_order(fw, methods, timeout)))
+    return rows
+
+
+def regression_text(rows: list[RegressionRow], methods: tuple[str, ...] = METHODS) -> str:
+    header = ["file", "published"] + [f"{m} (s)" for m in methods] + ["verdict"]
+    body = []
+    for r in rows:
+        cells = [Path(r.file).name, "-" if r.published is None else str(r.published)]
+        by_method = {m.method: m for m in (r.result.methods if r.result else [])}
+        for m in methods:
+            mr = by_method.get(m)
+            if mr is None:
+                cells.append("-")
+            else:
+                ans = str(mr.flexion_order) if mr.answered else answer_text(mr)
+                cells.append(f"{ans} ({mr.seconds:.2f})")
+        cells.append(r.status)
+        body.append(cells)
+    lines = [table(body, header)]
+    for r in rows:
+        if r.error:
+            lines.append(f"{r.file}: {r.error}")
+        for m in (r.result.methods if r.result else []):
+            if m.message:
+                lines.append(f"{Path(r.file).name} [{m.method}]: {m.message}")
+    bad = [r for r in rows if r.status != "ok"]
+    lines.append(f"{len(rows) - len(bad)} of {len(rows)} reference files agree with the "
+                 "published flexion order" + ("" if not bad else
+                 "; not ok: " + ", ".join(f"{Path(r.file).name} ({r.status})" for r in bad)))
+    return "\n".join(lines)
+
+
+def progress_to_stderr(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)

@@ -1,0 +1,98 @@
+"""The polynomial system that every back-end receives.
+
+A :class:`PolySystem` is the whole interface between models and computer algebra: unknowns
+``z_1..z_m`` (names generated here), exact equations in ``Q(a)[z_1..z_m]`` and the
+configuration ``X`` whose flexion order is asked for.  Labels are for people only; no label
+and no string from a definition file is ever printed into a CAS script.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+
+from pipeline.algebra.numberfield import NumberField, is_zero
+from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+
+
+@dataclass(frozen=True)
+class PolySystem:
+    """Equations ``f_1 = ... = f_l = 0`` in unknowns ``z_1..z_m`` over ``Q`` or ``Q(a)``.
+
+    Polynomials have ``m + 1`` variables: variable 0 is the field generator ``a`` (absent
+    when ``field`` is ``None``), variable ``i`` is ``z_i``.  ``point`` holds the coordinates of
+    ``X`` as field elements.
+
+    The last ``slice_equations`` equations are the linear slice that removes the trivial
+    motions (not physical constraints; a perturbation count leaves them alone).
+    ``accuracy`` is ``None`` for exact input; otherwise the coordinates of the definition file
+    are approximate to within ``accuracy``, the equations were built from them as if exact, and
+    only numerical methods may be run.
+    """
+
+    equations: tuple[Poly, ...]
+    point: tuple[Poly, ...]
+    field: NumberField | None
+    unknown_labels: tuple[str, ...]
+    equation_labels: tuple[str, ...]
+    trivial_motions: str = ""
+    slice_equations: int = 0
+    accuracy: Fraction | None = None
+
+    @property
+    def m(self) -> int:
+        return len(self.point)
+
+    @property
+    def exact(self) -> bool:
+        return self.accuracy is None
+
+    @property
+    def constraint_count(self) -> int:
+        """Number of physical constraints (bars and extra equations), before the slice."""
+        return len(self.equations) - self.slice_equations
+
+    @property
+    def nvars(self) -> int:
+        return self.m + 1
+
+    def cas_names(self) -> list[str]:
+        """Generated variable names: ``a`` for the field generator, then ``z1..zm``."""
+        return ["a"] + [f"z{i}" for i in range(1, self.m + 1)]
+
+    def unknown_names(self) -> list[str]:
+        return self.cas_names()[1:]
+
+    def minpoly_text(self) -> str | None:
+        """The minimal polynomial of ``a`` in CAS syntax, or ``None`` over Q."""
+        if self.field is None:
+            return None
+        return self.field.minpoly_poly(self.nvars).format(self.cas_names())
+
+    def equation_texts(self) -> list[str]:
+        names = self.cas_names()
+        return [reduce_mod_minpoly(f, self._minpoly()).format(names) for f in self.equations]
+
+    def point_texts(self) -> list[str]:
+        names = self.cas_names()
+        return [reduce_mod_minpoly(x, self._minpoly()).format(names) for x in self.point]
+
+    def maximal_ideal_texts(self) -> list[str]:
+        """Generators ``z_i - X_i`` of the maximal ideal of ``X`` (over ``Q(a)``)."""
+        names = self.cas_names()
+        return [
+            reduce_mod_minpoly(Poly.var(self.nvars, i + 1) - x, self._minpoly()).format(names)
+            for i, x in enumerate(self.point)
+        ]
+
+    def residuals(self) -> list[Poly]:
+        """``f_j(X)`` for every equation, as field elements."""
+        values = [None] + list(self.point)
+        mp = self._minpoly()
+        return [reduce_mod_minpoly(f.substitute(values), mp) for f in self.equations]
+
+    def satisfied_at_point(self) -> bool:
+        return all(is_zero(r, self.field) for r in self.residuals())
+
+    def _minpoly(self):
+        return self.field.minpoly if self.field else None
