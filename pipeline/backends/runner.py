@@ -70,9 +70,15 @@ class CasOutput:
 
 
 def scripts_dir() -> Path:
-    """The ``m2scripts/`` folder (Singular libraries and Macaulay2 scripts)."""
+    """The folder of the Singular libraries and the Macaulay2 file: ``$FLEXION_M2SCRIPTS`` if
+    set, else the copy installed with the package (``pipeline/m2scripts`` in a wheel), else
+    the repository's ``m2scripts/`` (a source checkout or an editable install)."""
     env = os.environ.get("FLEXION_M2SCRIPTS")
-    return Path(env) if env else Path(__file__).resolve().parents[2] / "m2scripts"
+    if env:
+        return Path(env)
+    here = Path(__file__).resolve().parents[1]
+    installed = here / "m2scripts"
+    return installed if (installed / "flexion.lib").is_file() else here.parent / "m2scripts"
 
 
 def parse_tags(stdout: str) -> dict[str, list[str]]:
