@@ -36,7 +36,7 @@ isolatedBySaturation = (I, mX) -> (
 --   NOTE:    the 3-step algorithm of seed 001, with step 2 decided by saturation; only the
 --            part of I at X, Q = I : (I : mX^infinity)^infinity, is decomposed by
 --            primaryDecomposition (the decomposition of the whole ideal can take far longer:
---            DESIGN.md section 3).
+--            docs/backends.md, "Macaulay2").
 --   EXAMPLE: R = QQ[x,y]; globalMultiplicity(ideal((x+1)^2+y^2-1, (x-1)^2+y^2-1), ideal(x,y))
 --            -- "mult" => 2 (the flat triangle)
 globalMultiplicity = (I, mX) -> (

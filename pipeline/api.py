@@ -22,6 +22,7 @@ from pipeline.errors import DefinitionError
 from pipeline.frameworks.model import Framework
 from pipeline.frameworks.system import framework_system
 from pipeline.io.definition import Model, load_definition, model_from_dict
+from pipeline.io.framework_file import framework_from_dict
 from pipeline.io.values import is_name
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult
 from pipeline.linkages.model import Linkage
@@ -82,7 +83,9 @@ def framework(graph: Any, positions: Mapping[Any, Sequence[Number]], *,
 
     ``graph`` is a networkx graph or any iterable of edges ``(u, v)``; vertices are
     non-negative integers (point ``vk``) or names.  ``positions`` maps every vertex to its 2 or
-    3 exact coordinates.  ``pinned`` lists vertices whose coordinates are fixed (otherwise the
+    3 exact coordinates.  Bad arguments raise ValueError (a
+    :class:`~pipeline.errors.DefinitionError` for what a definition file would get wrong too),
+    naming the parameter.  ``pinned`` lists vertices whose coordinates are fixed (otherwise the
     trivial motions are removed by a slice through X); ``equations`` and ``derived`` are as in
     a definition file (``docs/background.md``, "Frameworks and their constraint system").
     """
@@ -111,16 +114,7 @@ def framework(graph: Any, positions: Mapping[Any, Sequence[Number]], *,
         if unknown:
             raise ValueError(f"pinned: {unknown[0]!r} is not a vertex of the graph")
         data["pinned"] = [names[p] for p in pins]
-    return _framework_or_value_error(data)
-
-
-def _framework_or_value_error(data: dict[str, Any]) -> Framework:
-    from pipeline.io.framework_file import framework_from_dict
-
-    try:
-        return framework_from_dict(data, "<python>")
-    except DefinitionError as e:
-        raise ValueError(f"{e.field}: {e.problem}") from None
+    return framework_from_dict(data, "<python>")
 
 
 def polynomial_system(model: Model) -> PolySystem:

@@ -3,7 +3,7 @@
 #
 #   scripts/setup.sh            Debian packages (if missing) + .venv (if missing or stale)
 #
-# Debian packages: the CAS back-ends and their Python glue (see DESIGN.md, section 3).
+# Debian packages: the CAS back-ends and their Python glue (docs/backends.md).
 # The virtual environment .venv at the repository root holds the package (editable) and
 # its Python dependencies from pyproject.toml; it is rebuilt when pyproject.toml changes.
 set -euo pipefail
@@ -37,7 +37,7 @@ if [ ! -x .venv/bin/python ] || [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wa
 fi
 
 # phcpy is not on PyPI for us: Debian's package (built for python3.11) is made visible to the
-# venv through a folder holding only a link to it (DESIGN.md section 3).
+# venv through a folder holding only a link to it (docs/backends.md, "Packages").
 phc_link=.venv/debian-phcpy
 if [ ! -e "$phc_link/phcpy" ]; then
     mkdir -p "$phc_link"

@@ -7,11 +7,10 @@ import os
 import subprocess
 import sys
 import tomllib
-from pathlib import Path
 
 import pytest
 
-from .conftest import DATA, REPO, needs_singular
+from tests.conftest import DATA, REPO, needs_singular
 
 
 def test_every_package_folder_is_installed():

@@ -36,7 +36,7 @@ fixed ``gamma`` derived from the seed.
 
 PHCpack's random generator is seeded with ``py2c_set_seed(seed)`` and the seed is reported.
 The ``m :`` field of the endpoints is kept as ``phc_multiplicity`` only for the record: it is
-unreliable (DESIGN.md section 3); cluster the endpoints yourself.
+unreliable (docs/backends.md, "PHCpack through phcpy"); cluster the endpoints yourself.
 """
 
 from __future__ import annotations

@@ -95,7 +95,7 @@ def _solve(job: dict) -> dict:
                                      tasks=int(job.get("tasks", 0)))
         paths, counts = len(start_sols), ""
     elif method == "blackbox":
-        # verbose=True is required: in a fresh process verbose=False returns [] (DESIGN.md 3)
+        # verbose=True is required: in a fresh process verbose=False returns [] (docs/backends.md)
         from phcpy.interface import load_standard_solutions
         from phcpy.phcpy2c3 import (
             py2c_solcon_clear_standard_solutions,

@@ -3,7 +3,7 @@ limit -> tagged output -> typed result or typed error.
 
 Scripts print result lines ``@@key value`` and, as their last statement, the sentinel
 ``@@done``.  A run without the sentinel failed, whatever the exit code says (Singular keeps
-exit code 0 after an error, DESIGN.md section 3).
+exit code 0 after an error; docs/backends.md, "Singular").
 """
 
 from __future__ import annotations

@@ -62,8 +62,8 @@ and its error: relative errors ``accuracy`` in the coefficients and in X give er
 has norm at most about 1, so the matrix scale is ``max(1, sigma_max)``.
 
 * rank threshold ``tau = max(100 · accuracy, 1e-12) · scale``: a singular value at most tau is
-  declared zero (DESIGN note: the decision is correct when the tolerance is 10-100x the data
-  error; the SVD gap is the evidence).  ``nu = tau / 100`` is the data error the threshold is
+  declared zero (Dayton and Zeng: the decision is correct when the tolerance is 10-100x the
+  data error; the SVD gap is the evidence; docs/background.md, "Numerical methods").  ``nu = tau / 100`` is the data error the threshold is
   built for (``accuracy``, or 1e-14 for exact input).
 * a decision is *clear* when the smallest kept singular value is at least
   ``1e3 · max(largest dropped, nu · scale)`` (three orders of magnitude above both the

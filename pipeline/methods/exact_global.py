@@ -7,8 +7,8 @@ the flexion order").
    through X, of ``deg Q / deg P`` (P the prime of Q; for a point X over Q or Q(a), P is its
    maximal ideal); the flexion order is that sum minus 1.
 
-Step 2 never waits for the decomposition of a positive-dimensional ideal (DESIGN.md section
-4: 8 minutes for the unguided double-Watt): when ``dim I > 0``, isolation is decided by the
+Step 2 never waits for the decomposition of a positive-dimensional ideal (docs/backends.md,
+"Measured cases": primdecGTZ ran 8 minutes unfinished on the unguided double Watt): when ``dim I > 0``, isolation is decided by the
 saturation ``I : m_X^inf`` and only the component through X is decomposed.  Singular
 decomposes a 0-dimensional I whole with ``primdecGTZ``; Macaulay2 always localizes first
 (its ``primaryDecomposition`` of the whole guided double-Watt ideal did not finish in 5

@@ -6,8 +6,8 @@ ring ``K[z]_{m_X} / I`` (seed 001, closing remark: multiplicity is a local prope
 to the origin, and ``dim`` of the same standard basis is the local dimension
 (``docs/background.md``, "Local multiplicity").
 
-A local standard basis on a positive-dimensional germ can run for minutes (DESIGN.md
-section 3), so Mora's algorithm first gets a quarter of the time limit; if it does not
+A local standard basis on a positive-dimensional germ can run for minutes (docs/backends.md,
+"Singular"), so Mora's algorithm first gets a quarter of the time limit; if it does not
 finish, isolation is decided globally by saturation, and only an isolated X is handed to
 Mora again with the rest of the time.
 """

@@ -15,8 +15,7 @@ from pipeline.io.framework_file import framework_from_dict, load_framework
 from pipeline.methods.registry import METHODS
 from pipeline.methods.results import INF
 from pipeline.reports.regression import reference_files
-
-from .conftest import DATA, needs_m2, needs_singular
+from tests.conftest import DATA, needs_m2, needs_singular
 
 FILES = sorted(p.name for p in reference_files(DATA))
 
@@ -45,7 +44,7 @@ def test_uresultant_route(name):
 
 @needs_singular
 def test_plain_u_resultant_of_a_distance_system_is_detected_as_zero():
-    # DESIGN.md section 3: the homogenised distance system meets infinity in a
+    # docs/backends.md, "Macaulay2": the homogenised distance system meets infinity in a
     # positive-dimensional set of isotropic configurations, so the classical U-resultant of
     # the whole system vanishes identically; it must be reported, never read.
     (m,) = flexion_order(load_framework(DATA / "double_watt_guided.toml"), ("uresultant",),

@@ -16,8 +16,7 @@ from pathlib import Path
 from pipeline.backends import singular
 from pipeline.frameworks.system import framework_system
 from pipeline.io.framework_file import load_framework
-
-from .conftest import DATA, needs_singular
+from tests.conftest import DATA, needs_singular
 
 LIB = Path(__file__).parent / "singular" / "branches.lib"
 

@@ -12,8 +12,7 @@ from pipeline.api import flexion_order
 from pipeline.io.framework_file import framework_from_dict, load_framework
 from pipeline.methods.registry import METHODS
 from pipeline.reports.regression import reference_files
-
-from .conftest import DATA, needs_m2, needs_singular
+from tests.conftest import DATA, needs_m2, needs_singular
 
 FILES = sorted(p.name for p in reference_files(DATA))
 

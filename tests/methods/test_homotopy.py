@@ -28,8 +28,7 @@ from pipeline.methods.homotopy import (
     taylor,
 )
 from pipeline.systems.floatsystem import FloatSystem
-
-from .conftest import DATA
+from tests.conftest import DATA
 
 needs_phcpy = pytest.mark.skipif(importlib.util.find_spec("phcpy") is None,
                                  reason="phcpy (python3-phcpy) not installed")

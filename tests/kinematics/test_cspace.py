@@ -9,8 +9,7 @@ import pytest
 
 from pipeline.io.cspace_file import cspace_from_dict, load_cspace
 from pipeline.kinematics.cspace import cspace_analysis
-
-from .conftest import REPO, needs_singular
+from tests.conftest import REPO, needs_singular
 
 CSPACES = REPO / "data" / "cspaces"
 

@@ -14,8 +14,7 @@ from pipeline.backends.runner import (
     parse_tags,
     run_script,
 )
-
-from .conftest import needs_m2, needs_singular
+from tests.conftest import needs_m2, needs_singular
 
 SING = ["Singular", "-q", "--no-warn", "-t"]
 

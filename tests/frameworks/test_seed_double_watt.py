@@ -11,8 +11,7 @@ from __future__ import annotations
 from pipeline.backends import singular
 from pipeline.frameworks.system import framework_system
 from pipeline.io.framework_file import load_framework
-
-from .conftest import DATA, needs_singular
+from tests.conftest import DATA, needs_singular
 
 # seed 001, "The primary decomposition (operated by MAPLE 2022) yields only one
 # zero-dimensional component I containing the configuration", variables (a0,b0,...,a3,b3)

@@ -10,9 +10,8 @@ import sympy
 from pipeline.io.linkage_file import load_linkage
 from pipeline.kinematics.cones import linkage_analysis
 from pipeline.kinematics.strata import RankStratum, stratification_verdict
-
-from .conftest import REPO, needs_singular
-from .test_linkages import TRIANGLE_LOOP, planar_linkage
+from tests.conftest import REPO, needs_singular
+from tests.linkages.test_linkages import TRIANGLE_LOOP, planar_linkage
 
 # A parallelogram (ground pivots A = (0,0), B = (2,0), cranks of length 1, vertical at q = 0)
 # and a dyad O-R-P from O = (1,0) to the coupler point P = (1,1), stretched straight

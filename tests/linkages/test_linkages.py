@@ -13,8 +13,7 @@ from pipeline.io.linkage_file import load_linkage
 from pipeline.kinematics.cones import linkage_analysis
 from pipeline.linkages.screws import bracket, lie_closure_dimension, mobility_counts
 from pipeline.reports.published_cones import same_component_sets
-
-from .conftest import REPO, needs_singular
+from tests.conftest import REPO, needs_singular
 
 LINKAGES = REPO / "data" / "linkages"
 FILES = sorted(p.name for p in LINKAGES.glob("*.toml"))
