@@ -47,9 +47,29 @@ def framework_from_dict(data: dict[str, Any], file: str = "<input>") -> Framewor
     if dim not in (2, 3) or isinstance(dim, bool):
         raise _fail(file, "dimension", f"must be 2 or 3, got {dim!r}")
     accuracy = _accuracy(file, data.get("accuracy"))
+    trees = _point_trees(file, data.get("points"), dim, accuracy is not None)
+    derived = _derived_points(file, data.get("derived", {}), trees)
+    equations = _equation_trees(file, data.get("equations", []), dim, set(trees) | set(derived))
+    # the number field of every radical, then the exact coordinates
+    radicals = [n for ts in trees.values() for t in ts for n in sqrt_nodes(t)]
+    radicals += [n for _, t in equations for n in sqrt_nodes(t)]
+    try:
+        fld, values = radical_field(radicals, 1)
+    except ExpressionError as e:
+        raise _fail(file, "points", str(e)) from None
+    points = {p: tuple(field_value(file, f"points.{p}[{k}]", t, values, fld)
+                       for k, t in enumerate(ts)) for p, ts in trees.items()}
+    without_bars = Framework(file, name, dim, points, fld, derived, (), (), values, None, None)
+    bars = _bars(file, data.get("bars", []), without_bars)
+    pinned = _pinned(file, data.get("pinned"), points, derived)
+    expect = _expectation(file, data.get("expect"))
+    return Framework(file, name, dim, points, fld, derived, bars, tuple(equations),
+                     values, pinned, expect, data.get("source", ""), data.get("description", ""),
+                     accuracy)
 
-    # points ---------------------------------------------------------------------------
-    pts = data.get("points")
+
+def _point_trees(file: str, pts: Any, dim: int, approximate: bool) -> dict[str, list[Node]]:
+    """``[points]``: name -> the parsed coordinates (exact, or approximate with ``accuracy``)."""
     if not isinstance(pts, dict) or not pts:
         raise _fail(file, "points", "missing or empty table of point coordinates")
     trees: dict[str, list[Node]] = {}
@@ -60,11 +80,13 @@ def framework_from_dict(data: dict[str, Any], file: str = "<input>") -> Framewor
             raise _fail(file, f"points.{p}", f"expected a list of {dim} coordinates")
         if len(coords) != dim:
             raise _fail(file, f"points.{p}", f"expected {dim} coordinates, got {len(coords)}")
-        trees[p] = [coordinate_tree(file, f"points.{p}[{k}]", c, accuracy is not None)
+        trees[p] = [coordinate_tree(file, f"points.{p}[{k}]", c, approximate)
                     for k, c in enumerate(coords)]
+    return trees
 
-    # derived points -------------------------------------------------------------------
-    der_raw = data.get("derived", {})
+
+def _derived_points(file: str, der_raw: Any, pts: dict[str, Any]) -> dict[str, dict[str, Fraction]]:
+    """``[derived]``: name -> its affine combination ``{point: weight}`` of points."""
     if not isinstance(der_raw, dict):
         raise _fail(file, "derived", "must be a table name = \"affine combination\"")
     derived: dict[str, dict[str, Fraction]] = {}
@@ -78,12 +100,15 @@ def framework_from_dict(data: dict[str, Any], file: str = "<input>") -> Framewor
         if not isinstance(text, str):
             raise _fail(file, where, 'expected a string such as "(M0 + M1)/2"')
         derived[d] = _affine_combination(file, where, text, point_index)
+    return derived
 
-    # equations (parsed now, evaluated after the field is known) -----------------------
-    eq_raw = data.get("equations", [])
+
+def _equation_trees(file: str, eq_raw: Any, dim: int, known: set[str]) -> list[tuple[str, Node]]:
+    """``equations``: (text, parsed tree) of each guidance equation (meaning ``= 0``) in the
+    coordinates ``x_P, y_P[, z_P]`` of points and derived points; evaluated once the field is
+    known."""
     if not isinstance(eq_raw, list):
         raise _fail(file, "equations", "must be a list of strings (each meaning '= 0')")
-    known = set(pts) | set(derived)
     equations = []
     for k, text in enumerate(eq_raw):
         where = f"equations[{k}]"
@@ -103,23 +128,16 @@ def framework_from_dict(data: dict[str, Any], file: str = "<input>") -> Framewor
             if node[0] == "sqrt" and names_in(node[1]):
                 raise _fail(file, where, "sqrt may only be taken of a number")
         equations.append((text, tree))
+    return equations
 
-    # the number field and the exact coordinates ----------------------------------------
-    radicals = [n for ts in trees.values() for t in ts for n in sqrt_nodes(t)]
-    radicals += [n for _, t in equations for n in sqrt_nodes(t)]
-    try:
-        fld, values = radical_field(radicals, 1)
-    except ExpressionError as e:
-        raise _fail(file, "points", str(e)) from None
-    points = {p: tuple(field_value(file, f"points.{p}[{k}]", t, values, fld)
-                       for k, t in enumerate(ts)) for p, ts in trees.items()}
 
-    # bars ---------------------------------------------------------------------------------
-    bars_raw = data.get("bars", [])
+def _bars(file: str, bars_raw: Any, fw: Framework) -> tuple[tuple[str, str], ...]:
+    """``bars``: pairs of distinct known points, no bar twice, none of length zero at X."""
     if not isinstance(bars_raw, list):
         raise _fail(file, "bars", 'must be a list of pairs such as ["A", "B"]')
+    known = set(fw.points) | set(fw.derived)
+    mp = fw.field.minpoly if fw.field else None
     bars, seen = [], {}
-    fw_partial = Framework(file, name, dim, points, fld, derived, (), (), values, None, None)
     for k, bar in enumerate(bars_raw):
         where = f"bars[{k}]"
         if not (isinstance(bar, list) and len(bar) == 2 and all(isinstance(b, str) for b in bar)):
@@ -134,29 +152,27 @@ def framework_from_dict(data: dict[str, Any], file: str = "<input>") -> Framewor
         if key in seen:
             raise _fail(file, where, f"duplicate bar {p}-{q} (same as bars[{seen[key]}])")
         seen[key] = k
-        xp, xq = fw_partial.coordinates(p), fw_partial.coordinates(q)
-        if all(reduce_mod_minpoly(a - b, fld.minpoly if fld else None).is_zero()
-               for a, b in zip(xp, xq)):
+        if all(reduce_mod_minpoly(a - b, mp).is_zero()
+               for a, b in zip(fw.coordinates(p), fw.coordinates(q))):
             raise _fail(file, where, f"bar {p}-{q} has length zero ({p} and {q} coincide at X)")
         bars.append((p, q))
+    return tuple(bars)
 
-    # pinned -----------------------------------------------------------------------------
-    pinned = data.get("pinned")
-    if pinned is not None:
-        if not isinstance(pinned, list) or not all(isinstance(p, str) for p in pinned):
-            raise _fail(file, "pinned", "must be a list of point names")
-        for p in pinned:
-            if p not in pts:
-                raise _fail(file, "pinned", f"unknown point {p!r}" +
-                            (" (derived points cannot be pinned)" if p in derived else ""))
-        if len(set(pinned)) != len(pinned):
-            raise _fail(file, "pinned", "lists a point twice")
-        pinned = tuple(pinned)
 
-    expect = _expectation(file, data.get("expect"))
-    return Framework(file, name, dim, points, fld, derived, tuple(bars), tuple(equations),
-                     values, pinned, expect, data.get("source", ""), data.get("description", ""),
-                     accuracy)
+def _pinned(file: str, pinned: Any, pts: dict[str, Any], derived: dict[str, Any]
+            ) -> tuple[str, ...] | None:
+    """``pinned``: distinct points (not derived ones) whose coordinates are fixed."""
+    if pinned is None:
+        return None
+    if not isinstance(pinned, list) or not all(isinstance(p, str) for p in pinned):
+        raise _fail(file, "pinned", "must be a list of point names")
+    for p in pinned:
+        if p not in pts:
+            raise _fail(file, "pinned", f"unknown point {p!r}" +
+                        (" (derived points cannot be pinned)" if p in derived else ""))
+    if len(set(pinned)) != len(pinned):
+        raise _fail(file, "pinned", "lists a point twice")
+    return tuple(pinned)
 
 
 def _accuracy(file: str, raw: Any) -> Fraction | None:

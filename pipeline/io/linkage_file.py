@@ -31,6 +31,7 @@ from pipeline.io.values import (
     polynomial_tree,
     read_toml,
 )
+from pipeline.linkages.body_fixed import is_rotation, joint_screw, spatial_screws
 from pipeline.linkages.model import (
     SINGULARITY_FLAGS,
     Linkage,
@@ -94,54 +95,14 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
     joints = data.get("joints")
     if not isinstance(joints, list) or not joints:
         raise _fail(file, "joints", "missing or empty list of [[joints]] tables")
-
-    names, betweens, trees = [], [], []  # trees: per joint a dict of parsed vectors
-    frames: list = []  # per joint: None or {"offset": [3 trees], "rotation": [3 rows of 3 trees]}
-    for k, jt in enumerate(joints):
-        where = f"joints[{k}]"
-        if not isinstance(jt, dict):
-            raise _fail(file, where, "must be a table")
-        bad = sorted(set(jt) - JOINT_KEYS)
-        if bad:
-            raise _fail(file, f"{where}.{bad[0]}", f"unknown key (allowed: {', '.join(sorted(JOINT_KEYS))})")
-        jname = jt.get("name", str(k + 1))
-        if not isinstance(jname, str) or not jname.strip():
-            raise _fail(file, f"{where}.name", "must be a non-empty string")
-        if jname in names:
-            raise _fail(file, f"{where}.name", f"duplicate joint name {jname!r}")
-        names.append(jname)
-        pair = jt.get("between")
-        if not (isinstance(pair, list) and len(pair) == 2 and all(is_name(b) for b in pair)):
-            raise _fail(file, f"{where}.between", 'expected two body names such as ["ground", "crank"]')
-        if pair[0] == pair[1]:
-            raise _fail(file, f"{where}.between", f"joins body {pair[0]!r} to itself")
-        betweens.append((pair[0], pair[1]))
-        frames.append(_frame_trees(file, where, jt["frame"], params) if "frame" in jt else None)
-        if "screw" in jt:
-            extra = sorted(set(jt) & {"type", "axis", "point", "pitch"})
-            if extra:
-                raise _fail(file, f"{where}.{extra[0]}", "give either screw or type/axis/point/pitch")
-            trees.append({"screw": _vector(file, f"{where}.screw", jt["screw"], 6, params)})
-            continue
-        jtype = jt.get("type")
-        if jtype not in JOINT_TYPES:
-            raise _fail(file, f"{where}.type", f"must be one of {', '.join(JOINT_TYPES)} "
-                                               "(or give screw = [6 numbers])")
-        entry = {"type": jtype, "axis": _vector(file, f"{where}.axis", jt.get("axis"), 3, params)}
-        if jtype == "prismatic":
-            for key in ("point", "pitch"):
-                if key in jt:
-                    raise _fail(file, f"{where}.{key}", "a prismatic joint has only an axis")
-        else:
-            entry["point"] = _vector(file, f"{where}.point", jt.get("point"), 3, params)
-            if jtype == "helical":
-                if "pitch" not in jt:
-                    raise _fail(file, f"{where}.pitch", "a helical joint needs its pitch")
-                entry["pitch"] = [_number_tree(file, f"{where}.pitch", jt["pitch"], params)]
-            elif "pitch" in jt:
-                raise _fail(file, f"{where}.pitch", "a revolute joint has pitch 0 (use type = \"helical\")")
-        trees.append(entry)
-
+    entries = [_joint_entry(file, k, jt, params) for k, jt in enumerate(joints)]
+    names = [e["name"] for e in entries]
+    for k, n in enumerate(names):
+        if n in names[:k]:
+            raise _fail(file, f"joints[{k}].name", f"duplicate joint name {n!r}")
+    betweens = [e["between"] for e in entries]
+    trees = [e["trees"] for e in entries]
+    frames = [e["frame"] for e in entries]
     expect_raw = data.get("expect")
     cone_trees = _cone_trees(file, expect_raw, len(joints), params)
 
@@ -159,34 +120,80 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
     def value(where: str, node: Node) -> Poly:
         return _parameter_value(file, where, node, values, fld, params)
 
-    screws = []
-    for k, t in enumerate(trees):
-        where = f"joints[{k}]"
-        if "screw" in t:
-            y = [value(f"{where}.screw[{i}]", n) for i, n in enumerate(t["screw"])]
-        else:
-            e = [value(f"{where}.axis[{i}]", n) for i, n in enumerate(t["axis"])]
-            if all(c.is_zero() for c in e):
-                raise _fail(file, f"{where}.axis", "the axis direction is the zero vector")
-            if t["type"] == "prismatic":
-                y = [Poly(1 + len(params))] * 3 + e
-            else:
-                p = [value(f"{where}.point[{i}]", n) for i, n in enumerate(t["point"])]
-                h = value(f"{where}.pitch", t["pitch"][0]) if "pitch" in t else Poly(1 + len(params))
-                v = [p[1] * e[2] - p[2] * e[1], p[2] * e[0] - p[0] * e[2], p[0] * e[1] - p[1] * e[0]]
-                y = e + [v[i] + h * e[i] for i in range(3)]
-        y = [reduce_mod_minpoly(c, mp) for c in y]
-        if all(c.is_zero() for c in y):
-            raise _fail(file, f"{where}.screw", "the zero screw is not a joint")
-        screws.append(tuple(y))
+    screws = [_joint_screw(file, f"joints[{k}]", t, value, mp) for k, t in enumerate(trees)]
     if any(f is not None for f in frames):
-        screws = _spatial_from_body_fixed(file, frames, betweens, screws, value, fld)
-
+        screws = _spatial_from_body_fixed(file, frames, betweens, screws, value, mp)
     expect = _expectation(file, expect_raw, cone_trees)
     inputs, output, ground = _kinematics(file, data.get("kinematics"), names, betweens)
     return Linkage(file, name, tuple(names), tuple(screws), tuple(betweens), fld, values, expect,
                    data.get("source", ""), data.get("description", ""), inputs, output, ground,
                    params)
+
+
+def _joint_entry(file: str, k: int, jt: Any, params: tuple[str, ...]) -> dict[str, Any]:
+    """One ``[[joints]]`` table: its name, the two bodies it joins, the parsed screw data
+    (``screw``, or ``type`` with ``axis``, ``point``, ``pitch``) and its ``frame`` if any."""
+    where = f"joints[{k}]"
+    if not isinstance(jt, dict):
+        raise _fail(file, where, "must be a table")
+    bad = sorted(set(jt) - JOINT_KEYS)
+    if bad:
+        raise _fail(file, f"{where}.{bad[0]}", f"unknown key (allowed: {', '.join(sorted(JOINT_KEYS))})")
+    jname = jt.get("name", str(k + 1))
+    if not isinstance(jname, str) or not jname.strip():
+        raise _fail(file, f"{where}.name", "must be a non-empty string")
+    pair = jt.get("between")
+    if not (isinstance(pair, list) and len(pair) == 2 and all(is_name(b) for b in pair)):
+        raise _fail(file, f"{where}.between", 'expected two body names such as ["ground", "crank"]')
+    if pair[0] == pair[1]:
+        raise _fail(file, f"{where}.between", f"joins body {pair[0]!r} to itself")
+    frame = _frame_trees(file, where, jt["frame"], params) if "frame" in jt else None
+    return {"name": jname, "between": (pair[0], pair[1]), "frame": frame,
+            "trees": _screw_trees(file, where, jt, params)}
+
+
+def _screw_trees(file: str, where: str, jt: dict[str, Any], params: tuple[str, ...]) -> dict:
+    """The parsed ``screw = [6 numbers]``, or ``type``, ``axis``, ``point`` and ``pitch``."""
+    if "screw" in jt:
+        extra = sorted(set(jt) & {"type", "axis", "point", "pitch"})
+        if extra:
+            raise _fail(file, f"{where}.{extra[0]}", "give either screw or type/axis/point/pitch")
+        return {"screw": _vector(file, f"{where}.screw", jt["screw"], 6, params)}
+    jtype = jt.get("type")
+    if jtype not in JOINT_TYPES:
+        raise _fail(file, f"{where}.type", f"must be one of {', '.join(JOINT_TYPES)} "
+                                           "(or give screw = [6 numbers])")
+    entry = {"type": jtype, "axis": _vector(file, f"{where}.axis", jt.get("axis"), 3, params)}
+    if jtype == "prismatic":
+        for key in ("point", "pitch"):
+            if key in jt:
+                raise _fail(file, f"{where}.{key}", "a prismatic joint has only an axis")
+        return entry
+    entry["point"] = _vector(file, f"{where}.point", jt.get("point"), 3, params)
+    if jtype == "helical":
+        if "pitch" not in jt:
+            raise _fail(file, f"{where}.pitch", "a helical joint needs its pitch")
+        entry["pitch"] = [_number_tree(file, f"{where}.pitch", jt["pitch"], params)]
+    elif "pitch" in jt:
+        raise _fail(file, f"{where}.pitch", "a revolute joint has pitch 0 (use type = \"helical\")")
+    return entry
+
+
+def _joint_screw(file: str, where: str, t: dict, value, mp) -> tuple[Poly, ...]:
+    """The exact screw of one joint from its parsed data (:func:`joint_screw`)."""
+    if "screw" in t:
+        y = [reduce_mod_minpoly(value(f"{where}.screw[{i}]", n), mp) for i, n in enumerate(t["screw"])]
+    else:
+        e = [value(f"{where}.axis[{i}]", n) for i, n in enumerate(t["axis"])]
+        if all(c.is_zero() for c in e):
+            raise _fail(file, f"{where}.axis", "the axis direction is the zero vector")
+        p = None if t["type"] == "prismatic" else \
+            [value(f"{where}.point[{i}]", n) for i, n in enumerate(t["point"])]
+        h = value(f"{where}.pitch", t["pitch"][0]) if "pitch" in t else None
+        y = joint_screw(e, p, h, mp)
+    if all(c.is_zero() for c in y):
+        raise _fail(file, f"{where}.screw", "the zero screw is not a joint")
+    return tuple(y)
 
 
 def _kinematics(file: str, raw: Any, names: list[str], betweens: list[tuple[str, str]]
@@ -313,32 +320,11 @@ def _frame_trees(file: str, where: str, frame: Any, params: tuple[str, ...] = ()
 
 
 def _spatial_from_body_fixed(file: str, frames: list, betweens: list[tuple[str, str]],
-                             body_screws: list, value, fld) -> list:
-    """Spatial screws ``Y_j = Ad_(A_j) ^jX_j``, ``A_j = B_1 ... B_j`` (seed 000 L889-L898),
-    for a serial chain whose joints are listed from the ground in order."""
-    from pipeline.algebra.linalg import transpose
-
-    mp = fld.minpoly if fld else None
-    nv = body_screws[0][0].nvars
-    zero, one = Poly(nv), Poly.const(nv, 1)
-
-    def red(p: Poly) -> Poly:
-        return reduce_mod_minpoly(p, mp)
-
-    def matmul(a, b):
-        return [[red(sum((a[i][k] * b[k][j] for k in range(3)), Poly(nv))) for j in range(3)]
-                for i in range(3)]
-
-    def apply(m, v):
-        return [red(sum((m[i][k] * v[k] for k in range(3)), Poly(nv))) for i in range(3)]
-
-    def cross(a, b):
-        return [red(a[1] * b[2] - a[2] * b[1]), red(a[2] * b[0] - a[0] * b[2]),
-                red(a[0] * b[1] - a[1] * b[0])]
-
-    identity = [[one if i == j else zero for j in range(3)] for i in range(3)]
-    rot, pos = identity, [zero, zero, zero]
-    out = []
+                             body_screws: list, value, mp) -> list:
+    """Spatial screws from body-fixed ones (:func:`~pipeline.linkages.body_fixed.spatial_screws`)
+    for a serial chain whose joints are listed from the ground in order, every joint with a
+    frame whose rotation is exactly a rotation."""
+    exact = []
     for k, frame in enumerate(frames):
         where = f"joints[{k}].frame"
         if frame is None:
@@ -350,21 +336,11 @@ def _spatial_from_body_fixed(file: str, frames: list, betweens: list[tuple[str, 
         offset = [value(f"{where}.offset[{i}]", n) for i, n in enumerate(frame["offset"])]
         r = [[value(f"{where}.rotation[{i}][{j}]", n) for j, n in enumerate(row)]
              for i, row in enumerate(frame["rotation"])]
-        if matmul(transpose(r), r) != identity or _det3(r, red) != one:
+        if not is_rotation(r, mp):
             raise _fail(file, f"{where}.rotation", "is not a rotation (R^T R = I and det R = 1 "
                                                    "exactly)")
-        pos = [red(p + q) for p, q in zip(pos, apply(rot, offset))]  # A_j = A_(j-1) B_j
-        rot = matmul(rot, r)
-        w, v = list(body_screws[k][:3]), list(body_screws[k][3:])
-        rw = apply(rot, w)
-        out.append(tuple(rw + [red(a + b) for a, b in zip(cross(pos, rw), apply(rot, v))]))
-    return out
-
-
-def _det3(m, red) -> Poly:
-    return red(m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1])
-               - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0])
-               + m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]))
+        exact.append((r, offset))
+    return spatial_screws(exact, body_screws, mp)
 
 
 def _parameter_value(file: str, where: str, tree: Node, radicals: dict[Node, Poly],

@@ -99,46 +99,13 @@ def uresultant_method(system: PolySystem, timeout: float) -> MethodResult:
         evidence.append("Macaulay U-resultant of Q: not run over Q(a) (Macaulay2 1.21's homogenize "
                         "fails on polynomial rings over its number fields); generalised form only")
     elif k == e:
-        left = timeout - (time.perf_counter() - start)
-        lines_c = linear_forms(e, 2, SEED + 1)
-        try:
-            answers, secs, version = macaulay2.u_resultant(data.gens, system.minpoly_text(),
-                                                           lines_c, GCP_SEEDS, max(1.0, left))
-        except CasError as err:
-            evidence.append(f"Macaulay U-resultant of Q: {err}")
-            answers = []
-        else:
-            backend += f"; {version}"
-        if answers and not answers[0].zero:
-            # the classical resultant does not depend on the seed: one answer per line
-            exps = [a.exponent for a in answers]
-            a = answers[0]
-            evidence.append(f"Macaulay U-resultant of the {k} generators of Q and u0*w + c.y on "
-                            f"{len(exps)} random lines c: degree {a.degree} in u0, exponents of "
-                            f"u0 = {exps}" + (f"; factors {a.factors}" if a.factors and
-                                              len(a.factors) < 200 else ""))
-            readings["Macaulay U-resultant of Q"] = min(exps)
-        elif answers:
-            exps = [a.exponent for a in answers]
-            evidence.append("Macaulay U-resultant of Q vanishes identically (its homogenisation has "
-                            "a positive-dimensional zero set); trailing coefficient of Canny's "
-                            f"generalised characteristic polynomial, {len(lines_c)} lines x "
-                            f"{len(GCP_SEEDS)} random changes of coordinates: exponents of u0 = {exps}")
-            for j, x in enumerate(exps, start=1):
-                readings[f"Canny GCP of Q, run {j}"] = x
+        backend += _macaulay_readings(system, data, timeout - (time.perf_counter() - start),
+                                      evidence, readings)
     else:
         evidence.append(f"Q is not a complete intersection ({k} generators for {e} unknowns): "
                         "the Macaulay U-resultant is not defined; the generalised form below is used")
-
     if data.chow:
-        exps = [x for _, x in data.chow]
-        n = data.chow[0][0]
-        evidence.append(f"generalised U-resultant det(u0 Id + M_l) on K[z]/{what} (degree {n}) for "
-                        f"{len(exps)} random forms l: exponents of u0 + l(X) = {exps}"
-                        + ("" if len(set(exps)) == 1 else
-                           " (a larger exponent means l also vanishes at another solution; "
-                           "the smallest is kept)"))
-        readings[f"generalised U-resultant on K[z]/{what}"] = min(exps)
+        _chow_reading(data, what, evidence, readings)
 
     seconds = time.perf_counter() - start
     values = set(readings.values())
@@ -149,6 +116,52 @@ def uresultant_method(system: PolySystem, timeout: float) -> MethodResult:
     mult = values.pop()
     return MethodResult(METHOD, backend, multiplicity=mult, local_dimension=0, seconds=seconds,
                         evidence=evidence)
+
+
+def _macaulay_readings(system: PolySystem, data: singular.UResultantData, left: float,
+                       evidence: list[str], readings: dict[str, int]) -> str:
+    """The Macaulay U-resultant of the complete intersection Q on two random lines (Macaulay2),
+    or Canny's generalised characteristic polynomial when it vanishes identically: adds the
+    exponents of u0 to ``readings``; returns the back-end text to append ("" on failure)."""
+    k = data.min_generators
+    lines_c = linear_forms(data.tangent_dimension, 2, SEED + 1)
+    try:
+        answers, secs, version = macaulay2.u_resultant(data.gens, system.minpoly_text(),
+                                                       lines_c, GCP_SEEDS, max(1.0, left))
+    except CasError as err:
+        evidence.append(f"Macaulay U-resultant of Q: {err}")
+        return ""
+    exps = [a.exponent for a in answers]
+    if answers and not answers[0].zero:
+        # the classical resultant does not depend on the seed: one answer per line
+        a = answers[0]
+        evidence.append(f"Macaulay U-resultant of the {k} generators of Q and u0*w + c.y on "
+                        f"{len(exps)} random lines c: degree {a.degree} in u0, exponents of "
+                        f"u0 = {exps}" + (f"; factors {a.factors}" if a.factors and
+                                          len(a.factors) < 200 else ""))
+        readings["Macaulay U-resultant of Q"] = min(exps)
+    elif answers:
+        evidence.append("Macaulay U-resultant of Q vanishes identically (its homogenisation has "
+                        "a positive-dimensional zero set); trailing coefficient of Canny's "
+                        f"generalised characteristic polynomial, {len(lines_c)} lines x "
+                        f"{len(GCP_SEEDS)} random changes of coordinates: exponents of u0 = {exps}")
+        for j, x in enumerate(exps, start=1):
+            readings[f"Canny GCP of Q, run {j}"] = x
+    return f"; {version}"
+
+
+def _chow_reading(data: singular.UResultantData, what: str, evidence: list[str],
+                  readings: dict[str, int]) -> None:
+    """The generalised U-resultant det(u0 Id + M_l) on K[z]/Q for random forms l: the smallest
+    exponent of u0 + l(X) (a larger one means l vanishes at another solution too)."""
+    exps = [x for _, x in data.chow]
+    n = data.chow[0][0]
+    evidence.append(f"generalised U-resultant det(u0 Id + M_l) on K[z]/{what} (degree {n}) for "
+                    f"{len(exps)} random forms l: exponents of u0 + l(X) = {exps}"
+                    + ("" if len(set(exps)) == 1 else
+                       " (a larger exponent means l also vanishes at another solution; "
+                       "the smallest is kept)"))
+    readings[f"generalised U-resultant on K[z]/{what}"] = min(exps)
 
 
 def _whole_system_line(system: PolySystem, data: singular.UResultantData) -> str:

@@ -48,76 +48,92 @@ def flexion_text(res: FlexionResult) -> str:
     return "\n".join(out)
 
 
-def linkage_text(res) -> str:
-    """People's view of a :class:`~pipeline.kinematics.cones.LinkageResult`."""
-    def word(v):
-        return {True: "yes", False: "no", None: "not decided"}.get(v, v) if not isinstance(v, str) else v
+def _word(v):
+    return {True: "yes", False: "no", None: "not decided"}.get(v, v) if not isinstance(v, str) else v
 
+
+def linkage_text(res) -> str:
+    """People's view of a :class:`~pipeline.kinematics.results.LinkageResult`."""
+    out = _linkage_head_lines(res) + _cone_table_lines(res)
+    if res.proof:
+        out.append(f"  proven: {res.proof}")
+    if res.status != "ok":
+        out.append(f"  => {res.status}: {res.message}")
+        return "\n".join(out)
+    return "\n".join(out + _verdict_lines(res) + _strata_lines(res))
+
+
+def _linkage_head_lines(res) -> list[str]:
+    """The file, the field, the unknowns or joints and cycles, rank J and delta_diff."""
     out = [f"{res.name}  ({res.file})",
            f"  numbers in {res.field}" if res.field != "Q" else "  numbers in Q"]
     if res.kind == "constraints":
-        out += [f"  {res.joints} unknowns {', '.join(res.variables)}; their rates are "
-                f"x1..x{res.joints} in that order",
-                f"  rank J(q0) = {res.rank_j}: delta_diff = {res.delta_diff}"
-                + ("  (constraint singularity: the constraints are dependent at q0)"
-                   if res.constraint_singularity else ""),
-                f"  complex local dimension of V at q0: {res.complex_local_dimension}"]
-    else:
-        out += [f"  {res.joints} joints, {len(res.cycles)} fundamental cycle(s): "
-                + "; ".join("(" + " ".join(c) + ")" for c in res.cycles),
-                f"  rank J(0) = {res.rank_j} of {6 * len(res.cycles)} rows: delta_diff = {res.delta_diff}"
-                + ("  (constraint singularity: the loop constraints are dependent at q = 0)"
-                   if res.constraint_singularity else ""),
-                f"  CKG mobility count: {res.mobility['count']} (motion space of dimension "
-                f"{res.mobility['motion_space_dimension']}); spatial formula: {res.mobility['spatial_count']}"]
+        return out + [f"  {res.joints} unknowns {', '.join(res.variables)}; their rates are "
+                      f"x1..x{res.joints} in that order",
+                      f"  rank J(q0) = {res.rank_j}: delta_diff = {res.delta_diff}"
+                      + ("  (constraint singularity: the constraints are dependent at q0)"
+                         if res.constraint_singularity else ""),
+                      f"  complex local dimension of V at q0: {res.complex_local_dimension}"]
+    return out + [f"  {res.joints} joints, {len(res.cycles)} fundamental cycle(s): "
+                  + "; ".join("(" + " ".join(c) + ")" for c in res.cycles),
+                  f"  rank J(0) = {res.rank_j} of {6 * len(res.cycles)} rows: delta_diff = "
+                  f"{res.delta_diff}"
+                  + ("  (constraint singularity: the loop constraints are dependent at q = 0)"
+                     if res.constraint_singularity else ""),
+                  f"  CKG mobility count: {res.mobility['count']} (motion space of dimension "
+                  f"{res.mobility['motion_space_dimension']}); spatial formula: "
+                  f"{res.mobility['spatial_count']}"]
+
+
+def _cone_table_lines(res) -> list[str]:
     rows = []
     for c in res.cones:
         for i, comp in enumerate(c.components):
             rows.append([f"K^{c.order}" if i == 0 else "", str(c.real_dimension) if i == 0 else "",
                          str(comp.real_dimension), str(comp.complex_dimension),
                          "V(" + ", ".join(comp.equations) + ")"])
-    if rows:
-        out.append("  " + table(rows, ["cone", "real dim", "component real dim", "complex dim",
-                                       "component"]).replace("\n", "\n  "))
-    if res.proof:
-        out.append(f"  proven: {res.proof}")
-    if res.status != "ok":
-        out.append(f"  => {res.status}: {res.message}")
-        return "\n".join(out)
+    if not rows:
+        return []
+    return ["  " + table(rows, ["cone", "real dim", "component real dim", "complex dim",
+                                "component"]).replace("\n", "\n  ")]
+
+
+def _verdict_lines(res) -> list[str]:
+    """kappa, delta_loc, shakiness and the singularity and redundancy statements (under
+    C^K V = K^kappa when that is not proven)."""
     head = (f"  => C^K V = K^{res.kappa} (proven)" if res.kappa_proven else
             f"  => K^{res.kappa} = ... = K^{res.cones[-1].order}: seed 000 takes C^K V = K^{res.kappa}"
             " (not proven: the cones could shrink at a higher order)")
     ckg = f", CKG count {res.mobility['count']}" if res.mobility else ""
     if res.isolated:
         head += "\n     q is an isolated point of V: K^1 or K^2 = {0} over R (second-order argument)"
-    out += [head,
-            f"     delta_loc = dim C^K V = {res.delta_loc} (real dimension; delta_diff = "
-            f"{res.delta_diff}{ckg})",
-            f"     shaky of order {res.shaky_order} (kappa - 1, seed 000 L1742)" if res.shaky_order
-            else "     not shaky (the cones do not shrink)"]
+    out = [head,
+           f"     delta_loc = dim C^K V = {res.delta_loc} (real dimension; delta_diff = "
+           f"{res.delta_diff}{ckg})",
+           f"     shaky of order {res.shaky_order} (kappa - 1, seed 000 L1742)" if res.shaky_order
+           else "     not shaky (the cones do not shrink)"]
     st = {"c_space_singularity": res.c_space_singularity,
           "kinematic_singularity": res.kinematic_singularity,
           "underconstrained": res.underconstrained,
           "input_singularity": res.input_singularity,
           "output_singularity": res.output_singularity} if res.kappa_proven else res.if_stable
     lead = "     " if res.kappa_proven else f"     if C^K V = K^{res.kappa}: "
-    out.append(lead + f"c-space singularity: {word(st['c_space_singularity'])}; kinematic "
-               f"singularity: {word(st['kinematic_singularity'])}; underconstrained: "
-               f"{word(st['underconstrained'])}")
+    out.append(lead + f"c-space singularity: {_word(st['c_space_singularity'])}; kinematic "
+               f"singularity: {_word(st['kinematic_singularity'])}; underconstrained: "
+               f"{_word(st['underconstrained'])}")
     redundancy = []
     for key, label in (("overconstrained", "overconstrained"),
                        ("rank_deficient", "rank deficient on V")):
         value = getattr(res, key)
         if isinstance(value, str) and res.if_stable and key in res.if_stable:
-            value = f"{word(res.if_stable[key])} if C^K V = K^{res.kappa}"
-        redundancy.append(f"{label}: {word(value)}")
+            value = f"{_word(res.if_stable[key])} if C^K V = K^{res.kappa}"
+        redundancy.append(f"{label}: {_word(value)}")
     out.append("     " + "; ".join(redundancy))
-    io = [f"{k.split('_')[0]} singularity: {word(st[k])}" for k in ("input_singularity", "output_singularity")
-          if k in st and st[k] is not None]
+    io = [f"{k.split('_')[0]} singularity: {_word(st[k])}"
+          for k in ("input_singularity", "output_singularity") if k in st and st[k] is not None]
     if io:
         out.append(lead + "; ".join(io))
-    out += _strata_lines(res)
-    return "\n".join(out)
+    return out
 
 
 def _strata_lines(res) -> list[str]:
