@@ -317,8 +317,8 @@ def exact_quotient(f: Poly, g: Poly, field: NumberField | None) -> Poly:
         return {k: Poly(p.nvars, v) for k, v in out.items()}
 
     gl = max(by_monomial(g))
-    g_lead_inv = inverse(Poly(1, {(e[0],): c for e, c in by_monomial(g)[gl].terms.items()}), field)
-    g_lead_inv = Poly(g.nvars, {(e[0],) + (0,) * (g.nvars - 1): c for e, c in g_lead_inv.terms.items()})
+    g_lead_inv = inverse(by_monomial(g)[gl].restricted(1), field)
+    g_lead_inv = g_lead_inv.extended(g.nvars)
     quotient = Poly(f.nvars)
     rest = reduce_mod_minpoly(f, mp)
     while not rest.is_zero():

@@ -122,6 +122,29 @@ class Poly:
         allowed = set(indices)
         return all(k in allowed for e in self.terms for k, x in enumerate(e) if x)
 
+    def extended(self, nvars: int) -> "Poly":
+        """The same polynomial in a ring with ``nvars >= self.nvars`` variables, the first ones
+        being this ring's (a field element in ``a`` becomes a constant of ``Q(a)[z]``).
+
+        >>> Poly.var(1, 0).extended(3).format(["a", "x", "y"])
+        'a'
+        """
+        if nvars < self.nvars:
+            raise ValueError(f"nvars: {nvars} is fewer than the {self.nvars} variables of the polynomial")
+        pad = (0,) * (nvars - self.nvars)
+        return Poly(nvars, {e + pad: c for e, c in self.terms.items()})
+
+    def restricted(self, nvars: int) -> "Poly":
+        """The same polynomial in the ring of the first ``nvars`` variables; it must not use
+        the others (an element of ``Q(a)[z]`` without ``z`` is a field element).
+
+        >>> (Poly.var(3, 0) * 2).restricted(1).format(["a"])
+        '2*a'
+        """
+        if not self.uses_only(range(nvars)):
+            raise ValueError(f"nvars: the polynomial uses variables beyond the first {nvars}")
+        return Poly(nvars, {e[:nvars]: c for e, c in self.terms.items()})
+
     def total_degree(self) -> int:
         return max((sum(e) for e in self.terms), default=0)
 

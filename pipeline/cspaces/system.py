@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-from pipeline.algebra.poly import Poly
 from pipeline.cspaces.model import ConstraintSpace
 from pipeline.systems.polysystem import PolySystem
 
@@ -11,7 +10,7 @@ def cspace_system(cs: ConstraintSpace) -> PolySystem:
     """A constraint-equation file as a :class:`PolySystem` (its unknowns are intrinsic
     coordinates: there are no trivial motions to slice away)."""
     nv = cs.n + 1
-    point = tuple(Poly(nv, {(e[0],) + (0,) * cs.n: c for e, c in p.terms.items()}) for p in cs.point)
+    point = tuple(p.extended(nv) for p in cs.point)
     return PolySystem(cs.equations, point, cs.field, cs.variables,
                       tuple(f"equations[{k}]" for k in range(len(cs.equations))),
                       "none: the unknowns are intrinsic coordinates")

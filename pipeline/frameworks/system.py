@@ -21,11 +21,6 @@ from pipeline.frameworks.model import Framework
 from pipeline.systems.polysystem import PolySystem
 
 
-def _lift(p: Poly, nvars: int) -> Poly:
-    """A field element (1 variable) as a constant of the ``nvars``-variable ring."""
-    return Poly(nvars, {(e[0],) + (0,) * (nvars - 1): c for e, c in p.terms.items()})
-
-
 def trivial_motions(fw: Framework, names: list[str]) -> list[list[Poly]]:
     """The standard trivial infinitesimal motions at X, restricted to the points ``names``:
     each a flat list of velocity components (field elements), translations first."""
@@ -65,56 +60,74 @@ def framework_system(fw: Framework) -> PolySystem:
             coord[p] = [Poly.var(nvars, index + k) for k in range(fw.dimension)]
             index += fw.dimension
         else:
-            coord[p] = [_lift(c, nvars) for c in fw.points[p]]
+            coord[p] = [c.extended(nvars) for c in fw.points[p]]
     for d, weights in fw.derived.items():
         coord[d] = [sum((coord[p][k].scale(w) for p, w in weights.items()), Poly(nvars))
                     for k in range(fw.dimension)]
-    point = tuple(_lift(c, nvars) for p in free for c in fw.points[p])
+    point = tuple(c.extended(nvars) for p in free for c in fw.points[p])
 
     equations, eq_labels = [], []
     for p, q in fw.bars:
         xp, xq = fw.coordinates(p), fw.coordinates(q)
         length2 = reduce_mod_minpoly(sum(((a - b) ** 2 for a, b in zip(xp, xq)), Poly(1)), mp)
-        f = sum(((a - b) ** 2 for a, b in zip(coord[p], coord[q])), Poly(nvars)) - _lift(length2, nvars)
+        f = sum(((a - b) ** 2 for a, b in zip(coord[p], coord[q])), Poly(nvars)) - length2.extended(nvars)
         equations.append(reduce_mod_minpoly(f, mp))
         eq_labels.append(f"bar {p}-{q}")
 
     for k, (text, tree) in enumerate(fw.equations):
-        f = reduce_mod_minpoly(_equation_poly(fw, tree, coord, nvars), mp)
-        equations.append(f)
+        equations.append(_guidance_equation(fw, k, text, tree, coord, point, nvars))
         eq_labels.append(f"equation {text}")
-        residual = reduce_mod_minpoly(f.substitute([None] + list(point)), mp)
-        if fw.accuracy is not None and _within_accuracy(residual, fw):
-            pass
-        elif not residual.is_zero():
-            r = Poly(1, {(e[0],): c for e, c in residual.terms.items()})
-            shown = r.format(["a"])
-            raise DefinitionError(
-                fw.file, f"equations[{k}]",
-                f"the configuration does not satisfy {text!r} = 0: the residual at X is {shown}"
-                + (f" (about {approx_value(r, fw.field):.6g}, a = {fw.field.generator})" if fw.field else ""))
-
-    slice_count = 0
-    if fw.pinned is None:
-        motions = trivial_motions(fw, free)
-        chosen = independent_rows(motions, fw.field)
-        names = ["translation " + axes[k] for k in range(fw.dimension)]
-        names += ["rotation"] if fw.dimension == 2 else [f"rotation about {ax}" for ax in axes]
-        for k in chosen:
-            t = motions[k]
-            f = sum(((Poly.var(nvars, i + 1) - point[i]) * _lift(t[i], nvars)
-                     for i in range(m)), Poly(nvars))
-            equations.append(reduce_mod_minpoly(f, mp))
-            eq_labels.append(f"slice orthogonal to {names[k]}")
-            slice_count += 1
-        how = (f"slice through X orthogonal to the {len(chosen)} independent trivial "
-               f"infinitesimal motions at X ({', '.join(names[k] for k in chosen)})")
-    else:
-        _check_pinning(fw)
-        how = f"pinned points {', '.join(fw.pinned)} (coordinates fixed)"
+    slices, slice_labels, how = _trivial_motion_slice(fw, free, point, nvars)
+    equations += slices
+    eq_labels += slice_labels
+    slice_count = len(slices)
 
     return PolySystem(tuple(equations), point, fw.field, labels, tuple(eq_labels), how,
                       slice_count, fw.accuracy)
+
+
+def _guidance_equation(fw: Framework, k: int, text: str, tree, coord: dict[str, list[Poly]],
+                       point: tuple[Poly, ...], nvars: int) -> Poly:
+    """The guidance equation ``equations[k]`` in the unknowns; X must satisfy it exactly (or
+    within ``accuracy`` for approximate coordinates)."""
+    mp = fw.field.minpoly if fw.field else None
+    f = reduce_mod_minpoly(_equation_poly(fw, tree, coord, nvars), mp)
+    residual = reduce_mod_minpoly(f.substitute([None] + list(point)), mp)
+    if fw.accuracy is not None and _within_accuracy(residual, fw):
+        return f
+    if not residual.is_zero():
+        r = residual.restricted(1)
+        raise DefinitionError(
+            fw.file, f"equations[{k}]",
+            f"the configuration does not satisfy {text!r} = 0: the residual at X is {r.format(['a'])}"
+            + (f" (about {approx_value(r, fw.field):.6g}, a = {fw.field.generator})" if fw.field else ""))
+    return f
+
+
+def _trivial_motion_slice(fw: Framework, free: list[str], point: tuple[Poly, ...], nvars: int
+                          ) -> tuple[list[Poly], list[str], str]:
+    """Without pinned points: the slice ``sum_i <x_i - X_i, t_i> = 0`` for a basis t of the
+    trivial infinitesimal motions at X (``docs/background.md``, "Trivial motions"); with
+    them, no equation (the pinning is checked).  Returns the equations, their labels and how
+    the trivial motions were removed."""
+    if fw.pinned is not None:
+        _check_pinning(fw)
+        return [], [], f"pinned points {', '.join(fw.pinned)} (coordinates fixed)"
+    mp = fw.field.minpoly if fw.field else None
+    axes = "xyz"[: fw.dimension]
+    motions = trivial_motions(fw, free)
+    chosen = independent_rows(motions, fw.field)
+    names = ["translation " + axes[k] for k in range(fw.dimension)]
+    names += ["rotation"] if fw.dimension == 2 else [f"rotation about {ax}" for ax in axes]
+    equations = []
+    for k in chosen:
+        t = motions[k]
+        f = sum(((Poly.var(nvars, i + 1) - point[i]) * t[i].extended(nvars)
+                 for i in range(len(point))), Poly(nvars))
+        equations.append(reduce_mod_minpoly(f, mp))
+    how = (f"slice through X orthogonal to the {len(chosen)} independent trivial "
+           f"infinitesimal motions at X ({', '.join(names[k] for k in chosen)})")
+    return equations, [f"slice orthogonal to {names[k]}" for k in chosen], how
 
 
 def _within_accuracy(residual: Poly, fw: Framework) -> bool:
@@ -122,7 +135,7 @@ def _within_accuracy(residual: Poly, fw: Framework) -> bool:
     coordinate errors of size ``accuracy``?  The bound ``1000 * accuracy * (1 + c)^2`` with
     ``c`` the largest coordinate covers a quadratic equation with moderate coefficients; it is
     deliberately generous, since the numerical methods judge the data again."""
-    r = abs(approx_value(Poly(1, {(e[0],): c for e, c in residual.terms.items()}), fw.field))
+    r = abs(approx_value(residual.restricted(1), fw.field))
     c = max((abs(approx_value(x, fw.field)) for xs in fw.points.values() for x in xs), default=0.0)
     return r <= 1000 * float(fw.accuracy) * (1 + c) ** 2
 
@@ -143,15 +156,15 @@ def _equation_poly(fw: Framework, tree: Node, coord: dict[str, list[Poly]], nvar
         if n[0] == "num":
             return Poly.const(nvars, n[1])
         if n[0] == "sqrt":
-            return _lift(fw.radicals[n], nvars)
+            return fw.radicals[n].extended(nvars)
         axis, _, p = n[1].partition("_")
         return coord[p]["xyz".index(axis)]
 
     def divide(a: Poly, b: Poly) -> Poly:
         if not b.uses_only([0]):
             raise DefinitionError(fw.file, "equations", "can only divide by a number")
-        inv = inverse(Poly(1, {(e[0],): c for e, c in b.terms.items()}), fw.field)
-        return a * _lift(inv, nvars)
+        inv = inverse(b.restricted(1), fw.field)
+        return a * inv.extended(nvars)
 
     try:
         return evaluate(tree, leaf, divide)

@@ -98,7 +98,7 @@ def cspace_from_dict(data: dict[str, Any], file: str = "<input>") -> ConstraintS
     point = tuple(field_value(file, f"point[{k}]", t, values, fld) for k, t in enumerate(point_trees))
 
     def lift(p: Poly) -> Poly:  # a field element (1 variable) into a, q1..qn
-        return Poly(n + 1, {(e[0],) + (0,) * n: c for e, c in p.terms.items()})
+        return p.extended(n + 1)
 
     lifted = {node: lift(v) for node, v in values.items()}
     names = {v: 1 + i for i, v in enumerate(variables)}

@@ -50,7 +50,7 @@ from pipeline.kinematics.strata import collect_strata
 def jacobian_at_point(cs: ConstraintSpace) -> list[list[Poly]]:
     """``dh_i/dq_j`` at q0, as field elements (polynomials in ``a``, one variable)."""
     mp = cs.field.minpoly if cs.field else None
-    lifted = [None] + [Poly(cs.n + 1, {(e[0],) + (0,) * cs.n: c for e, c in p.terms.items()})
+    lifted = [None] + [p.extended(cs.n + 1)
                        for p in cs.point]
     rows = []
     for h in cs.equations:
@@ -63,7 +63,7 @@ def jacobian_at_point(cs: ConstraintSpace) -> list[list[Poly]]:
                     d[j] -= 1
                     terms[tuple(d)] = terms.get(tuple(d), 0) + c * e[j]
             value = reduce_mod_minpoly(Poly(cs.n + 1, terms).substitute(lifted), mp)
-            row.append(Poly(1, {(e[0],): c for e, c in value.terms.items()}))
+            row.append(value.restricted(1))
         rows.append(row)
     return rows
 

@@ -66,11 +66,10 @@ def linkage_system(lk: Linkage) -> PolySystem:
                                "joint variable")
     m = len(labels)
     nv = m + 1
-    lift = lambda p: Poly(nv, {(e[0],) + (0,) * m: c for e, c in p.terms.items()})  # noqa: E731
     index, equations, eq_labels, point = 1, [], [], []
     motion: dict[int, tuple] = {}
     for j, y in enumerate(lk.screws):
-        w, v = [lift(a) for a in y[:3]], [lift(a) for a in y[3:]]
+        w, v = [a.extended(nv) for a in y[:3]], [a.extended(nv) for a in y[3:]]
         if kinds[j] == "P":
             d = Poly.var(nv, index)
             index += 1
@@ -84,7 +83,7 @@ def linkage_system(lk: Linkage) -> PolySystem:
         if length is None:
             raise NotAlgebraic(f"joint {lk.joint_names[j]}: |e|^2 is not a square in the field; "
                                "give the axis with unit length")
-        inv_len = lift(inverse(length, lk.field))
+        inv_len = inverse(length, lk.field).extended(nv)
         e = [red(a * inv_len) for a in w]
         vv = [red(a * inv_len) for a in v]
         p0 = [e[1] * vv[2] - e[2] * vv[1], e[2] * vv[0] - e[0] * vv[2], e[0] * vv[1] - e[1] * vv[0]]

@@ -28,7 +28,7 @@ def published_text(lk: Linkage, tree: Node) -> str:
             return Poly.const(nv, node[1])
         if node[0] == "sqrt":
             v = lk.radicals[node]
-            return Poly(nv, {tuple(e) + (0,) * (nv - len(e)): c for e, c in v.terms.items()})
+            return v.extended(nv)
         if node[1] in index:
             return Poly.var(nv, index[node[1]])
         return Poly.var(nv, m + int(node[1][1:]))

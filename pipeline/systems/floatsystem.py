@@ -69,7 +69,7 @@ def float_system(system: PolySystem) -> FloatSystem:
 
 def _field_part(x: Poly) -> Poly:
     """A constant of the ``m + 1``-variable ring as a polynomial in ``a`` alone."""
-    return Poly(1, {(e[0],): c for e, c in x.terms.items()})
+    return x.restricted(1)
 
 
 def evaluate(poly: FloatPoly, z: np.ndarray) -> complex:
