@@ -47,10 +47,29 @@ def singular_version(out: CasOutput) -> str:
     return f"Singular {v[0]}.{v[1]}.{v[2]} ({v})" if len(v) == 4 and v.isdigit() else f"Singular {v}"
 
 
+def ring_lines(name: str, variables: str, minpoly: str | None, ordering: str = "dp") -> str:
+    """``ring name = ...;`` over Q, or over Q(a) (coefficients ``(0,a)`` with ``minpoly``, which
+    Singular accepts with global and local orderings): the one place where the coefficient
+    field of a Singular ring is written.  ``minpoly`` is a polynomial in ``a`` that we printed
+    ourselves (:meth:`~pipeline.algebra.numberfield.NumberField.minpoly_poly`).
+
+    >>> ring_lines("R", "x,y", None)
+    'ring R = 0,(x,y),dp;\\n'
+    >>> ring_lines("L", "q(1..2)", "a^2-2", "ds")
+    'ring L = (0,a),(q(1..2)),ds;\\nminpoly = a^2-2;\\n'
+    """
+    if minpoly is None:
+        return f"ring {name} = 0,({variables}),{ordering};\n"
+    return f"ring {name} = (0,a),({variables}),{ordering};\nminpoly = {minpoly};\n"
+
+
+def library_line(library: str) -> str:
+    """``LIB "...";`` for one of our libraries in ``m2scripts/``."""
+    return f'LIB "{scripts_dir() / library}";\n'
+
+
 def _header(library: str = "flexion.lib") -> str:
-    lib = scripts_dir() / library
-    return (f'LIB "{lib}";\n'
-            f'print("@@version " + string(system("version")));\n')
+    return library_line(library) + 'print("@@version " + string(system("version")));\n'
 
 
 def _global_ring(system: PolySystem) -> str:
@@ -73,11 +92,8 @@ def _global_ring(system: PolySystem) -> str:
 
 def _local_ring(system: PolySystem) -> str:
     """Ring over Q or over (0,a) with minpoly; global order (localGerm switches to ds)."""
-    names = ",".join(system.unknown_names())
-    if system.field is None:
-        ring = f"ring R = 0,({names}),dp;\n"
-    else:
-        ring = f"ring R = (0,a),({names}),dp;\nminpoly = {system.minpoly_text()};\n"
+    ring = ring_lines("R", ",".join(system.unknown_names()),
+                      None if system.field is None else system.minpoly_text())
     return (ring + f"ideal I = {_ideal(system.equation_texts())};\n"
             f"ideal pt = {_ideal(system.point_texts())};\n")
 
@@ -222,12 +238,9 @@ def _gens(text: str) -> tuple[str, ...]:
 
 def linkage_head_lines(ring: str, variables: str, screws: list[list[str]], minpoly: str | None) -> list[str]:
     """Libraries, version line, the ring (over Q or Q(a)) and the list Y of joint screws."""
-    coeff = "0" if minpoly is None else "(0,a)"
     lines = [f'LIB "{scripts_dir() / "flexion_linkage.lib"}";\n', 'LIB "primdec.lib";\n',
              'print("@@version " + string(system("version")));\n',
-             f"ring {ring} = {coeff},({variables}),dp;\n"]
-    if minpoly is not None:
-        lines.append(f"minpoly = {minpoly};\n")
+             ring_lines(ring, variables, minpoly)]
     lines.append("list Y = " + ", ".join(f"list({','.join(s)})" for s in screws) + ";\n")
     if len(screws) == 1:
         lines.append("Y = list(Y);\n")
@@ -252,11 +265,8 @@ def loop_constraint_lines(cycles: list[list[tuple[int, int]]], k: int) -> list[s
 def rx_ring_lines(n: int, minpoly: str | None, bracket: tuple[str, str] | None) -> list[str]:
     """The ring Rx of the joint rates and the ring Rq of the real radicals, with the variables
     the cone loop (:func:`order_loop_lines`) uses; ends in ring R."""
-    coeff = "0" if minpoly is None else "(0,a)"
     qring, _ = real_ring(n, minpoly, bracket)
-    lines = [f"ring Rx = {coeff},(x(1..{n})),dp;\n"]
-    if minpoly is not None:
-        lines.append(f"minpoly = {minpoly};\n")
+    lines = [ring_lines("Rx", f"x(1..{n})", minpoly)]
     lines.append("ideal K1 = 0;\nlist P;\n")
     lines.append(qring + "ideal previous = 1; ideal Pq; ideal Rr;\nsetring R;\n")
     lines.append("ideal H; int i; int same; int lin; int stop = 0;\n")
@@ -350,7 +360,8 @@ def _cone_tail(k: int, n: int, extra: str) -> str:
         "kill C;\n")
 
 
-def real_ring(n: int, minpoly: str | None, bracket: tuple[str, str] | None) -> tuple[str, str]:
+def real_ring(n: int, minpoly: str | None, bracket: tuple[str, str] | None,
+              rates: str = "x") -> tuple[str, str]:
     """The ring over Q for realrad (``ring Rq = ...;`` text: the joint rates first, then a
     and the square roots that fix the real root a, block ordering) and the extra generators
     that fix a (see :func:`kinematic_cones`)."""
@@ -364,7 +375,7 @@ def real_ring(n: int, minpoly: str | None, bracket: tuple[str, str] | None) -> t
             lo, hi = bracket
             extra = f" + ideal({minpoly}, a - ({lo}) - s1^2, ({hi}) - a - s2^2)"
             more = ["a", "s1", "s2"]
-    variables = ",".join([f"x(1..{n})"] + more)
+    variables = ",".join([f"{rates}(1..{n})"] + more)
     order = f"(dp({n}),dp({len(more)}))" if more else "dp"
     return f"ring Rq = 0,({variables}),{order};\n", extra
 
@@ -377,7 +388,6 @@ def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
     columns and the pivot-block inverse ``Minv``, the inverse ``L`` of the pivot rows ``RN``
     of N, and the first-order equations ``K1``)."""
     delta = len(lin["N"][0]) if lin["N"] else 0
-    coeff = "0" if minpoly is None else "(0,a)"
     nu = max(1, delta * max(0, max_order - 2))
     lines = linkage_head_lines("S", f"t,e(1..{n}),p(1..{max(delta, 1)}),u(1..{nu})", screws, minpoly)
     cyc = ", ".join(f"list(intvec({','.join(str(j + 1) for j, _ in c)}), "
@@ -423,9 +433,7 @@ def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
     for m in range(delta):
         terms = [f"({lin['L'][m][l]})*x({lin['RN'][l] + 1})" for l in range(delta) if lin["L"][m][l] != "0"]
         pimg.append(" + ".join(terms) if terms else "0")
-    lines.append(f"ring Rx = {coeff},(x(1..{n})),dp;\n")
-    if minpoly is not None:
-        lines.append(f"minpoly = {minpoly};\n")
+    lines.append(ring_lines("Rx", f"x(1..{n})", minpoly))
     lines.append(f"ideal K1 = {', '.join(lin['K1']) if lin['K1'] else '0'};\nlist P;\n")
     lines.append(qring + "ideal previous = 1; ideal Pq; ideal Rr;\n")
     lines.append("setring S;\n")
@@ -480,12 +488,9 @@ def intersection_dimensions(n: int, minpoly: str | None, bracket: tuple[str, str
                             timeout: float) -> tuple[list[int], float]:
     """Real dimension of each cone component (generators in x1..xn, linear or not) cut by
     the linear forms ``forms`` (texts in x1..xn; only generated names, rationals and a)."""
-    coeff = "0" if minpoly is None else "(0,a)"
     qring, extra = real_ring(n, minpoly, bracket)
     px = lambda g: re.sub(r"x(\d+)", r"x(\1)", g)  # noqa: E731 - our own x1.. names
-    lines = ['LIB "realrad.lib";\n', f"ring Rx = {coeff},(x(1..{n})),dp;\n"]
-    if minpoly is not None:
-        lines.append(f"minpoly = {minpoly};\n")
+    lines = ['LIB "realrad.lib";\n', ring_lines("Rx", f"x(1..{n})", minpoly)]
     lines.append(f"ideal F = {', '.join(px(f) for f in forms) if forms else '0'};\n")
     lines.append(qring + "ideal Fq = imap(Rx, F);\n")
     for gens, linear in components:

@@ -28,6 +28,7 @@ from pipeline.backends.singular import (
     order_loop_lines,
     parse_cones,
     real_ring,
+    ring_lines,
     run,
     rx_ring_lines,
     singular_version,
@@ -78,13 +79,11 @@ def _cspace_head(n: int, equations: list[str], point: list[str], minpoly: str | 
                  max_order: int) -> list[str]:
     """Ring B of the constraint polynomials, their Jacobian, the ring R of the jets and the
     map ``q(j) -> q0_j + sum_i d_i(j) t^i / i!`` (all orders; truncation drops the rest)."""
-    coeff = "0" if minpoly is None else "(0,a)"
-    mp = [] if minpoly is None else [f"minpoly = {minpoly};\n"]
     lines = [f'LIB "{_lib()}";\n', 'LIB "primdec.lib";\n',
              'print("@@version " + string(system("version")));\n',
-             f"ring B = {coeff},(q(1..{n})),dp;\n", *mp,
+             ring_lines("B", f"q(1..{n})", minpoly),
              f"ideal h = {', '.join(equations)};\n", "matrix Jh = jacob(h);\n",
-             f"ring R = {coeff},(t,{jet_variables(n, max_order)}),dp;\n", *mp]
+             ring_lines("R", f"t,{jet_variables(n, max_order)}", minpoly)]
     images = []
     for j in range(n):
         # 1/i! in front: Singular reads t^i/m as t^(i/m)
@@ -133,12 +132,10 @@ def cspace_cones(n: int, equations: list[str], point: list[str], minpoly: str | 
 def local_dimensions_script(n: int, equations: list[str], point: list[str], minpoly: str | None,
                             sizes: list[int]) -> str:
     """Script for :func:`local_dimensions`."""
-    coeff = "0" if minpoly is None else "(0,a)"
-    mp = "" if minpoly is None else f"minpoly = {minpoly};\n"
     shift = ", ".join(f"q({j + 1}) + ({point[j]})" for j in range(n))
-    lines = [f"ring B = {coeff},(q(1..{n})),dp;\n", mp,
+    lines = [ring_lines("B", f"q(1..{n})", minpoly),
              f"ideal h = {', '.join(equations)};\n",
-             f"ring L = {coeff},(q(1..{n})),ds;\n", mp,
+             ring_lines("L", f"q(1..{n})", minpoly, "ds"),
              f"map toOrigin = B, {shift};\n",
              "ideal hl = toOrigin(h);\n", "matrix Jl = jacob(hl);\n",
              'print("@@localdim V " + string(dim(std(hl))));\n']
@@ -163,15 +160,12 @@ def local_dimensions(n: int, equations: list[str], point: list[str], minpoly: st
 def real_tangent_cone_script(n: int, equations: list[str], point: list[str],
                              minpoly: str | None, bracket: tuple[str, str] | None) -> str:
     """Script for :func:`real_tangent_cone_dimension`."""
-    coeff = "0" if minpoly is None else "(0,a)"
-    mp = "" if minpoly is None else f"minpoly = {minpoly};\n"
     shift = ", ".join(f"q({j + 1}) + ({point[j]})" for j in range(n))
-    qring, extra = real_ring(n, minpoly, bracket)
-    qring = qring.replace(f"x(1..{n})", f"q(1..{n})")
+    qring, extra = real_ring(n, minpoly, bracket, rates="q")
     return "".join([
         'LIB "sing.lib";\n', 'LIB "realrad.lib";\n',
-        f"ring B = {coeff},(q(1..{n})),dp;\n", mp, f"ideal h = {', '.join(equations)};\n",
-        f"ring L = {coeff},(q(1..{n})),ds;\n", mp, f"map toOrigin = B, {shift};\n",
+        ring_lines("B", f"q(1..{n})", minpoly), f"ideal h = {', '.join(equations)};\n",
+        ring_lines("L", f"q(1..{n})", minpoly, "ds"), f"map toOrigin = B, {shift};\n",
         "ideal TC = tangentcone(toOrigin(h));\n",
         qring, f"ideal TR = imap(L, TC){extra};\n",
         'print("@@realtc " + string(dim(std(realrad(TR)))));\n'])

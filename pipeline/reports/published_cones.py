@@ -49,21 +49,11 @@ def same_component_sets(lk: Linkage, published, computed, timeout: float = 60.0)
         ring = f"ring R = (0,p(1..{len(lk.parameters)})),({variables}),dp;\n"
         extra = f", {mp}" if mp else ""
     else:
-        ring = f"ring R = {'0' if lk.field is None else '(0,a)'},(x(1..{lk.n})),dp;\n"
-        if mp:
-            ring += f"minpoly = {mp};\n"
-        extra = ""
-    script = 'LIB "primdec.lib";\n' + ring + "int ok = 1; int found; int i; int j;\n"
-    script += "list pub;\n" + "".join(
-        f"pub[{i + 1}] = std(radical(ideal({', '.join(published_text(lk, t) for _, t in comp)}{extra})));\n"
-        for i, comp in enumerate(published))
-    script += "list com;\n"
-    gens = [", ".join(c.cas_equations) or "0" for c in computed]
-    script += "".join(f"com[{i + 1}] = std(ideal({g}{extra}));\n" for i, g in enumerate(gens))
-    script += ("if (size(pub) != size(com)) { ok = 0; }\n"
-               "for (i = 1; i <= size(pub); i++) { found = 0;\n"
-               "  for (j = 1; j <= size(com); j++) {\n"
-               "    if (size(reduce(pub[i], com[j])) == 0 && size(reduce(com[j], pub[i])) == 0) { found = 1; } }\n"
-               "  if (!found) { ok = 0; } }\n"
-               'print("@@same " + string(ok));\n')
-    return singular.run(script, timeout).one("same") == "1"
+        ring, extra = singular.ring_lines("R", f"x(1..{lk.n})", mp or None), ""
+    lines = [singular.library_line("flexion_linkage.lib"), ring, "list pub; list com;\n"]
+    lines += [f"pub[{i + 1}] = ideal({', '.join(published_text(lk, t) for _, t in comp)}{extra});\n"
+              for i, comp in enumerate(published)]
+    lines += [f"com[{i + 1}] = ideal({', '.join(c.cas_equations) or '0'}{extra});\n"
+              for i, c in enumerate(computed)]
+    lines.append('print("@@same " + string(sameComponentSets(pub, com)));\n')
+    return singular.run("".join(lines), timeout).one("same") == "1"
