@@ -145,8 +145,10 @@ def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str
     method names) independently on the model's system at X, each within ``timeout`` seconds;
     the result says what each answered, with its evidence, and whether they agree."""
     model = _model(model_or_path)
+    kind = ("constraints" if isinstance(model, ConstraintSpace) else
+            "linkage" if isinstance(model, Linkage) else "framework")
     return flexion_order_of_system(model.file, model.name, polynomial_system(model),
-                                   methods_named(methods), timeout)
+                                   methods_named(methods), timeout, kind)
 
 
 def kinematic_analysis(model_or_path: Linkage | ConstraintSpace | str | Path,

@@ -129,7 +129,7 @@ def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool,
     text = regression_text(rows, methods)
     if kin:
         text += "\n\n" + kinematic_regression_text(kin)
-    data = {"root": root, "methods": list(methods), "rows": [r.to_json() for r in rows],
+    data = {"schema": "flexion-regress/1", "root": root, "methods": list(methods), "rows": [r.to_json() for r in rows],
             "kinematic_rows": [r.to_json() for r in kin],
             "all_ok": all(r.status == "ok" for r in rows) and not any(r.failed for r in kin)}
     if report:

@@ -131,6 +131,7 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
     res = LinkageResult(lk.file, lk.name, lk.field_text(), lk.n,
                         [[("" if s > 0 else "-") + lk.joint_names[j] for j, s in c] for c in cycles],
                         r, lk.n - r, mobility_counts(lk))
+    res.unknowns = list(lk.joint_names)
     res.constraint_singularity = r < min(6 * len(cycles), lk.n)
     res.parameters = list(lk.parameters)
     if not cycles:

@@ -76,7 +76,7 @@ def cspace_analysis(cs: ConstraintSpace, max_order: int = DEFAULT_MAX_ORDER,
     max_rank = min(len(cs.equations), cs.n)
     field_text = "Q" if cs.field is None else f"Q(a), a = {cs.field.generator}"
     res = LinkageResult(cs.file, cs.name, field_text, cs.n, [], r, cs.n - r, {})
-    res.kind, res.variables = "constraints", list(cs.variables)
+    res.kind, res.unknowns = "constraints", list(cs.variables)
     res.constraint_singularity = r < max_rank
     eqs, pt, mp, br = cs.equation_texts(), cs.point_texts(), cs.minpoly_text(), root_bracket(cs)
     deadline = start + timeout

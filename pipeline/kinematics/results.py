@@ -11,6 +11,7 @@ from typing import Any
 from pipeline.linkages.model import Linkage
 
 DEFAULT_MAX_ORDER = 4
+LINKAGE_SCHEMA = "flexion-linkage/1"  # pipeline/reports/schemas/flexion-linkage.schema.json
 
 
 @dataclass
@@ -75,7 +76,7 @@ class LinkageResult:
     overconstrained: bool | str | None = None
     rank_deficient: bool | str | None = None
     kind: str = "linkage"            # or "constraints" (a constraint-equation file)
-    variables: list[str] = field(default_factory=list)
+    unknowns: list[str] = field(default_factory=list)  # joint names, or the file's variables
     complex_local_dimension: int | None = None
     plane_curve: Any = None
     proof: str = ""
@@ -88,11 +89,12 @@ class LinkageResult:
 
     def to_json(self) -> dict[str, Any]:
         return {
-            "kind": self.kind, "variables": self.variables, "parameters": self.parameters,
-            "file": self.file, "name": self.name, "field": self.field, "joints": self.joints,
+            "schema": LINKAGE_SCHEMA, "kind": self.kind, "file": self.file, "name": self.name,
+            "status": self.status, "field": self.field, "unknowns": self.unknowns,
+            "parameters": self.parameters,
             "cycles": self.cycles,
             "rank_J": self.rank_j, "delta_diff": self.delta_diff, "mobility_ckg": self.mobility,
-            "status": self.status, "message": self.message,
+            "message": self.message,
             "cones": [c.to_json() for c in self.cones], "kappa": self.kappa,
             "kappa_proven": self.kappa_proven, "if_stable": self.if_stable,
             "delta_loc": self.delta_loc, "shaky_order": self.shaky_order,

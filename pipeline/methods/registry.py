@@ -61,10 +61,10 @@ def methods_named(methods: str | Sequence[str]) -> tuple[str, ...]:
 
 def flexion_order_of_system(file: str, name: str, system: PolySystem,
                             methods: tuple[str, ...] = METHODS,
-                            timeout: float = 120.0) -> FlexionResult:
+                            timeout: float = 120.0, kind: str = "framework") -> FlexionResult:
     """Run ``methods`` independently on ``system`` at its point X and gather their answers
-    (``file`` and ``name`` say where the system came from, for the report)."""
+    (``file``, ``name`` and ``kind`` say where the system came from, for the report)."""
     results = [run_method(m, system, timeout) for m in methods]
     field = "Q" if system.field is None else f"Q(a), a = {system.field.generator}"
     return FlexionResult(file, name, system.m, len(system.equations), field,
-                         system.trivial_motions, results)
+                         system.trivial_motions, results, kind, tuple(system.unknown_labels))

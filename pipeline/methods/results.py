@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from typing import Any
 
 INF = "inf"
+ORDER_SCHEMA = "flexion-order/1"  # pipeline/reports/schemas/flexion-order.schema.json
 
 
 @dataclass
@@ -70,6 +71,15 @@ class FlexionResult:
     field: str
     trivial_motions: str
     methods: list[MethodResult]
+    kind: str = "framework"          # "framework", "linkage" or "constraints"
+    unknown_names: tuple[str, ...] = ()
+
+    @property
+    def status(self) -> str:
+        """``ok`` (the answering methods agree), ``disagree`` or ``no-answer``."""
+        if not self.answers:
+            return "no-answer"
+        return "ok" if self.agree else "disagree"
 
     @property
     def answers(self) -> list[MethodResult]:
@@ -104,13 +114,17 @@ class FlexionResult:
 
     def to_json(self) -> dict[str, Any]:
         return {
+            "schema": ORDER_SCHEMA,
+            "kind": self.kind,
             "file": self.file,
             "name": self.name,
+            "status": self.status,
+            "field": self.field,
+            "unknowns": list(self.unknown_names),
             "flexion_order": self.flexion_order,
             "multiplicity": self.multiplicity,
             "agree": self.agree,
             "real_branch": self.real_branch,
-            "system": {"unknowns": self.unknowns, "equations": self.equations,
-                       "field": self.field, "trivial_motions": self.trivial_motions},
+            "system": {"equations": self.equations, "trivial_motions": self.trivial_motions},
             "methods": {m.method: m.to_json() for m in self.methods},
         }

@@ -68,7 +68,7 @@ def _linkage_head_lines(res) -> list[str]:
     out = [f"{res.name}  ({res.file})",
            f"  numbers in {res.field}" if res.field != "Q" else "  numbers in Q"]
     if res.kind == "constraints":
-        return out + [f"  {res.joints} unknowns {', '.join(res.variables)}; their rates are "
+        return out + [f"  {res.joints} unknowns {', '.join(res.unknowns)}; their rates are "
                       f"x1..x{res.joints} in that order",
                       f"  rank J(q0) = {res.rank_j}: delta_diff = {res.delta_diff}"
                       + ("  (constraint singularity: the constraints are dependent at q0)"

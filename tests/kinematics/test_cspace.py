@@ -80,7 +80,7 @@ def test_cspace_json_and_number_field(run_cli, write_toml):
     code, out, _ = run_cli("linkage", f, "--json")
     assert code == 0
     obj = json.loads(out)
-    assert obj["kind"] == "constraints" and obj["variables"] == ["x", "y"]
+    assert obj["kind"] == "constraints" and obj["unknowns"] == ["x", "y"]
     assert obj["delta_diff"] == 1 and obj["rank_J"] == 1 and obj["complex_local_dimension"] == 1
     assert obj["kinematic_singularity"] is False  # rank 1 is the largest possible
 

@@ -1,0 +1,28 @@
+"""The JSON Schema of each command's ``--json`` output (files in ``schemas/`` beside this
+module, installed with the package).  Each object carries its schema's name and version in
+the key ``schema`` (``flexion-order/1``, ``flexion-linkage/1``, ``flexion-regress/1``); a
+change of a key's meaning gets a new version.
+
+>>> sorted(json_schema("order")["required"])[:3]
+['agree', 'field', 'file']
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+COMMANDS = ("order", "linkage", "regress")
+
+
+def schema_path(command: str) -> Path:
+    """The schema file of ``flexion COMMAND --json`` (one of :data:`COMMANDS`)."""
+    if command not in COMMANDS:
+        raise ValueError(f"command: {command!r} has no JSON output (one of {', '.join(COMMANDS)})")
+    return Path(__file__).resolve().parent / "schemas" / f"flexion-{command}.schema.json"
+
+
+def json_schema(command: str) -> dict[str, Any]:
+    """The parsed JSON Schema of ``flexion COMMAND --json``."""
+    return json.loads(schema_path(command).read_text())

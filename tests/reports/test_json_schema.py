@@ -1,0 +1,83 @@
+"""The --json output of every command, on every reference file, is valid against the JSON
+Schema shipped with the package (pipeline/reports/schemas), and order and linkage share the
+keys of the same things (schema, kind, file, name, status, field, unknowns)."""
+
+from __future__ import annotations
+
+import json
+
+import jsonschema
+import pytest
+
+from pipeline.reports.json_schema import COMMANDS, json_schema, schema_path
+from tests.conftest import DATA, REPO, needs_singular
+
+LINKAGE_FILES = sorted((REPO / "data" / "linkages").glob("*.toml")) + \
+    sorted((REPO / "data" / "cspaces").glob("*.toml"))
+COMMON = {"schema", "kind", "file", "name", "status", "field", "unknowns"}
+
+
+def _validate(obj, command):
+    jsonschema.Draft202012Validator.check_schema(json_schema(command))
+    jsonschema.validate(obj, json_schema(command), cls=jsonschema.Draft202012Validator)
+
+
+def test_every_command_has_a_schema_file():
+    for c in COMMANDS:
+        assert schema_path(c).is_file()
+        assert json_schema(c)["properties"]["schema"]["const"] == json_schema(c)["$id"]
+
+
+def test_the_schema_catches_a_wrong_key():
+    bad = {"schema": "flexion-order/1", "kind": "framework"}
+    with pytest.raises(jsonschema.ValidationError):
+        _validate(bad, "order")
+
+
+@needs_singular
+@pytest.mark.parametrize("path", sorted(DATA.glob("*.toml")), ids=lambda p: p.name)
+def test_order_json_of_every_framework_file(run_cli, path):
+    code, out, _ = run_cli("order", path, "--json", "--method", "local")
+    assert code in (0, 3)
+    obj = json.loads(out)
+    _validate(obj, "order")
+    assert COMMON <= set(obj) and obj["kind"] == "framework"
+
+
+@needs_singular
+def test_order_json_with_every_method(run_cli):
+    code, out, _ = run_cli("order", DATA / "flat_triangle.toml", "--json", "--method", "all")
+    obj = json.loads(out)
+    _validate(obj, "order")
+    # nothing pinned: every coordinate is an unknown (the slice removes the trivial motions)
+    assert obj["status"] == "ok" and obj["unknowns"] == ["x_A", "y_A", "x_B", "y_B", "x_C", "y_C"]
+
+
+@needs_singular
+def test_order_json_of_a_constraint_file(run_cli):
+    code, out, _ = run_cli("order", REPO / "data/cspaces/geometry_vs_kinematics.toml", "--json")
+    obj = json.loads(out)
+    _validate(obj, "order")
+    assert obj["kind"] == "constraints"
+
+
+@needs_singular
+@pytest.mark.parametrize("path", LINKAGE_FILES, ids=lambda p: p.name)
+def test_linkage_json_of_every_reference_file(run_cli, path):
+    code, out, _ = run_cli("linkage", path, "--json", "--order", "3")
+    obj = json.loads(out)
+    _validate(obj, "linkage")
+    assert COMMON <= set(obj) and obj["kind"] in ("linkage", "constraints")
+
+
+@needs_singular
+def test_regress_json(run_cli, tmp_path):
+    folder = tmp_path / "data"
+    folder.mkdir()
+    (folder / "t.toml").write_text((DATA / "flat_triangle.toml").read_text())
+    (folder / "c.toml").write_text((REPO / "data/cspaces/geometry_vs_kinematics.toml").read_text())
+    code, out, _ = run_cli("regress", folder, "--json", "--method", "local", "--report", "")
+    obj = json.loads(out)
+    _validate(obj, "regress")
+    _validate(obj["rows"][0]["result"], "order")
+    _validate(obj["kinematic_rows"][0]["result"], "linkage")
