@@ -13,6 +13,7 @@ WORKDIR /opt/flexion
 COPY pyproject.toml README.md dev ./
 COPY scripts ./scripts
 COPY pipeline ./pipeline
+COPY m2scripts ./m2scripts
 RUN scripts/setup.sh && rm -rf /var/lib/apt/lists/*
 COPY . .
 CMD ["./dev", "regress"]
