@@ -17,11 +17,7 @@ from pipeline.api import flexion_order, kinematic_analysis
 from pipeline.errors import DefinitionError
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER
 from pipeline.methods.registry import METHOD_CHOICES
-from pipeline.reports.regression import (
-    progress_to_stderr,
-    regression_text,
-    run_regression,
-)
+from pipeline.reports.regression import progress_to_stderr, regression_text, run_regression
 from pipeline.reports.text import flexion_text
 
 

@@ -81,6 +81,16 @@ def test_imports_point_down_and_are_public(module):
             f"(layer {_layer(target)}), a higher layer")
 
 
+def test_backends_never_see_the_parser_or_the_models():
+    """Nothing a user typed reaches a CAS except as a system we built (docs/architecture.md):
+    the back-ends import only errors, algebra, systems and each other."""
+    allowed = {"errors", "algebra", "systems", "backends"}
+    for module, path in MODULES.items():
+        if module.startswith("pipeline.backends"):
+            for target, _, line in _imports(path):
+                assert target.split(".")[1] in allowed, f"{module}:{line} imports {target}"
+
+
 def test_no_import_cycles():
     graph: dict[str, set[str]] = {}
     for module, path in MODULES.items():

@@ -380,26 +380,11 @@ def real_ring(n: int, minpoly: str | None, bracket: tuple[str, str] | None,
     return f"ring Rq = 0,({variables}),{order};\n", extra
 
 
-def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
-                         minpoly: str | None, bracket: tuple[str, str] | None, max_order: int,
-                         lin: dict[str, Any]) -> str:
-    """Script for :func:`reduced_cones`: the jets are eliminated by linear algebra with the
-    constant Jacobian (``lin``: texts of its kernel ``N``, left kernel ``W``, pivot rows and
-    columns and the pivot-block inverse ``Minv``, the inverse ``L`` of the pivot rows ``RN``
-    of N, and the first-order equations ``K1``)."""
-    delta = len(lin["N"][0]) if lin["N"] else 0
-    nu = max(1, delta * max(0, max_order - 2))
-    lines = linkage_head_lines("S", f"t,e(1..{n}),p(1..{max(delta, 1)}),u(1..{nu})", screws, minpoly)
-    cyc = ", ".join(f"list(intvec({','.join(str(j + 1) for j, _ in c)}), "
-                    f"intvec({','.join(str(s) for _, s in c)}))" for c in cycles)
-    lines.append(f"list cyc = {cyc};\n")
-    if len(cycles) == 1:
-        lines.append("cyc = list(cyc);\n")
-    lines.append(f"matrix D[{n}][{max_order}];\n")
-    for j in range(n):
-        terms = [f"({lin['N'][j][m]})*p({m + 1})" for m in range(delta)]
-        lines.append(f"D[{j + 1},1] = {' + '.join(terms) if terms else '0'};\n")
-    lines.append("list cond;\nmatrix c; matrix Q; int i; int same; int lin; int stop = 0;\n")
+def _jet_condition_lines(n: int, max_order: int, lin: dict[str, Any], delta: int) -> list[str]:
+    """The conditions ``cond[i]`` (i = 2..max_order) on the free first-order parameters p, the
+    jets d_i solved by linear algebra with the constant Jacobian, and a consistency check per
+    order (see :func:`reduced_cones_script`)."""
+    lines = []
     subst_e = ", ".join(f"e({j + 1}), 0" for j in range(n))
     for i in range(2, max_order + 1):
         lines.append(f"c = jetCoefficient(Y, cyc, D, {i}, {n});\n"
@@ -428,6 +413,30 @@ def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
                          "ideal allc = " + " + ".join(f"cond[{t}]" for t in range(2, i + 1)) + ";\n"
                          f'print("@@check {i} " + string(size(reduce(ideal(ck), std(allc))) == 0));\n'
                          "kill ck; kill allc;\n")
+    return lines
+
+
+def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
+                         minpoly: str | None, bracket: tuple[str, str] | None, max_order: int,
+                         lin: dict[str, Any]) -> str:
+    """Script for :func:`reduced_cones`: the jets are eliminated by linear algebra with the
+    constant Jacobian (``lin``: texts of its kernel ``N``, left kernel ``W``, pivot rows and
+    columns and the pivot-block inverse ``Minv``, the inverse ``L`` of the pivot rows ``RN``
+    of N, and the first-order equations ``K1``)."""
+    delta = len(lin["N"][0]) if lin["N"] else 0
+    nu = max(1, delta * max(0, max_order - 2))
+    lines = linkage_head_lines("S", f"t,e(1..{n}),p(1..{max(delta, 1)}),u(1..{nu})", screws, minpoly)
+    cyc = ", ".join(f"list(intvec({','.join(str(j + 1) for j, _ in c)}), "
+                    f"intvec({','.join(str(s) for _, s in c)}))" for c in cycles)
+    lines.append(f"list cyc = {cyc};\n")
+    if len(cycles) == 1:
+        lines.append("cyc = list(cyc);\n")
+    lines.append(f"matrix D[{n}][{max_order}];\n")
+    for j in range(n):
+        terms = [f"({lin['N'][j][m]})*p({m + 1})" for m in range(delta)]
+        lines.append(f"D[{j + 1},1] = {' + '.join(terms) if terms else '0'};\n")
+    lines.append("list cond;\nmatrix c; matrix Q; int i; int same; int lin; int stop = 0;\n")
+    lines += _jet_condition_lines(n, max_order, lin, delta)
     qring, extra = real_ring(n, minpoly, bracket)
     pimg = []
     for m in range(delta):

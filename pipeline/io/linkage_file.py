@@ -32,12 +32,7 @@ from pipeline.io.values import (
     read_toml,
 )
 from pipeline.linkages.body_fixed import is_rotation, joint_screw, spatial_screws
-from pipeline.linkages.model import (
-    SINGULARITY_FLAGS,
-    Linkage,
-    LinkageExpectation,
-    PublishedCone,
-)
+from pipeline.linkages.model import SINGULARITY_FLAGS, Linkage, LinkageExpectation, PublishedCone
 
 TOP_KEYS = {"name", "source", "description", "joints", "expect", "kinematics", "parameters"}
 KINEMATICS_KEYS = {"input", "output", "ground"}

@@ -48,12 +48,7 @@ from pipeline.kinematics.results import (
     cones_from_data,
 )
 from pipeline.linkages.model import Linkage
-from pipeline.linkages.screws import (
-    fundamental_cycles,
-    jacobian_at_zero,
-    mobility_counts,
-    rank,
-)
+from pipeline.linkages.screws import fundamental_cycles, jacobian_at_zero, mobility_counts, rank
 
 
 def root_bracket(lk: Linkage) -> tuple[str, str] | None:
@@ -162,9 +157,7 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
                 lk.n, screws, cycles, minpoly, root_bracket(lk), max_order,
                 linear_data(lk, cycles), timeout)
     except CasError as e:
-        res.status, res.message = e.kind, str(e)
-        res.seconds = time.perf_counter() - start
-        return res
+        return res.stopped(e, time.perf_counter() - start)
     res.backend = version
     res.cones = cones_from_data(data, res.evidence)
     decide_cone_verdicts(res, data, max_order)

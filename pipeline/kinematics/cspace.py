@@ -39,11 +39,7 @@ from pipeline.kinematics.cones import (
     root_bracket,
 )
 from pipeline.kinematics.plane_curve import real_branches
-from pipeline.kinematics.results import (
-    DEFAULT_MAX_ORDER,
-    LinkageResult,
-    cones_from_data,
-)
+from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult, cones_from_data
 from pipeline.kinematics.strata import collect_strata
 
 
@@ -85,9 +81,7 @@ def cspace_analysis(cs: ConstraintSpace, max_order: int = DEFAULT_MAX_ORDER,
         data, _, version = cspace_cones(cs.n, eqs, pt, mp, br, max_order, None, left())
         dims, _ = local_dimensions(cs.n, eqs, pt, mp, list(range(r + 1, max_rank + 1)), left())
     except CasError as e:
-        res.status, res.message = e.kind, str(e)
-        res.seconds = time.perf_counter() - start
-        return res
+        return res.stopped(e, time.perf_counter() - start)
     res.backend = version
     res.cones = cones_from_data(data, res.evidence)
     res.complex_local_dimension = dims.get("V")

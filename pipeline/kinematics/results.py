@@ -87,6 +87,12 @@ class LinkageResult:
     seconds: float = 0.0
     evidence: list[str] = field(default_factory=list)
 
+    def stopped(self, error: Exception, seconds: float) -> "LinkageResult":
+        """This result, ended by a back-end failure (its kind is the status) after ``seconds``."""
+        self.status, self.message = getattr(error, "kind", "cas-error"), str(error)
+        self.seconds = seconds
+        return self
+
     def to_json(self) -> dict[str, Any]:
         return {
             "schema": LINKAGE_SCHEMA, "kind": self.kind, "file": self.file, "name": self.name,

@@ -253,6 +253,11 @@ def _openblas_local_setter():
 def _dual_space(polys: Sequence[dict[Exponent, complex]], point: np.ndarray, accuracy: float,
                 max_order: int, max_dimension: int, timeout: float
                 ) -> tuple[DualSpaceResult, DualBasis | None]:
+    """The order-by-order computation behind :func:`local_multiplicity` (module docstring).
+
+    Long on purpose: one loop over the orders whose state (the basis values, the shift
+    matrices, the gaps, the propagated error) changes together at every step; the matrix of
+    each order is built by :func:`_order_conditions`."""
     start = time.perf_counter()
     X = np.asarray(point, dtype=complex).reshape(-1)
     n = X.size
@@ -332,16 +337,7 @@ def _dual_space(polys: Sequence[dict[Exponent, complex]], point: np.ndarray, acc
                             f"memory limit (size cap)")
             evidence.append("D_k still growing: X may lie on a positive-dimensional component")
             return result("not-stabilised", None, hilb, None), basis()
-        C = np.zeros((rows - (s - 1), n * s), dtype=dtype)
-        for r, (k, l) in enumerate(live):
-            C[r * s:(r + 1) * s, k * s:(k + 1) * s] = shifts[l]
-            C[r * s:(r + 1) * s, l * s:(l + 1) * s] = -shifts[k]
-        # (ii) Λ[f_j] = Σ_{i,k} λ[i,k] Σ_{a: last(a)=k} c_parent(a)(Λ_i) F_j[a]
-        base = len(live) * s
-        for k in range(n):
-            g = groups[k]
-            if g.size:
-                C[base:, k * s:(k + 1) * s] = F[:, g] @ values[:, parent[g]].T
+        C = _order_conditions(F, groups, parent, values, shifts, live, dtype)
         # restrict to the orthogonal complement of the old elements λ^(j), j >= 1: the rows
         # W^H added below give every old direction a singular value of about 1 (C W ~ 0)
         if s > 1:
@@ -414,6 +410,26 @@ def _dual_space(polys: Sequence[dict[Exponent, complex]], point: np.ndarray, acc
     evidence.append(f"order cap {max_order} reached with h({max_order}) = {hilb[-1]} > 0: "
                     "not stabilised, X may lie on a positive-dimensional component")
     return result("not-stabilised", None, hilb, None), basis()
+
+
+def _order_conditions(F: np.ndarray, groups: list[np.ndarray], parent: np.ndarray,
+                      values: np.ndarray, shifts: np.ndarray, live: list[tuple[int, int]],
+                      dtype) -> np.ndarray:
+    """The linear conditions on the integration coefficients λ[i, k] of a new element
+    Λ = Σ λ[i, k] ∫_k Λ_i (Mantzaflaris–Mourrain): (i) closedness, one block row per pair
+    (k, l) in ``live``; (ii) Λ[f_j] = Σ_{i,k} λ[i,k] Σ_{a: last(a)=k} c_parent(a)(Λ_i) F_j[a]
+    = 0 for every equation.  Columns: k-major blocks of the s old elements."""
+    n, s = shifts.shape[0], values.shape[0]
+    C = np.zeros((len(live) * s + F.shape[0], n * s), dtype=dtype)
+    for r, (k, l) in enumerate(live):
+        C[r * s:(r + 1) * s, k * s:(k + 1) * s] = shifts[l]
+        C[r * s:(r + 1) * s, l * s:(l + 1) * s] = -shifts[k]
+    base = len(live) * s
+    for k in range(n):
+        g = groups[k]
+        if g.size:
+            C[base:, k * s:(k + 1) * s] = F[:, g] @ values[:, parent[g]].T
+    return C
 
 
 def _fmt(v: float | None) -> str:

@@ -281,7 +281,9 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
                        method: str = "projective") -> PerturbationCount:
     """Count the endpoints of the perturbed system that converge to X (module docstring).
 
-    ``timeout`` applies to every single solve.
+    ``timeout`` applies to every single solve.  Long on purpose: the decision (a count stable
+    over every eps and seed, with its shrink exponent) reads the runs of all the seeds
+    together; each solve is :func:`_perturbed_run`.
     """
     start = time.perf_counter()
     m, rx = fs.m, point_scale(fs)
@@ -322,27 +324,11 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
         u = rng.uniform(0.5, 1.0, len(fs.polys)) * rng.choice([-1.0, 1.0], len(fs.polys))
         seed_runs: list[tuple[float, np.ndarray, PerturbationRun]] = []
         for eps in eps_used:
-            polys = []
-            for j, p in enumerate(fs.polys):
-                q = dict(p)
-                if fs.perturbable[j]:
-                    key = (0,) * m
-                    q[key] = q.get(key, 0j) + eps * scales[j] * u[j]
-                polys.append(q)
             try:
-                r = phc.solve(polys, m, timeout=timeout, seed=seed, tasks=tasks, method=method)
+                d, run, result.version = _perturbed_run(fs, eps, seed, scales, u, timeout,
+                                                        gap, mu_max, tasks, method)
             except (CasError, ValueError) as e:
                 return done(_error_status(e), f"eps={eps:.0e} seed={seed}: {e}")
-            result.version = r.version
-            cap = min(0.5, 2 * eps ** (1 / mu_max))
-            kinds = r.kinds(rx)
-            fin = r.finite(rx)
-            d = np.sort([np.linalg.norm(e.z - fs.point) / rx for e in fin])
-            failed_near = sum(1 for e in r.endpoints if e.kind(rx) == "failed" and (
-                not np.all(np.isfinite(e.z)) or np.linalg.norm(e.z - fs.point) / rx <= cap))
-            run = PerturbationRun(eps, seed, None, tuple(_candidates(d, cap, gap)), None, None,
-                                  r.paths, kinds["finite"], kinds["infinity"], kinds["failed"],
-                                  failed_near, r.seconds)
             seed_runs.append((eps, d, run))
         usable = [x for x in seed_runs if x[2].candidates]
         for eps, _, run in seed_runs:
@@ -400,6 +386,32 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
     if result.count == 0:
         ev.append("no endpoint converges to X: X is not an isolated solution of the system")
     return done("ok")
+
+
+def _perturbed_run(fs: FloatSystem, eps: float, seed: int, scales: np.ndarray, u: np.ndarray,
+                   timeout: float, gap: float, mu_max: int, tasks: int, method: str
+                   ) -> tuple[np.ndarray, PerturbationRun, str]:
+    """Solve ``f_j + eps * s_j * u_j = 0`` (the perturbable equations only) and return the
+    sorted distances |z - X| / rx of the finite endpoints, the run (cluster candidates within
+    R(eps) = min(0.5, 2 eps^(1/mu_max)), path counts) and the back-end version."""
+    m, rx = fs.m, point_scale(fs)
+    polys = []
+    for j, p in enumerate(fs.polys):
+        q = dict(p)
+        if fs.perturbable[j]:
+            key = (0,) * m
+            q[key] = q.get(key, 0j) + eps * scales[j] * u[j]
+        polys.append(q)
+    r = phc.solve(polys, m, timeout=timeout, seed=seed, tasks=tasks, method=method)
+    cap = min(0.5, 2 * eps ** (1 / mu_max))
+    kinds = r.kinds(rx)
+    d = np.sort([np.linalg.norm(e.z - fs.point) / rx for e in r.finite(rx)])
+    failed_near = sum(1 for e in r.endpoints if e.kind(rx) == "failed" and (
+        not np.all(np.isfinite(e.z)) or np.linalg.norm(e.z - fs.point) / rx <= cap))
+    run = PerturbationRun(eps, seed, None, tuple(_candidates(d, cap, gap)), None, None,
+                          r.paths, kinds["finite"], kinds["infinity"], kinds["failed"],
+                          failed_near, r.seconds)
+    return d, run, r.version
 
 
 # --------------------------------------------------------------------------- (b), (c) slices
@@ -684,38 +696,45 @@ def real_branch_check(fs: FloatSystem, deltas: Sequence[float] = (1e-1, 1e-2, 1e
     ds = sorted((abs(t) for t in deltas), reverse=True)
     ts = [s * d for d in ds for s in (1.0, -1.0)]
     if _run_slices(fs, ts, c, seed, timeout, tasks, near_factor, eta_tol, result, True):
-        runs = result.runs
-        result.evidence.extend(r.line(real=True) for r in runs)
-        by_delta = [(d, [r for r in runs if abs(r.t) == d]) for d in ds]
-        real_at = [min((r.nearest_real for r in rs if r.nearest_real is not None),
-                       default=None) for _, rs in by_delta]
-        # the deltas with real points must include the smallest ones (a real branch may end
-        # before the largest delta: real curves are bounded, complex ones are not)
-        j = len(ds)
-        while j > 0 and real_at[j - 1] is not None:
-            j -= 1
-        suffix = list(zip(ds[j:], real_at[j:]))
-        if len(suffix) >= min(2, len(ds)):
-            result.exponent = _slope([a for a, _ in suffix], [b for _, b in suffix])
-            if result.exponent is None or result.exponent >= 0.5:
-                result.status = "real-flex"
-                missing = [f"{a:.0e}" for a in ds[:j]]
-                result.message = (
-                    f"real points of V at distance ~ delta^{_fmt(result.exponent)} from X for "
-                    f"delta = {', '.join(f'{a:.0e}' for a, _ in suffix)}: a real branch of V "
-                    "passes through X" + (f" (no real point near X at delta = "
-                                          f"{', '.join(missing)})" if missing else ""))
-        elif (all(r.near and r.nonreal == r.near for r in runs)
-              and not any(r.failed for r in runs)):
-            result.exponent = _slope([abs(r.t) for r in runs], [r.nearest for r in runs])
-            result.status = "complex-only"
-            result.message = ("for every delta and both signs the points of V near X are all "
-                              "non-real: X lies on a complex component, but no real branch "
-                              "through X was found")
-        if result.status == "not-decided":
-            result.message = ("no decision: real points not for the smallest deltas, ambiguous "
-                              "imaginary parts, failed paths" if any(r.near for r in runs) else
-                              "no decision: no point of V near X (X looks isolated)")
+        result.evidence.extend(r.line(real=True) for r in result.runs)
+        _real_branch_verdict(result, ds)
         result.evidence.append(result.message)
     result.seconds = time.perf_counter() - start
     return result
+
+
+def _real_branch_verdict(result: SliceResult, ds: list[float]) -> None:
+    """``real-flex`` when the nearest real points of V approach X like delta^p (p >= 0.5) for
+    the smallest deltas; ``complex-only`` when every near point of V is non-real; else
+    ``not-decided`` with the reason (sets status, exponent and message)."""
+    runs = result.runs
+    by_delta = [(d, [r for r in runs if abs(r.t) == d]) for d in ds]
+    real_at = [min((r.nearest_real for r in rs if r.nearest_real is not None),
+                   default=None) for _, rs in by_delta]
+    # the deltas with real points must include the smallest ones (a real branch may end
+    # before the largest delta: real curves are bounded, complex ones are not)
+    j = len(ds)
+    while j > 0 and real_at[j - 1] is not None:
+        j -= 1
+    suffix = list(zip(ds[j:], real_at[j:]))
+    if len(suffix) >= min(2, len(ds)):
+        result.exponent = _slope([a for a, _ in suffix], [b for _, b in suffix])
+        if result.exponent is None or result.exponent >= 0.5:
+            result.status = "real-flex"
+            missing = [f"{a:.0e}" for a in ds[:j]]
+            result.message = (
+                f"real points of V at distance ~ delta^{_fmt(result.exponent)} from X for "
+                f"delta = {', '.join(f'{a:.0e}' for a, _ in suffix)}: a real branch of V "
+                "passes through X" + (f" (no real point near X at delta = "
+                                      f"{', '.join(missing)})" if missing else ""))
+    elif (all(r.near and r.nonreal == r.near for r in runs)
+          and not any(r.failed for r in runs)):
+        result.exponent = _slope([abs(r.t) for r in runs], [r.nearest for r in runs])
+        result.status = "complex-only"
+        result.message = ("for every delta and both signs the points of V near X are all "
+                          "non-real: X lies on a complex component, but no real branch "
+                          "through X was found")
+    if result.status == "not-decided":
+        result.message = ("no decision: real points not for the smallest deltas, ambiguous "
+                          "imaginary parts, failed paths" if any(r.near for r in runs) else
+                          "no decision: no point of V near X (X looks isolated)")

@@ -20,11 +20,7 @@ from __future__ import annotations
 import time
 
 from pipeline.methods.dual_space import local_multiplicity
-from pipeline.methods.homotopy import (
-    local_dimension_test,
-    perturbation_count,
-    real_branch_check,
-)
+from pipeline.methods.homotopy import local_dimension_test, perturbation_count, real_branch_check
 from pipeline.methods.results import MethodResult
 from pipeline.systems.floatsystem import float_system
 from pipeline.systems.polysystem import PolySystem
