@@ -1,9 +1,12 @@
-"""Exact linear algebra over Q or Q(a) for constant matrices (entries: polynomials in the
-single variable ``a``, reduced modulo its minimal polynomial).
+"""Exact linear algebra over Q, Q(a) and Q(a)(p1..pm), the one module for it.
 
-Used for the Jacobian ``J(0)`` of a linkage: its rank, a kernel basis, a basis of the left
-kernel, and an invertible pivot block, so that a linear system ``J y = b`` with a consistent
-right-hand side can be solved symbolically (``pipeline/analysis/kinematic_cones.py``).
+- :func:`echelon`: constant matrices (entries polynomials in the single variable ``a``,
+  reduced modulo its minimal polynomial): rank, a kernel basis, a basis of the left kernel,
+  and an invertible pivot block, so that ``J y = b`` with a consistent right-hand side can be
+  solved symbolically (the Jacobian J(0) of a linkage, :mod:`pipeline.kinematics.cones`).
+- :func:`independent_rows`: a maximal independent set of rows (trivial motions, screws).
+- :func:`generic_rank`: the rank over ``Q(a)(p1..pm)`` by Bareiss' fraction-free
+  elimination, with :func:`exact_quotient` (linkages with symbolic parameters).
 
 >>> from fractions import Fraction
 >>> from pipeline.algebra.poly import Poly
@@ -20,6 +23,8 @@ right-hand side can be solved symbolically (``pipeline/analysis/kinematic_cones.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from fractions import Fraction
+from typing import Sequence
 
 from pipeline.algebra.numberfield import NumberField, inverse
 from pipeline.algebra.poly import Poly, reduce_mod_minpoly
@@ -97,3 +102,97 @@ def echelon(m: Matrix, field: NumberField | None) -> Echelon:
     block_inverse = [row[k:] for row in red]
     return Echelon(k, pivot_rows, pivot_cols, block_inverse, _kernel(m, field),
                    _kernel(transpose(m), field) if m else [])
+
+
+def independent_rows(rows: Sequence[Sequence[Poly]], field: NumberField | None) -> list[int]:
+    """Indices of a maximal linearly independent subset of ``rows`` (greedy, in order),
+    by exact Gaussian elimination over ``Q(a)``; entries are field elements."""
+    mp = field.minpoly if field else None
+    if any(not x.uses_only([0]) for row in rows for x in row):
+        return _independent_rows_fraction_free(rows, mp, field)
+    basis: list[tuple[int, list[Poly]]] = []  # (pivot column, reduced row with 1 at pivot)
+    chosen = []
+    for k, row in enumerate(rows):
+        r = [reduce_mod_minpoly(x, mp) for x in row]
+        for col, b in basis:
+            if not r[col].is_zero():
+                f = r[col]
+                r = [reduce_mod_minpoly(x - f * y, mp) for x, y in zip(r, b)]
+        pivot = next((j for j, x in enumerate(r) if not x.is_zero()), None)
+        if pivot is None:
+            continue
+        inv = inverse(r[pivot], field)
+        basis.append((pivot, [reduce_mod_minpoly(x * inv, mp) for x in r]))
+        chosen.append(k)
+    return chosen
+
+
+def _independent_rows_fraction_free(rows: Sequence[Sequence[Poly]],
+                                    mp: Sequence[Fraction] | None,
+                                    field: NumberField | None = None) -> list[int]:
+    """:func:`independent_rows` for entries in ``Q(a)[p1..pm]`` (symbolic parameters): rows
+    are taken greedily while :func:`generic_rank` grows, so the rank is the one over the
+    field of rational functions ``Q(a)(p1..pm)``, i.e. for generic parameter values."""
+    chosen: list[int] = []
+    for k in range(len(rows)):
+        if generic_rank([rows[i] for i in chosen + [k]], field) > len(chosen):
+            chosen.append(k)
+    return chosen
+
+
+def generic_rank(rows: Sequence[Sequence[Poly]], field: NumberField | None) -> int:
+    """Rank over ``Q(a)(p1..pm)`` of a matrix with entries in ``Q(a)[p1..pm]`` (variable 0
+    of each Poly is ``a``), by Bareiss' fraction-free elimination: every step divides exactly
+    by the previous pivot (:func:`exact_quotient`), so the entries stay minors of the matrix
+    and their degrees stay bounded.  Exact: ``Q[a, p]/(minpoly)`` is an integral domain."""
+    mp = field.minpoly if field else None
+    m = [[reduce_mod_minpoly(x, mp) for x in row] for row in rows]
+    if not m or not m[0]:
+        return 0
+    nrows, ncols = len(m), len(m[0])
+    previous: Poly | None = None
+    r = 0
+    for c in range(ncols):
+        pivot = next((i for i in range(r, nrows) if not m[i][c].is_zero()), None)
+        if pivot is None:
+            continue
+        m[r], m[pivot] = m[pivot], m[r]
+        for i in range(r + 1, nrows):
+            for j in range(c + 1, ncols):
+                x = reduce_mod_minpoly(m[r][c] * m[i][j] - m[i][c] * m[r][j], mp)
+                m[i][j] = x if previous is None else exact_quotient(x, previous, field)
+            m[i][c] = Poly(m[i][c].nvars)
+        previous = m[r][c]
+        r += 1
+        if r == nrows:
+            break
+    return r
+
+
+def exact_quotient(f: Poly, g: Poly, field: NumberField | None) -> Poly:
+    """``f / g`` in ``Q(a)[p1..pm]`` when g divides f (as in Bareiss' algorithm): division
+    with the lexicographic order on the parameters, leading coefficients inverted in Q(a).
+    Raises ``ArithmeticError`` if g does not divide f."""
+    mp = field.minpoly if field else None
+
+    def by_monomial(p: Poly) -> dict[tuple[int, ...], Poly]:
+        out: dict[tuple[int, ...], dict] = {}
+        for e, c in p.terms.items():
+            out.setdefault(e[1:], {})[(e[0],) + (0,) * (len(e) - 1)] = c
+        return {k: Poly(p.nvars, v) for k, v in out.items()}
+
+    gl = max(by_monomial(g))
+    g_lead_inv = inverse(by_monomial(g)[gl].restricted(1), field)
+    g_lead_inv = g_lead_inv.extended(g.nvars)
+    quotient = Poly(f.nvars)
+    rest = reduce_mod_minpoly(f, mp)
+    while not rest.is_zero():
+        parts = by_monomial(rest)
+        lead = max(parts)
+        shift = tuple(a - b for a, b in zip(lead, gl))
+        if any(k < 0 for k in shift):
+            raise ArithmeticError("exact_quotient: the divisor does not divide")
+        term = reduce_mod_minpoly(parts[lead] * g_lead_inv, mp) * Poly(f.nvars, {(0,) + shift: Fraction(1)})
+        quotient = quotient + term
+        rest = reduce_mod_minpoly(rest - term * g, mp)
+    return quotient

@@ -14,7 +14,8 @@ Equations (seed 001, "Algebraic approach to rigidity theory"):
 from __future__ import annotations
 
 from pipeline.algebra.expr import Node, evaluate
-from pipeline.algebra.numberfield import approx_value, independent_rows, inverse
+from pipeline.algebra.linalg import independent_rows
+from pipeline.algebra.numberfield import approx_value, inverse
 from pipeline.algebra.poly import Poly, reduce_mod_minpoly
 from pipeline.errors import DefinitionError
 from pipeline.frameworks.model import Framework

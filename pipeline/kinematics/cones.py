@@ -290,7 +290,7 @@ def _serial_io_by_rank(res: LinkageResult, lk: Linkage) -> None:
     matrix of the output twist (the signed screws of the joints on the path to the output
     body), so the criterion of :func:`_input_output` reads rank F < min(n, d), d the motion
     space dimension; the input map of r input joints is never singular on R^n."""
-    from pipeline.algebra.numberfield import generic_rank
+    from pipeline.algebra.linalg import generic_rank
 
     if lk.inputs:
         res.input_singularity = False

@@ -25,7 +25,7 @@
 
 from __future__ import annotations
 
-from pipeline.algebra.numberfield import independent_rows
+from pipeline.algebra.linalg import independent_rows
 from pipeline.algebra.poly import Poly, reduce_mod_minpoly
 from pipeline.linkages.model import Linkage
 

@@ -10,7 +10,8 @@ import pytest
 import sympy
 
 from pipeline.algebra.expr import parse, rational_value, to_sympy
-from pipeline.algebra.numberfield import independent_rows, inverse, radical_field
+from pipeline.algebra.linalg import independent_rows
+from pipeline.algebra.numberfield import inverse, radical_field
 from pipeline.algebra.poly import Poly, reduce_mod_minpoly
 from pipeline.errors import ExpressionError
 
