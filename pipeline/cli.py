@@ -11,6 +11,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
+from typing import Any, Callable
 
 from pipeline import __version__
 from pipeline.api import flexion_order, kinematic_analysis
@@ -76,14 +77,23 @@ def main(argv: list[str] | None = None) -> int:
     return _regress(args.root, methods, args.timeout, args.json, args.report)
 
 
-def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: bool) -> int:
+def _each_file(files: list[str], analyse: Callable[[str], Any]) -> list[Any] | None:
+    """``analyse(f)`` for every file, or None after one message on stderr at the first file
+    with bad input (nothing is printed for the files before it)."""
     results = []
     for f in files:
         try:
-            results.append(flexion_order(f, methods, timeout))
+            results.append(analyse(f))
         except DefinitionError as e:
             print(f"flexion: {e}", file=sys.stderr)
-            return 2
+            return None
+    return results
+
+
+def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: bool) -> int:
+    results = _each_file(files, lambda f: flexion_order(f, methods, timeout))
+    if results is None:
+        return 2
     for res in results:
         print(json.dumps(res.to_json()) if as_json else flexion_text(res))
     if any(not r.agree for r in results):
@@ -99,13 +109,9 @@ def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int
     if order < 1:
         print("flexion: --order: must be at least 1", file=sys.stderr)
         return 2
-    results = []
-    for f in files:
-        try:
-            results.append(kinematic_analysis(f, order, timeout))
-        except DefinitionError as e:
-            print(f"flexion: {e}", file=sys.stderr)
-            return 2
+    results = _each_file(files, lambda f: kinematic_analysis(f, order, timeout))
+    if results is None:
+        return 2
     for res in results:
         print(json.dumps(res.to_json()) if as_json else linkage_text(res))
     return 0 if all(r.status == "ok" for r in results) else 3
