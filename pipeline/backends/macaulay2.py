@@ -1,4 +1,4 @@
-"""Macaulay2 back-end: a driver script that loads ``m2scripts/flexion.m2``.
+"""Macaulay2 back-end: a driver script that loads ``m2scripts/Flexion.m2``.
 
 Variable names are generated (``a``, ``z1``...); coefficients are rationals printed by
 :meth:`Poly.format`.  Over a number field, ``a`` is a variable and its minimal polynomial
@@ -17,6 +17,11 @@ from pipeline.systems.polysystem import PolySystem
 NAME = "Macaulay2"
 
 
+def _load_package() -> str:
+    """Load the package Flexion from ``m2scripts/Flexion.m2`` (not from M2's own path)."""
+    return f'loadPackage("Flexion", FileName => "{scripts_dir() / "Flexion.m2"}");\n'
+
+
 def global_multiplicity_script(system: PolySystem) -> str:
     names = system.unknown_names()
     gens = system.equation_texts()
@@ -25,9 +30,8 @@ def global_multiplicity_script(system: PolySystem) -> str:
         names = ["a"] + names
         gens = gens + [system.minpoly_text()]
         mX = [system.minpoly_text()] + mX
-    lib = scripts_dir() / "flexion.m2"
-    return (f'<< "@@version " << version#"VERSION" << endl << flush;\n'
-            f'load "{lib}";\n'
+    return ('<< "@@version " << version#"VERSION" << endl << flush;\n'
+            + _load_package() +
             f"R = QQ[{','.join(names)}];\n"
             f"I = ideal({', '.join(gens) if gens else '0_R'});\n"
             f"mX = ideal({', '.join(mX)});\n"
@@ -36,7 +40,7 @@ def global_multiplicity_script(system: PolySystem) -> str:
 
 
 def global_multiplicity(system: PolySystem, timeout: float) -> GlobalAnswer:
-    """``globalMultiplicity`` of flexion.m2: saturation, then primaryDecomposition of the
+    """``globalMultiplicity`` of Flexion.m2: saturation, then primaryDecomposition of the
     component through X."""
     out = run_script(NAME, ["M2", "--script"], global_multiplicity_script(system), ".m2", timeout)
     iso = out.one("isolated") == "true"
@@ -48,7 +52,7 @@ def global_multiplicity(system: PolySystem, timeout: float) -> GlobalAnswer:
 
 @dataclass(frozen=True)
 class UResultantAnswer:
-    """``uResultant`` of flexion.m2 for one change of coordinates (see its header)."""
+    """``uResultant`` of Flexion.m2 for one change of coordinates (see its header)."""
 
     zero: bool
     route: str
@@ -66,11 +70,10 @@ def u_resultant_script(gens: tuple[str, ...], field_minpoly: str | None,
                        lines_c: list[list[int]], seeds: tuple[int, ...]) -> str:
     e = len(gens)
     ys = ",".join(f"y{i}" for i in range(1, e + 1))
-    lib = scripts_dir() / "flexion.m2"
     base = "QQ" if field_minpoly is None else f"toField(QQ[a]/({field_minpoly}))"
     lines = ['<< "@@version " << version#"VERSION" << endl << flush;\n',
              'needsPackage "Resultants";\n',
-             f'load "{lib}";\n',
+             _load_package(),
              f"K = {base};\n",
              "U = K[u0];\n",
              f"S = U[w,{ys},Join=>false];\n",
@@ -91,7 +94,7 @@ def u_resultant_script(gens: tuple[str, ...], field_minpoly: str | None,
 def u_resultant(gens: tuple[str, ...], field_minpoly: str | None, lines_c: list[list[int]],
                 seeds: tuple[int, ...], timeout: float) -> tuple[list[UResultantAnswer], float, str]:
     """Macaulay U-resultant of a complete intersection primary to the origin
-    (``uResultant`` of flexion.m2) on each line ``u = (u0, c)``: one answer per line, or,
+    (``uResultant`` of Flexion.m2) on each line ``u = (u0, c)``: one answer per line, or,
     when the resultant vanishes identically, one per seed of the generalised route (line by
     line, seed by seed)."""
     out = run_script(NAME, ["M2", "--script"],

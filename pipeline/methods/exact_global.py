@@ -12,7 +12,7 @@ Step 2 never waits for the decomposition of a positive-dimensional ideal (docs/b
 saturation ``I : m_X^inf`` and only the component through X is decomposed.  Singular
 decomposes a 0-dimensional I whole with ``primdecGTZ``; Macaulay2 always localizes first
 (its ``primaryDecomposition`` of the whole guided double-Watt ideal did not finish in 5
-minutes).  See ``m2scripts/flexion.lib`` and ``m2scripts/flexion.m2``.
+minutes).  See ``m2scripts/flexion.lib`` and ``m2scripts/Flexion.m2``.
 """
 
 from __future__ import annotations

@@ -6,7 +6,7 @@ unknowns (a complete intersection), the seed adds the U-polynomial
 result is ``prod_j (zeta_j . u)^(q_j)`` and ``q_j`` is the multiplicity of the point
 ``zeta_j``.  For more generators than unknowns the seed names Lazard's generalisation and
 knows no implementation.  What this module does, in order (``m2scripts/flexion_uresultant.lib``
-and ``uResultant`` in ``m2scripts/flexion.m2``; ``docs/background.md``, "U-resultant"):
+and ``uResultant`` in ``m2scripts/Flexion.m2``; ``docs/background.md``, "U-resultant"):
 
 1. The classical U-resultant of the whole constraint system: it is only defined for as many
    equations as unknowns, and it vanishes identically when the homogenised system has a

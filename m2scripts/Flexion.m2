@@ -1,4 +1,4 @@
--- flexion.m2: flexion order of a configuration X, the Macaulay2 side of the pipeline.
+-- Flexion.m2: the package Flexion, the Macaulay2 side of the flexion pipeline.
 --
 -- Seed 001 (Nawratil 2024, "Redefinition of higher-order flexibility"): if X does not
 -- belong to a continuous flexion, its flexion order is the number of coinciding
@@ -7,9 +7,19 @@
 -- The Python pipeline writes a small driver that defines the ring, the ideal I of the
 -- constraint system and the maximal ideal mX of X (generated variable names a, z1, z2 ...;
 -- over a number field the variable a and its minimal polynomial are part of I and mX),
--- then loads this file and calls globalMultiplicity.  No string from a user's file is
+-- then loads this package (loadPackage with FileName) and calls globalMultiplicity.  No string from a user's file is
 -- ever part of a script.  Results are printed as lines "@@key value", with flush, since
 -- buffered output is lost when the process is killed at the time limit.
+
+newPackage("Flexion",
+    Version => "0.1",
+    Date => "December 2026",
+    Headline => "flexion order of a configuration: multiplicity of X, U-resultants",
+    PackageImports => {"PrimaryDecomposition"},
+    PackageExports => {"Resultants"},
+    DebuggingMode => false)
+
+export {"isolatedBySaturation", "globalMultiplicity", "printTagged", "lowestPower", "uResultant"}
 
 -- isolatedBySaturation(I, mX)
 --   USAGE:   isolatedBySaturation(I, mX); I an ideal, mX the maximal ideal of the point X
@@ -122,7 +132,7 @@ uResultant = (G, U, S, c, seed) -> (
         setRandomSeed seed;
         A := matrix apply(e, i -> apply(e, j -> random(ZZ, Height => 5)));
         while det A == 0 do A = matrix apply(e, i -> apply(e, j -> random(ZZ, Height => 5)));
-        Us := (coefficientRing U)[s, u0];
+        Us := (coefficientRing U)[getSymbol "s", u0];
         Ss := Us[w, ys, Join => false];
         -- S -> Ss: w, y -> w, A y; u0 -> u0 (the variable s is new)
         newY := flatten entries (matrix{drop(gens Ss, 1)} * transpose sub(A, Ss));
@@ -138,3 +148,34 @@ uResultant = (G, U, S, c, seed) -> (
     hashTable {"zero" => (r == 0), "route" => route, "exponent" => lowestPower(f, u0),
         "degree" => (if f == 0 then -1 else first degree f), "factors" => fact}
     )
+
+-- Tests (check "Flexion", run by tests/backends/test_macaulay2_package.py).  Expected values
+-- are independent of this code: the flat triangle is 2-rigid (seed 001, Tarnai's Leonardo
+-- structure for mu = 1: the primary component <a, b^2>), V(x y, y^2) is the line y = 0, and
+-- the U-resultant of the ideal (y1^2) is u0^2 (the origin counted twice).
+
+TEST ///
+R = QQ[x,y]
+H = globalMultiplicity(ideal((x+1)^2+y^2-1, (x-1)^2+y^2-1), ideal(x,y))
+assert(H#"isolated" and H#"mult" == 2 and H#"ndeg" == 1)
+///
+
+TEST ///
+R = QQ[x,y]
+assert(not first isolatedBySaturation(ideal(x*y, y^2), ideal(x,y)))
+H = globalMultiplicity(ideal(x*y, y^2), ideal(x,y))
+assert(not H#"isolated" and H#"mult" == -1)
+///
+
+TEST ///
+U = QQ[u0,u1]
+assert(lowestPower(u0^3*u1 + u0^4, u0) == 3)
+assert(lowestPower(0_U, u0) == -1)
+///
+
+TEST ///
+U = QQ[u0]
+S = U[w,y1,Join=>false]
+H = uResultant({y1^2}, U, S, {3}, 1)
+assert(not H#"zero" and H#"exponent" == 2 and H#"route" == "macaulay")
+///
