@@ -8,10 +8,19 @@ component of positive dimension.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Literal, get_args
 
 INF = "inf"
 ORDER_SCHEMA = "flexion-order/1"  # pipeline/reports/schemas/flexion-order.schema.json
+
+MethodStatus = Literal["ok", "timeout", "cas-error", "crash", "not-installed", "not-applicable",
+                       "not-decided", "not-a-zero"]
+"""What a method says: ``ok`` (it answered), a back-end failure (``timeout``, ``cas-error``,
+``crash``, ``not-installed``), or why it has no answer (``not-applicable``: the method does not
+apply, e.g. an exact method on approximate input; ``not-decided``: it ran and could not
+decide; ``not-a-zero``: X does not satisfy the equations within the stated accuracy)."""
+METHOD_STATUSES: tuple[str, ...] = get_args(MethodStatus)
+OrderStatus = Literal["ok", "disagree", "no-answer"]
 
 
 @dataclass
@@ -25,7 +34,7 @@ class MethodResult:
 
     method: str
     backend: str = ""
-    status: str = "ok"
+    status: MethodStatus = "ok"
     multiplicity: int | None = None
     infinite: bool = False
     local_dimension: int | None = None
@@ -75,7 +84,7 @@ class FlexionResult:
     unknown_names: tuple[str, ...] = ()
 
     @property
-    def status(self) -> str:
+    def status(self) -> OrderStatus:
         """``ok`` (the answering methods agree), ``disagree`` or ``no-answer``."""
         if not self.answers:
             return "no-answer"

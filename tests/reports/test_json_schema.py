@@ -28,6 +28,16 @@ def test_every_command_has_a_schema_file():
         assert json_schema(c)["properties"]["schema"]["const"] == json_schema(c)["$id"]
 
 
+def test_the_schema_knows_every_method_status_and_the_order_statuses():
+    from typing import get_args
+
+    from pipeline.methods.results import METHOD_STATUSES, OrderStatus
+
+    order = json_schema("order")
+    assert set(order["$defs"]["method"]["properties"]["status"]["enum"]) == set(METHOD_STATUSES)
+    assert set(order["properties"]["status"]["enum"]) == set(get_args(OrderStatus))
+
+
 def test_the_schema_catches_a_wrong_key():
     bad = {"schema": "flexion-order/1", "kind": "framework"}
     with pytest.raises(jsonschema.ValidationError):
@@ -81,3 +91,23 @@ def test_regress_json(run_cli, tmp_path):
     _validate(obj, "regress")
     _validate(obj["rows"][0]["result"], "order")
     _validate(obj["kinematic_rows"][0]["result"], "linkage")
+
+
+@needs_singular
+def test_order_json_of_approximate_input(run_cli, write_toml):
+    # approximate coordinates: the exact methods say not-applicable, the numerical ones answer
+    path = write_toml("""
+        name = "flat triangle, approximate"
+        dimension = 2
+        accuracy = "1e-12"
+        pinned = ["A", "C"]
+        bars = [["A", "B"], ["B", "C"]]
+        [points]
+        A = [-1.0, 0.0]
+        B = [0.0, 0.0]
+        C = [1.0, 0.0]
+        """)
+    code, out, _ = run_cli("order", path, "--json", "--method", "all")
+    obj = json.loads(out)
+    _validate(obj, "order")
+    assert obj["methods"]["local"]["status"] == "not-applicable"
