@@ -45,6 +45,7 @@ from pipeline.kinematics.results import (
     Cone,
     ConeComponent,
     LinkageResult,
+    Verdict,
     cones_from_data,
 )
 from pipeline.linkages.model import Linkage
@@ -132,8 +133,9 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
     if not cycles:
         # a serial chain: V is the whole joint space, C^K V = R^n, J has no rows
         res.kappa, res.kappa_proven, res.delta_loc, res.shaky_order = 1, True, lk.n, 0
-        res.c_space_singularity = res.kinematic_singularity = res.underconstrained = False
-        res.overconstrained = res.rank_deficient = False  # no constraints at all
+        serial = Verdict.decided(False, "serial chain: V is the whole joint space")
+        res.c_space_singularity = res.kinematic_singularity = res.underconstrained = serial
+        res.overconstrained = res.rank_deficient = Verdict.decided(False, "no constraints at all")
         res.cones = [Cone(1, [], lk.n, lk.n, [ConeComponent([], lk.n, lk.n, "linear over the reals")])]
         res.evidence.append("serial chain (no closed loop): V is the whole joint space")
         if lk.parameters:
@@ -226,39 +228,43 @@ def apply_stratification(res: LinkageResult, max_rank: int, rows: int) -> None:
     from pipeline.kinematics.strata import redundancy_verdict, stratification_verdict
 
     cone = res.cones[res.kappa - 1] if res.kappa else None
-    value, why, proven = stratification_verdict(res.rank_j, max_rank, cone, res.rank_strata)
-    res.evidence.append("rank stratification: " + why)
-    if proven:
+    strata = stratification_verdict(res.rank_j, max_rank, cone, res.rank_strata)
+    res.evidence.append("rank stratification: " + strata.reason)
+    if strata.proven:
         _regular_by_rank(res)
     elif res.if_stable is not None:
         current = res.if_stable.get("kinematic_singularity")
-        if not isinstance(current, bool):
-            res.if_stable["kinematic_singularity"] = value if value is not None else current
-        elif value is not None and current != value:
-            res.if_stable["kinematic_singularity"] = (f"disagree: cone criteria {current}, rank "
-                                                      f"strata {value}")
+        if current is None or current.value is None:
+            if strata.value is not None:
+                res.if_stable["kinematic_singularity"] = strata.assumed()
+        elif strata.value is not None and current.value != strata.value:
+            res.if_stable["kinematic_singularity"] = Verdict.undecided(
+                f"disagree: cone criteria {current.value}, rank strata {strata.value}")
     if res.isolated:
         isolated_redundancy(res, max_rank, rows)
         return
     over, deficient = redundancy_verdict(res.rank_j, max_rank, rows, cone, res.rank_strata)
-    for key, (value, why, proven) in (("overconstrained", over), ("rank_deficient", deficient)):
-        res.evidence.append(f"{key.replace('_', ' ')}: {why}")
-        if proven:
-            setattr(res, key, value)
+    for key, v in (("overconstrained", over), ("rank_deficient", deficient)):
+        res.evidence.append(f"{key.replace('_', ' ')}: {v.reason}")
+        if v.proven:
+            setattr(res, key, v)
         else:
-            setattr(res, key, "not decided: see if_stable" if res.if_stable is not None
-                    else f"not decided: {why}")
+            setattr(res, key, Verdict.undecided("not decided: see if_stable"
+                                                if res.if_stable is not None
+                                                else f"not decided: {v.reason}"))
             if res.if_stable is not None:
-                res.if_stable[key] = value if value is not None else f"not decided: {why}"
+                res.if_stable[key] = v if v.value is not None else \
+                    Verdict.undecided(f"not decided: {v.reason}")
 
 
 def isolated_redundancy(res: LinkageResult, max_rank: int, rows: int) -> None:
     """q is proven isolated, V = {q} near q: the rank on V is rank J(q), so V is
     overconstrained iff rank J(q) < rows and rank deficient iff rank J(q) < max_rank."""
-    res.overconstrained = res.rank_j < rows
-    res.rank_deficient = res.rank_j < max_rank
-    res.evidence.append(f"V = {{q}} near q, where rank J = {res.rank_j}: overconstrained "
-                        f"{res.overconstrained}, rank deficient {res.rank_deficient}")
+    why = f"V = {{q}} near q, where rank J = {res.rank_j}"
+    res.overconstrained = Verdict.decided(res.rank_j < rows, why)
+    res.rank_deficient = Verdict.decided(res.rank_j < max_rank, why)
+    res.evidence.append(f"{why}: overconstrained {res.overconstrained.value}, rank deficient "
+                        f"{res.rank_deficient.value}")
 
 
 def _regular_by_rank(res: LinkageResult) -> None:
@@ -268,19 +274,20 @@ def _regular_by_rank(res: LinkageResult) -> None:
     so K^1 = ker J(q) = C^K V, delta_loc = delta_diff, and q is regular with constant rank.
     A cone computation that says otherwise is shown as a disagreement."""
     expected = res.joints - res.rank_j
-    statements = {"c_space_singularity": False, "kinematic_singularity": False,
-                  "underconstrained": False}
+    keys = ("c_space_singularity", "kinematic_singularity", "underconstrained")
     if res.delta_loc is not None and res.delta_loc != expected:
-        for key in statements:
-            setattr(res, key, f"disagree: the constant rank theorem gives a manifold of "
-                              f"dimension {expected}, the cones {res.delta_loc}")
+        for key in keys:
+            setattr(res, key, Verdict.undecided(
+                f"disagree: the constant rank theorem gives a manifold of dimension "
+                f"{expected}, the cones {res.delta_loc}"))
         return
     res.evidence.append(f"constant rank theorem: V is a manifold of dimension {expected} near q")
-    for key, v in statements.items():
-        setattr(res, key, v)
+    for key in keys:
+        setattr(res, key, Verdict.decided(False, f"constant rank theorem: V is a manifold of "
+                                                 f"dimension {expected} near q"))
     for key in ("input_singularity", "output_singularity"):  # decided on C^K V = K^1
         if res.if_stable and key in res.if_stable:
-            setattr(res, key, res.if_stable[key])
+            setattr(res, key, res.if_stable[key].confirmed())
     res.kappa_proven, res.if_stable = True, None
 
 
@@ -293,14 +300,16 @@ def _serial_io_by_rank(res: LinkageResult, lk: Linkage) -> None:
     from pipeline.algebra.linalg import generic_rank
 
     if lk.inputs:
-        res.input_singularity = False
+        res.input_singularity = Verdict.decided(False, "the input map of joints of V = R^n")
     if lk.output is None:
         return
     cols = output_path_joints(lk)
     rows = [[lk.screws[j][r].scale(sigma) for j, sigma in cols] for r in range(6)]
     rank_f = generic_rank(rows, lk.field)
     d = res.mobility["motion_space_dimension"]
-    res.output_singularity = rank_f < min(lk.n, d)
+    res.output_singularity = Verdict.decided(
+        rank_f < min(lk.n, d), f"generic rank of the forward-kinematics Jacobian {rank_f} "
+                               f"(largest possible {min(lk.n, d)})")
     res.evidence.append(f"output body {lk.output}: the forward-kinematics Jacobian has generic "
                         f"rank {rank_f} (largest possible {min(lk.n, d)})")
 
@@ -355,22 +364,23 @@ def _input_output(res: LinkageResult, lk: Linkage, timeout: float) -> None:
                        res.mobility["motion_space_dimension"], f"output body {lk.output}"))
     for key, forms, r, what in checks:
         if not comps:
-            value: bool | str = False  # C^K V = {0}: nothing moves
+            value = Verdict.decided(False, "C^K V = {0}: nothing moves")
         else:
             try:
                 dims, _ = singular.intersection_dimensions(
                     lk.n, minpoly, bracket, [(c[0], c[1]) for c in comps], forms, timeout)
             except CasError as e:
-                setattr(res, key, f"not decided: {e}")
+                setattr(res, key, Verdict.undecided(f"not decided: {e}"))
                 continue
-            value = any(d > max(0, c[2] - r) for d, c in zip(dims, comps))
-            res.evidence.append(f"{what}: on the components of C^K V (dimensions "
-                                f"{[c[2] for c in comps]}) the kernel has dimensions {dims}")
+            line = (f"{what}: on the components of C^K V (dimensions {[c[2] for c in comps]}) "
+                    f"the kernel has dimensions {dims}")
+            value = Verdict.decided(any(d > max(0, c[2] - r) for d, c in zip(dims, comps)), line)
+            res.evidence.append(line)
         if res.kappa_proven:
             setattr(res, key, value)
         else:
-            setattr(res, key, "not decided: see if_stable")
-            res.if_stable[key] = value
+            setattr(res, key, Verdict.undecided("not decided: see if_stable"))
+            res.if_stable[key] = value.assumed()
 
 
 def decide_cone_verdicts(res: LinkageResult, data: list, max_order: int) -> None:
@@ -411,11 +421,12 @@ def decide_cone_verdicts(res: LinkageResult, data: list, max_order: int) -> None
     else:
         why = (f"not decided: C^K V is only known to lie in K^{len(cones)} (= K^{kappa}); see "
                "if_stable")
-        res.c_space_singularity, res.kinematic_singularity, res.underconstrained = None, why, why
+        res.c_space_singularity = Verdict.undecided("")
+        res.kinematic_singularity = res.underconstrained = Verdict.undecided(why)
         res.if_stable = {"kappa": kappa, "delta_loc": res.delta_loc, "shaky_order": res.shaky_order,
-                         "c_space_singularity": statements[0],
-                         "kinematic_singularity": statements[1],
-                         "underconstrained": statements[2]}
+                         "c_space_singularity": statements[0].assumed(),
+                         "kinematic_singularity": statements[1].assumed(),
+                         "underconstrained": statements[2].assumed()}
 
 
 def _isolated_by_second_order(res: LinkageResult, kappa: int) -> None:
@@ -433,13 +444,15 @@ def _isolated_by_second_order(res: LinkageResult, kappa: int) -> None:
     kinematic singularity), delta_loc = dim_q V = 0, and the linkage is underconstrained
     there when delta_diff != 0 (L1684)."""
     res.isolated = True
-    res.c_space_singularity = res.kinematic_singularity = False
-    res.underconstrained = res.delta_diff != 0
+    why = "q is an isolated point of V (second-order argument)"
+    res.c_space_singularity = res.kinematic_singularity = Verdict.decided(False, why)
+    res.underconstrained = Verdict.decided(res.delta_diff != 0, why)
     res.evidence.append(f"K^{kappa} = {{0}} over R at order {kappa} <= 2: q is an isolated point "
                         "of V (second-order argument, docs/background.md), so V = {q} near q")
 
 
-def singularity_statements(res: LinkageResult, real_linear: bool, exact_real: bool) -> tuple:
+def singularity_statements(res: LinkageResult, real_linear: bool, exact_real: bool
+                           ) -> tuple[Verdict, Verdict, Verdict]:
     """(c-space singularity, kinematic singularity, underconstrained) for C^K V = K^kappa.
 
     Safe statements only: a cone that is not a linear space means V is not smooth at q (a
@@ -451,16 +464,20 @@ def singularity_statements(res: LinkageResult, real_linear: bool, exact_real: bo
     if not exact_real:
         why = ("not decided: from order 4 on the real cones are upper bounds (the free jets "
                "enter non-linearly)")
-        return None, why, why
+        return Verdict.undecided(""), Verdict.undecided(why), Verdict.undecided(why)
     if res.delta_loc == 0:
         why = ("not decided: C^K V = {0}, so q is an isolated point of V (regular) or V has a "
                "cusp-like point at q; tangents of smooth curves cannot tell these apart")
-        return None, why, why
+        return Verdict.undecided(""), Verdict.undecided(why), Verdict.undecided(why)
     if not real_linear:
-        return True, True, "not decided (the criterion of seed 000 needs a regular point)"
+        cone = "C^K V is not a linear space: V is not smooth at q (seed 000 L422)"
+        return (Verdict.decided(True, cone), Verdict.decided(True, cone),
+                Verdict.undecided("not decided (the criterion of seed 000 needs a regular point)"))
     if res.delta_loc == res.delta_diff:
-        return False, False, False
+        regular = "C^K V is a linear space of dimension delta_diff: V is smooth with constant rank"
+        return (Verdict.decided(False, regular), Verdict.decided(False, regular),
+                Verdict.decided(False, regular))
     why = ("not decided: C^K V is a linear space of dimension delta_loc < delta_diff; this "
            "happens at a regular underconstrained point and also where V is singular (a cusp "
            "times a line)")
-    return None, why, why
+    return Verdict.undecided(""), Verdict.undecided(why), Verdict.undecided(why)

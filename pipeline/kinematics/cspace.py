@@ -39,7 +39,7 @@ from pipeline.kinematics.cones import (
     root_bracket,
 )
 from pipeline.kinematics.plane_curve import real_branches
-from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult, cones_from_data
+from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult, Verdict, cones_from_data
 from pipeline.kinematics.strata import collect_strata
 
 
@@ -112,13 +112,15 @@ def _set_proven(res: LinkageResult, why: str, delta_loc: int, c_space: bool,
         res.delta_loc = delta_loc
     for key, value in (("c_space_singularity", c_space), ("kinematic_singularity", kinematic)):
         current = getattr(res, key)
-        if isinstance(current, bool) and value is not None and current != value:
-            setattr(res, key, f"disagree: the cones give {current}, the proof {value}")
+        if current is not None and current.value is not None and value is not None \
+                and current.value != value:
+            setattr(res, key, Verdict.undecided(f"disagree: the cones give {current.value}, "
+                                                f"the proof {value}"))
         elif value is not None:
-            setattr(res, key, value)
+            setattr(res, key, Verdict.decided(value, why))
     regular = c_space is False
-    res.underconstrained = (res.delta_diff != res.delta_loc) if regular else (
-        "not decided (the criterion of seed 000 needs a regular point)")
+    res.underconstrained = Verdict.decided(res.delta_diff != res.delta_loc, why) if regular else \
+        Verdict.undecided("not decided (the criterion of seed 000 needs a regular point)")
 
 
 def _isolated(res: LinkageResult, cs: ConstraintSpace, why: str) -> None:
@@ -134,7 +136,8 @@ def _proofs(res: LinkageResult, cs: ConstraintSpace, dims: dict[str, int],
     if dims.get("V") == 0:
         _isolated(res, cs, "the complex local dimension of V at q0 is 0: q0 is an isolated point")
         return
-    if res.delta_loc == 0 or not isinstance(res.c_space_singularity, bool):
+    if res.delta_loc == 0 or res.c_space_singularity is None \
+            or res.c_space_singularity.value is None:
         # C^K V = {0} or undecided: an isolated real point or a cusp-like one?  The real
         # tangent cone decides isolation when it is {0}
         try:
@@ -186,6 +189,6 @@ def _proofs(res: LinkageResult, cs: ConstraintSpace, dims: dict[str, int],
         if comp.real_how.startswith("linear"):
             for key in ("overconstrained", "rank_deficient"):  # they rested on C^K V only
                 if res.if_stable and key in res.if_stable:
-                    setattr(res, key, res.if_stable[key])
+                    setattr(res, key, res.if_stable[key].confirmed())
             res.kappa_proven, res.if_stable = True, None
             res.evidence.append(f"C^K V = K^{res.kappa}: the tangent line of the smooth branch")

@@ -12,6 +12,52 @@ from pipeline.linkages.model import Linkage
 
 DEFAULT_MAX_ORDER = 4
 LINKAGE_SCHEMA = "flexion-linkage/1"  # pipeline/reports/schemas/flexion-linkage.schema.json
+STATEMENTS = ("c_space_singularity", "kinematic_singularity", "underconstrained",
+              "input_singularity", "output_singularity", "overconstrained", "rank_deficient")
+"""The yes/no statements of a :class:`LinkageResult`, each a :class:`Verdict` (or None when
+it does not apply: input and output singularities need ``[kinematics]``)."""
+
+
+@dataclass(frozen=True)
+class Verdict:
+    """A yes/no statement about the configuration (a singularity, redundancy, ...).
+
+    ``value`` is True or False when decided, None when not.  ``proven`` says that the value
+    follows from the exact computation by an argument of ``docs/background.md``; a value that
+    holds only under C^K V = K^kappa (``if_stable``) is not proven, nor is an undecided one.
+    ``reason`` says why: the argument, or why the statement is not decided.
+
+    >>> Verdict.undecided("not decided: see if_stable").to_json()
+    {'value': None, 'proven': False, 'reason': 'not decided: see if_stable'}
+    """
+
+    value: bool | None
+    proven: bool
+    reason: str = ""
+
+    @classmethod
+    def decided(cls, value: bool, reason: str = "") -> "Verdict":
+        """A proven yes or no."""
+        return cls(bool(value), True, reason)
+
+    @classmethod
+    def undecided(cls, reason: str) -> "Verdict":
+        return cls(None, False, reason)
+
+    def assumed(self) -> "Verdict":
+        """The same statement under an assumption (C^K V = K^kappa): not proven."""
+        return Verdict(self.value, False, self.reason)
+
+    def confirmed(self) -> "Verdict":
+        """The same statement once its assumption is proven: proven when decided."""
+        return Verdict(self.value, self.value is not None, self.reason)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"value": self.value, "proven": self.proven, "reason": self.reason}
+
+
+def verdict_json(v: "Verdict | None") -> dict[str, Any] | None:
+    return None if v is None else v.to_json()
 
 
 @dataclass
@@ -66,15 +112,15 @@ class LinkageResult:
     if_stable: dict[str, Any] | None = None
     delta_loc: int | None = None
     shaky_order: int | None = None
-    c_space_singularity: bool | None = None
-    kinematic_singularity: bool | str | None = None
-    underconstrained: bool | str | None = None
+    c_space_singularity: Verdict | None = None
+    kinematic_singularity: Verdict | None = None
+    underconstrained: Verdict | None = None
     constraint_singularity: bool = False
-    input_singularity: bool | str | None = None
-    output_singularity: bool | str | None = None
+    input_singularity: Verdict | None = None   # None: no input joints given ([kinematics])
+    output_singularity: Verdict | None = None  # None: no output body given
     rank_strata: list = field(default_factory=list)
-    overconstrained: bool | str | None = None
-    rank_deficient: bool | str | None = None
+    overconstrained: Verdict | None = None
+    rank_deficient: Verdict | None = None
     kind: str = "linkage"            # or "constraints" (a constraint-equation file)
     unknowns: list[str] = field(default_factory=list)  # joint names, or the file's variables
     complex_local_dimension: int | None = None
@@ -86,6 +132,11 @@ class LinkageResult:
     backend: str = ""
     seconds: float = 0.0
     evidence: list[str] = field(default_factory=list)
+
+    def _if_stable_json(self) -> dict[str, Any] | None:
+        if self.if_stable is None:
+            return None
+        return {k: v.to_json() if isinstance(v, Verdict) else v for k, v in self.if_stable.items()}
 
     def stopped(self, error: Exception, seconds: float) -> "LinkageResult":
         """This result, ended by a back-end failure (its kind is the status) after ``seconds``."""
@@ -102,16 +153,11 @@ class LinkageResult:
             "rank_J": self.rank_j, "delta_diff": self.delta_diff, "mobility_ckg": self.mobility,
             "message": self.message,
             "cones": [c.to_json() for c in self.cones], "kappa": self.kappa,
-            "kappa_proven": self.kappa_proven, "if_stable": self.if_stable,
+            "kappa_proven": self.kappa_proven, "if_stable": self._if_stable_json(),
             "delta_loc": self.delta_loc, "shaky_order": self.shaky_order,
-            "c_space_singularity": self.c_space_singularity,
-            "kinematic_singularity": self.kinematic_singularity,
-            "underconstrained": self.underconstrained,
+            **{key: verdict_json(getattr(self, key)) for key in STATEMENTS},
             "constraint_singularity": self.constraint_singularity,
-            "input_singularity": self.input_singularity,
-            "output_singularity": self.output_singularity,
             "rank_strata": [s.to_json() for s in self.rank_strata],
-            "overconstrained": self.overconstrained, "rank_deficient": self.rank_deficient,
             "complex_local_dimension": self.complex_local_dimension,
             "plane_curve": None if self.plane_curve is None else self.plane_curve.to_json(),
             "proof": self.proof, "isolated": self.isolated,

@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 from typing import Any, Callable
 
 from pipeline.backends.runner import CasError
-from pipeline.kinematics.results import cones_from_data
+from pipeline.kinematics.results import Verdict, cones_from_data
 
 
 @dataclass
@@ -111,24 +111,23 @@ def leaves_stratum(s: int, v_cone, strata: list[RankStratum]) -> tuple[bool | No
     return None, f"K^{last.order}(L_{s}) contains C^K V but the cones differ: not decided"
 
 
-Verdict = tuple  # (value: bool | None, reason: str, proven: bool)
-
-
 def stratification_verdict(rank_q: int, max_rank: int, v_cone,
                            strata: list[RankStratum]) -> Verdict:
-    """Kinematic singularity from the strata (module docstring): ``(value, reason, proven)``.
-    Proven only in the maximal-rank case; the others (:func:`leaves_stratum` with
-    s = r + 1) hold if ``C^K V = v_cone``."""
+    """Kinematic singularity from the strata (module docstring).  Proven only in the
+    maximal-rank case; the others (:func:`leaves_stratum` with s = r + 1) hold if
+    ``C^K V = v_cone`` (not proven)."""
     if rank_q >= max_rank:
-        return False, (f"rank J(q) = {rank_q} is the largest possible ({max_rank}): near q the "
-                       "rank can neither rise above it nor drop (rank is lower "
-                       "semicontinuous), so the differential DOF is constant"), True
-    return (*leaves_stratum(rank_q + 1, v_cone, strata), False)
+        return Verdict.decided(False, f"rank J(q) = {rank_q} is the largest possible "
+                                      f"({max_rank}): near q the rank can neither rise above it "
+                                      "nor drop (rank is lower semicontinuous), so the "
+                                      "differential DOF is constant")
+    value, why = leaves_stratum(rank_q + 1, v_cone, strata)
+    return Verdict(value, False, why)
 
 
 def redundancy_verdict(rank_q: int, max_rank: int, rows: int, v_cone,
                        strata: list[RankStratum]) -> tuple[Verdict, Verdict]:
-    """``(overconstrained, rank deficient)``, each ``(value, reason, proven)``.
+    """``(overconstrained, rank deficient)``.
 
     Rank deficient: ``rank J < max_rank`` at every point of V near q (the constraints stay
     dependent, seed 000 L1153), i.e. V lies in ``L_max_rank``.  Overconstrained (seed 000
@@ -137,12 +136,12 @@ def redundancy_verdict(rank_q: int, max_rank: int, rows: int, v_cone,
     ``max_rank < rows`` (rank J can never reach the number of rows: the screws of a cycle
     span a motion space of dimension < 6, or there are fewer joints than rows)."""
     if rank_q >= max_rank:
-        deficient: Verdict = (False, f"rank J(q) = {rank_q} is the largest possible rank", True)
+        deficient = Verdict.decided(False, f"rank J(q) = {rank_q} is the largest possible rank")
     else:
         value, why = leaves_stratum(max_rank, v_cone, strata)
-        deficient = (None if value is None else not value, why, False)
+        deficient = Verdict(None if value is None else not value, False, why)
     if max_rank < rows:
-        return (True, f"rank J <= {max_rank} < {rows} rows at every q", True), deficient
+        return Verdict.decided(True, f"rank J <= {max_rank} < {rows} rows at every q"), deficient
     return deficient, deficient
 
 

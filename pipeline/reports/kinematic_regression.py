@@ -22,7 +22,7 @@ from pipeline.io.cspace_file import cspace_from_dict, is_cspace_data
 from pipeline.io.linkage_file import linkage_from_dict
 from pipeline.kinematics.cones import linkage_analysis
 from pipeline.kinematics.cspace import cspace_analysis
-from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult
+from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult, Verdict
 from pipeline.linkages.model import SINGULARITY_FLAGS
 from pipeline.reports.published_cones import same_component_sets
 from pipeline.reports.text import table
@@ -95,11 +95,12 @@ def _value(res: LinkageResult, key: str) -> tuple[Any, str]:
     v = getattr(res, key)
     if key in ("delta_loc", "shaky_order"):
         return v, "" if res.kappa_proven else "if stable"
-    if isinstance(v, bool):
-        return v, ""
+    if isinstance(v, Verdict) and v.value is not None:
+        return v.value, ""
     if res.if_stable and key in res.if_stable:
-        return res.if_stable[key], "if stable"
-    return v, ""
+        w = res.if_stable[key]
+        return (w.value if w.value is not None else w.reason or None), "if stable"
+    return (None if v is None else v.reason or None), ""
 
 
 def check_kinematic_file(path: Path, timeout: float = 300.0) -> KinematicRow:

@@ -48,8 +48,11 @@ def flexion_text(res: FlexionResult) -> str:
     return "\n".join(out)
 
 
-def _word(v):
-    return {True: "yes", False: "no", None: "not decided"}.get(v, v) if not isinstance(v, str) else v
+def _word(v) -> str:
+    """A :class:`~pipeline.kinematics.results.Verdict` for people: yes, no, or why not."""
+    if v is None or (v.value is None and not v.reason):
+        return "not decided"
+    return v.reason if v.value is None else ("yes" if v.value else "no")
 
 
 def linkage_text(res) -> str:
@@ -125,9 +128,11 @@ def _verdict_lines(res) -> list[str]:
     for key, label in (("overconstrained", "overconstrained"),
                        ("rank_deficient", "rank deficient on V")):
         value = getattr(res, key)
-        if isinstance(value, str) and res.if_stable and key in res.if_stable:
-            value = f"{_word(res.if_stable[key])} if C^K V = K^{res.kappa}"
-        redundancy.append(f"{label}: {_word(value)}")
+        if value is not None and value.value is None and value.reason and res.if_stable \
+                and key in res.if_stable:
+            redundancy.append(f"{label}: {_word(res.if_stable[key])} if C^K V = K^{res.kappa}")
+        else:
+            redundancy.append(f"{label}: {_word(value)}")
     out.append("     " + "; ".join(redundancy))
     io = [f"{k.split('_')[0]} singularity: {_word(st[k])}"
           for k in ("input_singularity", "output_singularity") if k in st and st[k] is not None]

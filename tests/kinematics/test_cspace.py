@@ -26,8 +26,9 @@ def test_geometry_versus_kinematics_matches_the_seed():
     exp = cs.expect
     assert res.status == "ok"
     assert res.delta_diff == exp.delta_diff and res.delta_loc == exp.delta_loc
-    assert res.c_space_singularity is exp.c_space_singularity
-    assert res.kinematic_singularity is exp.kinematic_singularity
+    assert res.c_space_singularity.value is exp.c_space_singularity
+    assert res.kinematic_singularity.value is exp.kinematic_singularity
+    assert res.c_space_singularity.proven and res.kinematic_singularity.proven  # not assumed
     assert res.kappa_proven is True
     # the tangent line of the smooth branch is y = 0 (seed L1224: C^a V = {y = 0})
     cone = res.cones[res.kappa - 1]
@@ -47,9 +48,9 @@ def test_geometry_versus_kinematics_matches_the_seed():
 ])
 def test_classical_plane_curves(equation, c_space, delta_loc):
     res = cspace_analysis(curve(equation))
-    assert res.c_space_singularity is c_space and res.delta_loc == delta_loc
+    assert res.c_space_singularity.value is c_space and res.delta_loc == delta_loc
     # a node or an isolated point: rank J = 0 only at q0 on V, or V = {q0}
-    assert res.kinematic_singularity is (c_space or False)
+    assert res.kinematic_singularity.value is (c_space or False)
 
 
 @needs_singular
@@ -59,8 +60,8 @@ def test_cusp_is_not_decided():
     # stay undecided (seed 000 L1936: dim C^K V = 0 != delta_loc = 1)
     res = cspace_analysis(curve("y^2 - x^3"))
     assert res.cones[-1].real_dimension == 0 and res.complex_local_dimension == 1
-    assert not isinstance(res.c_space_singularity, bool)
-    assert not isinstance(res.kinematic_singularity, bool)
+    assert res.c_space_singularity.value is None
+    assert res.kinematic_singularity.value is None
 
 
 @needs_singular
@@ -69,7 +70,7 @@ def test_isolated_point_by_local_dimension():
                            "equations": ["x^2", "y^2 - x*z", "z^2"]})
     res = cspace_analysis(cs)
     assert res.complex_local_dimension == 0 and res.delta_loc == 0
-    assert res.kinematic_singularity is False and res.c_space_singularity is False
+    assert res.kinematic_singularity.value is False and res.c_space_singularity.value is False
 
 
 @needs_singular
@@ -82,7 +83,7 @@ def test_cspace_json_and_number_field(run_cli, write_toml):
     obj = json.loads(out)
     assert obj["kind"] == "constraints" and obj["unknowns"] == ["x", "y"]
     assert obj["delta_diff"] == 1 and obj["rank_J"] == 1 and obj["complex_local_dimension"] == 1
-    assert obj["kinematic_singularity"] is False  # rank 1 is the largest possible
+    assert obj["kinematic_singularity"]["value"] is False  # rank 1 is the largest possible
 
 
 @pytest.mark.parametrize("body,field,problem", [
@@ -123,7 +124,7 @@ def test_isolated_real_point_of_a_complex_curve():
                            "equations": ["x^2 + y^2 - z^3", "z^2 + x^4"]})
     res = cspace_analysis(cs)
     assert res.complex_local_dimension == 1
-    assert res.delta_loc == 0 and res.c_space_singularity is False
+    assert res.delta_loc == 0 and res.c_space_singularity.value is False
     assert "tangent cone" in res.proof
 
 
@@ -135,7 +136,7 @@ def test_cusp_in_space_is_not_called_isolated():
                            "equations": ["y^2 - x^3", "z"]})
     res = cspace_analysis(cs)
     assert res.proof == "" and res.complex_local_dimension == 1
-    assert not isinstance(res.c_space_singularity, bool)
+    assert res.c_space_singularity.value is None
 
 
 @pytest.mark.parametrize("equation,point,lines,decided", [
@@ -158,4 +159,4 @@ def test_plane_curve_branches(equation, point, lines, decided):
 def test_cusp_leaves_rank_deficiency_open():
     # C^K V = {0} and C^K L_1 = {0}: equal cones say nothing about the points of the cusp
     res = cspace_analysis(curve("y^2 - x^3"))
-    assert not isinstance(res.rank_deficient, bool)
+    assert res.rank_deficient.value is None

@@ -66,9 +66,9 @@ def test_parallelogram_dyad_rank_is_constant_on_v(write_toml):
     assert res.delta_loc == 1
     # rank J < 6 along the whole motion: C^K L_6 = C^K V, no kinematic singularity
     assert [s.below for s in res.rank_strata] == [6] and res.rank_strata[0].same_as_v
-    assert res.if_stable["kinematic_singularity"] is False
+    assert res.if_stable["kinematic_singularity"].value is False
     # planar: rank J <= 6 < 12 rows everywhere (proven); and rank 5 < 6 all along the motion
-    assert res.overconstrained is True and res.if_stable["rank_deficient"] is True
+    assert res.overconstrained.value is True and res.if_stable["rank_deficient"].value is True
 
 
 @needs_singular
@@ -79,8 +79,8 @@ def test_four_bar_rank_drops_only_at_the_folded_configuration():
     assert res.rank_j == 2
     st = res.rank_strata[0]
     assert st.below == 3 and st.zero_order == 1 and not st.same_as_v
-    assert res.if_stable["kinematic_singularity"] is True
-    assert res.if_stable["rank_deficient"] is False  # rank 3 off q, the most a planar loop has
+    assert res.if_stable["kinematic_singularity"].value is True
+    assert res.if_stable["rank_deficient"].value is False  # rank 3 off q, the most a planar loop has
 
 
 @needs_singular
@@ -89,8 +89,8 @@ def test_maximal_rank_is_never_a_kinematic_singularity(write_toml, run_cli):
     code, out, _ = run_cli("linkage", f, "--json")
     obj = json.loads(out)
     assert code == 0 and obj["rank_J"] == 3 and obj["rank_strata"] == []
-    assert obj["kinematic_singularity"] is False and obj["rank_deficient"] is False
-    assert obj["overconstrained"] is True  # a planar loop in space: 3 < 6 rows
+    assert obj["kinematic_singularity"]["value"] is False and obj["rank_deficient"]["value"] is False
+    assert obj["overconstrained"]["value"] is True  # a planar loop in space: 3 < 6 rows
 
 
 def test_verdict_needs_a_component_outside_the_stratum():
@@ -105,7 +105,10 @@ def test_verdict_needs_a_component_outside_the_stratum():
 
     v = K(3, [C(["x1"], 1), C(["x2"], 1)])
     inside = RankStratum(2, [K(3, [C(["x1"], 1), C(["x2"], 1)])], same_as_v=True)
-    assert stratification_verdict(1, 2, v, [inside])[:3:2] == (False, False)  # not proven
+    verdict = stratification_verdict(1, 2, v, [inside])
+    assert (verdict.value, verdict.proven) == (False, False)  # not proven
     one_branch = RankStratum(2, [K(3, [C(["x1"], 1)])])
-    assert stratification_verdict(1, 2, v, [one_branch])[:3:2] == (True, False)
-    assert stratification_verdict(2, 2, v, [])[:3:2] == (False, True)  # maximal rank
+    verdict = stratification_verdict(1, 2, v, [one_branch])
+    assert (verdict.value, verdict.proven) == (True, False)
+    verdict = stratification_verdict(2, 2, v, [])
+    assert (verdict.value, verdict.proven) == (False, True)  # maximal rank

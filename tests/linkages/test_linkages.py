@@ -82,6 +82,13 @@ def test_linkage_json_keys(run_cli):
                 "c_space_singularity", "kinematic_singularity", "underconstrained", "rank_J"):
         assert key in obj
     assert obj["cones"][0]["components"][0]["real_dimension_by"] == "linear over the reals"
+    # K^2 = K^3 = K^4 is not a proof that the cones stop shrinking: the statements are
+    # undecided with a reason, and if_stable holds them as assumed (not proven) verdicts
+    assert obj["kappa_proven"] is False
+    assert obj["kinematic_singularity"] == {"value": None, "proven": False, "reason": (
+        "not decided: C^K V is only known to lie in K^4 (= K^2); see if_stable")}
+    assert obj["if_stable"]["c_space_singularity"]["value"] is True
+    assert obj["if_stable"]["c_space_singularity"]["proven"] is False
 
 
 @pytest.mark.parametrize("body,field,problem", [
@@ -176,7 +183,7 @@ def test_kappa_is_not_the_first_repetition():
     res, data = _fake([2, 1, 1, 1], [False, False, True, True], [True, False, False, False], 2)
     decide_cone_verdicts(res, data, 4)
     assert (res.kappa, res.kappa_proven) == (2, False)
-    assert res.c_space_singularity is None and res.if_stable["c_space_singularity"] is True
+    assert res.c_space_singularity.value is None and res.if_stable["c_space_singularity"].value is True
     # still shrinking at the last order: no answer
     res, data = _fake([3, 2, 1], [False, False, False], [True] * 3, 3)
     decide_cone_verdicts(res, data, 3)
@@ -188,13 +195,18 @@ def test_singularity_statements_are_only_the_safe_ones():
 
     res, _ = _fake([2, 2], [False, True], [True, True], 2)
     res.delta_loc = 2
-    assert singularity_statements(res, True, True) == (False, False, False)  # smooth, constant rank
+
+    def values(verdicts):
+        return tuple(v.value for v in verdicts)
+
+    assert values(singularity_statements(res, True, True)) == (False, False, False)  # smooth
+    assert all(v.proven for v in singularity_statements(res, True, True))
     res.delta_loc = 1
     c, k, u = singularity_statements(res, True, True)  # linear but smaller: regular or a cusp times a line
-    assert c is None and k.startswith("not decided") and u.startswith("not decided")
-    assert singularity_statements(res, False, True)[:2] == (True, True)  # a non-linear cone: singular
+    assert c.value is None and k.reason.startswith("not decided") and u.reason.startswith("not decided")
+    assert values(singularity_statements(res, False, True))[:2] == (True, True)  # non-linear: singular
     res.delta_loc = 0
-    assert singularity_statements(res, True, True)[0] is None  # isolated point or cusp
+    assert singularity_statements(res, True, True)[0].value is None  # isolated point or cusp
 
 
 @needs_singular
@@ -219,7 +231,7 @@ def test_serial_arm_output_singularity(write_toml, run_cli, y, singular_expected
     code, out, _ = run_cli("linkage", f, "--json")
     obj = json.loads(out)
     assert code == 0 and obj["delta_diff"] == 3 and obj["delta_loc"] == 3
-    assert obj["output_singularity"] is singular_expected
+    assert obj["output_singularity"]["value"] is singular_expected
 
 
 @needs_singular
@@ -233,8 +245,8 @@ def test_four_bar_input_singularity(write_toml, run_cli, joint, expected):
     code, out, _ = run_cli("linkage", write_toml(text), "--json")
     obj = json.loads(out)
     assert code == 0 and obj["kappa_proven"] is False  # K^2 = K^3 = K^4
-    assert obj["if_stable"]["input_singularity"] is expected
-    assert obj["input_singularity"].startswith("not decided")
+    assert obj["if_stable"]["input_singularity"]["value"] is expected
+    assert obj["input_singularity"]["reason"].startswith("not decided")
 
 
 @pytest.mark.parametrize("table,field,problem", [
@@ -265,9 +277,9 @@ def test_slider_crank_dead_centre(write_toml, run_cli):
     assert code == 0 and obj["delta_diff"] == 1 and obj["delta_loc"] == 1
     # rank J(0) = 3 is the most a planar loop has: V is a smooth curve (constant rank
     # theorem), so C^K V = K^1 is proven and so are the statements decided on it
-    assert obj["kappa_proven"] is True and obj["kinematic_singularity"] is False
-    assert obj["output_singularity"] is True
-    assert obj["input_singularity"] is False
+    assert obj["kappa_proven"] is True and obj["kinematic_singularity"]["value"] is False
+    assert obj["output_singularity"]["value"] is True
+    assert obj["input_singularity"]["value"] is False
 
 
 def body_fixed_chain(frames: list[str], screws: list[str]) -> str:
@@ -310,7 +322,7 @@ def test_six_r_wrist_singularity(write_toml, run_cli):
     # classical: axes 4 and 6 coincide at q = 0 (both z through (1,0,.)), a wrist singularity
     code, out, _ = run_cli("linkage", write_toml(SIX_R), "--json")
     obj = json.loads(out)
-    assert code == 0 and obj["output_singularity"] is True and obj["cycles"] == []
+    assert code == 0 and obj["output_singularity"]["value"] is True and obj["cycles"] == []
 
 
 @pytest.mark.parametrize("frames,between,field,problem", [
@@ -364,7 +376,7 @@ def test_symbolic_length_of_a_four_bar(write_toml, run_cli):
     assert code == 0 and obj["parameters"] == ["L"]
     assert obj["delta_diff"] == 2 and obj["if_stable"]["delta_loc"] == 1
     # two lines are not a linear space: a c-space singularity, as for L = 1 (seed L1615)
-    assert obj["if_stable"]["c_space_singularity"] is True
+    assert obj["if_stable"]["c_space_singularity"]["value"] is True
     assert sorted(sorted(c["equations"]) for c in obj["cones"][1]["components"]) == \
         [["x1+x3", "x2", "x4"], ["x1+x4", "x2-x4", "x3+x4"]]
 
@@ -438,7 +450,7 @@ def test_seed_six_r_with_symbolic_lengths(write_toml, run_cli):
                         '"z3", "y4", "z4", "z5", "z6"]\n')
     code, out, _ = run_cli("linkage", write_toml(text), "--json")
     obj = json.loads(out)
-    assert code == 0 and obj["output_singularity"] is True
+    assert code == 0 and obj["output_singularity"]["value"] is True
     lk = load_linkage(write_toml(text, "again.toml"))
     assert lk.screws[3] == lk.screws[5]
 
@@ -456,7 +468,7 @@ def test_symbolic_planar_arm(write_toml, run_cli, third, singular_expected):
             'between = ["L2","L3"]\n')
     code, out, _ = run_cli("linkage", write_toml(text), "--json")
     obj = json.loads(out)
-    assert code == 0 and obj["output_singularity"] is singular_expected
+    assert code == 0 and obj["output_singularity"]["value"] is singular_expected
 
 
 @needs_singular
@@ -464,7 +476,7 @@ def test_second_order_isolation_only_at_order_two():
     # the spherical 4-bar (K^2 = {0}) is an isolated point, proven, with the seed's statements
     # (L1680-L1684); the double Watt (K^2 != {0}, K^3 = {0}) is a cusp and stays open
     sph = linkage_analysis(load_linkage(LINKAGES / "spherical_4bar_pathological.toml"))
-    assert sph.isolated and sph.c_space_singularity is False
-    assert sph.kinematic_singularity is False and sph.underconstrained is True
+    assert sph.isolated and sph.c_space_singularity.value is False
+    assert sph.kinematic_singularity.value is False and sph.underconstrained.value is True
     dw = linkage_analysis(load_linkage(LINKAGES / "double_watt.toml"))
-    assert not dw.isolated and not isinstance(dw.c_space_singularity, bool)
+    assert not dw.isolated and dw.c_space_singularity.value is None
