@@ -6,6 +6,7 @@ the field and the problem."""
 
 from __future__ import annotations
 
+import math
 import re
 import tomllib
 from fractions import Fraction
@@ -27,13 +28,25 @@ def is_name(s: Any) -> bool:
 
 
 def coordinate_tree(file: str, where: str, value: Any, approximate: bool = False) -> Node:
+    """The parsed number ``value`` of the field ``where``: a TOML integer, or a string with an
+    exact expression (integers, fractions, decimals, ``sqrt``; no names).  A TOML float is
+    refused (it is not the number its author meant) unless the file declares its coordinates
+    ``approximate``; NaN and infinities are never numbers.
+
+    >>> coordinate_tree("f.toml", "points.A[0]", "0.75")
+    ('num', Fraction(3, 4))
+    >>> coordinate_tree("f.toml", "points.A[0]", 0.5)
+    Traceback (most recent call last):
+    ...
+    pipeline.errors.DefinitionError: f.toml: points.A[0]: float 0.5 is not exact; write it as a string such as "1/2" or "sqrt(2)/2"
+    """
     if isinstance(value, bool):
         raise _fail(file, where, f"expected an exact number, got {value!r}")
     if isinstance(value, int):
         return ("num", Fraction(value))
+    if isinstance(value, float) and not math.isfinite(value):
+        raise _fail(file, where, f"{value!r} is not a number")
     if isinstance(value, float) and approximate:
-        if value != value or value in (float("inf"), float("-inf")):
-            raise _fail(file, where, f"{value!r} is not a number")
         return ("num", Fraction(repr(value)))
     if isinstance(value, float):
         raise _fail(file, where, f"float {value!r} is not exact; write it as a string such as "
