@@ -12,6 +12,7 @@ or infinity when X lies on a continuous flex (``docs/background.md``, "Flexion o
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 from pathlib import Path
 from typing import Any, Iterable, Mapping, Sequence
@@ -35,6 +36,31 @@ __all__ = ["load", "from_dict", "framework", "polynomial_system", "flexion_order
            "kinematic_analysis"]
 
 Number = int | Fraction | str
+MAX_TIMEOUT = 7 * 24 * 3600.0  # seconds: a longer time limit is no limit
+MAX_ORDER = 20                 # the cones of order k have k n jet variables
+
+
+def checked_timeout(timeout: float) -> float:
+    """``timeout`` as seconds, if it is a finite number in (0, :data:`MAX_TIMEOUT`].
+
+    >>> checked_timeout(float("nan"))
+    Traceback (most recent call last):
+    ...
+    ValueError: timeout: must be a number of seconds above 0 and at most 604800 (a week), got nan
+    """
+    ok = isinstance(timeout, (int, float)) and not isinstance(timeout, bool)
+    if not (ok and math.isfinite(timeout) and 0 < timeout <= MAX_TIMEOUT):
+        raise ValueError(f"timeout: must be a number of seconds above 0 and at most "
+                         f"{MAX_TIMEOUT:g} (a week), got {timeout!r}")
+    return float(timeout)
+
+
+def checked_order(order: int) -> int:
+    """``order`` if it is an integer from 1 to :data:`MAX_ORDER` (the highest cone K^order)."""
+    if isinstance(order, bool) or not isinstance(order, int) or not 1 <= order <= MAX_ORDER:
+        raise ValueError(f"order: must be an integer from 1 to {MAX_ORDER} (the cones of order k "
+                         f"have k jet variables per joint), got {order!r}")
+    return order
 
 
 def load(path: str | Path) -> Model:
@@ -144,6 +170,7 @@ def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str
     """Run the flexion-order ``methods`` (a name of ``flexion order --method``, or a list of
     method names) independently on the model's system at X, each within ``timeout`` seconds;
     the result says what each answered, with its evidence, and whether they agree."""
+    timeout = checked_timeout(timeout)
     model = _model(model_or_path)
     kind = ("constraints" if isinstance(model, ConstraintSpace) else
             "linkage" if isinstance(model, Linkage) else "framework")
@@ -157,9 +184,8 @@ def kinematic_analysis(model_or_path: Linkage | ConstraintSpace | str | Path,
     constraint-equation file at its point: the cones K^1 ⊃ ... ⊃ K^order, δ_diff, δ_loc,
     shakiness, rank strata and the singularity statements (``docs/background.md``,
     "Linkages")."""
+    order, timeout = checked_order(order), checked_timeout(timeout)
     model = _model(model_or_path)
-    if order < 1:
-        raise ValueError("order: must be at least 1")
     if isinstance(model, ConstraintSpace):
         from pipeline.kinematics.cspace import cspace_analysis
         return cspace_analysis(model, order, timeout)

@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from pipeline import __version__
-from pipeline.api import flexion_order, kinematic_analysis
+from pipeline.api import checked_order, checked_timeout, flexion_order, kinematic_analysis
 from pipeline.errors import DefinitionError
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER
 from pipeline.methods.registry import METHOD_CHOICES
@@ -66,8 +66,12 @@ def _parser() -> argparse.ArgumentParser:
 
 def main(argv: list[str] | None = None) -> int:
     args = _parser().parse_args(argv)
-    if args.timeout <= 0:
-        print("flexion: --timeout: must be positive", file=sys.stderr)
+    try:
+        checked_timeout(args.timeout)
+        if args.command == "linkage":
+            checked_order(args.order)
+    except ValueError as e:
+        print(f"flexion: --{e}", file=sys.stderr)
         return 2
     if args.command == "linkage":
         return _linkage(args.files, args.order, args.timeout, args.json)
@@ -106,9 +110,6 @@ def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: 
 def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int:
     from pipeline.reports.text import linkage_text
 
-    if order < 1:
-        print("flexion: --order: must be at least 1", file=sys.stderr)
-        return 2
     results = _each_file(files, lambda f: kinematic_analysis(f, order, timeout))
     if results is None:
         return 2

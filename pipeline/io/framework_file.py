@@ -44,7 +44,7 @@ def framework_from_dict(data: dict[str, Any], file: str = "<input>") -> Framewor
     """Validate parsed TOML data (see :func:`load_framework`)."""
     name = check_header(file, data, TOP_KEYS)
     dim = data.get("dimension")
-    if dim not in (2, 3) or isinstance(dim, bool):
+    if isinstance(dim, bool) or not isinstance(dim, int) or dim not in (2, 3):
         raise _fail(file, "dimension", f"must be 2 or 3, got {dim!r}")
     accuracy = _accuracy(file, data.get("accuracy"))
     trees = _point_trees(file, data.get("points"), dim, accuracy is not None)
