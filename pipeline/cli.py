@@ -18,7 +18,12 @@ from pipeline.api import checked_order, checked_timeout, flexion_order, kinemati
 from pipeline.errors import DefinitionError
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER
 from pipeline.methods.registry import METHOD_CHOICES
-from pipeline.reports.regression import progress_to_stderr, regression_text, run_regression
+from pipeline.reports.regression import (
+    REGRESS_SCHEMA,
+    progress_to_stderr,
+    regression_text,
+    run_regression,
+)
 from pipeline.reports.text import flexion_text
 
 
@@ -132,7 +137,7 @@ def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool,
     text = regression_text(rows, methods)
     if kin:
         text += "\n\n" + kinematic_regression_text(kin)
-    data = {"schema": "flexion-regress/1", "root": root, "methods": list(methods), "rows": [r.to_json() for r in rows],
+    data = {"schema": REGRESS_SCHEMA, "root": root, "methods": list(methods), "rows": [r.to_json() for r in rows],
             "kinematic_rows": [r.to_json() for r in kin],
             "all_ok": all(r.status == "ok" for r in rows) and not any(r.failed for r in kin)}
     if report:

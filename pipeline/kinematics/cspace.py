@@ -100,7 +100,7 @@ def cspace_analysis(cs: ConstraintSpace, max_order: int = DEFAULT_MAX_ORDER,
 
 
 def _set_proven(res: LinkageResult, why: str, delta_loc: int, c_space: bool,
-                kinematic: bool | str | None) -> None:
+                kinematic: bool | None) -> None:
     """Record values proven by local dimensions or branches; a clash with the cone-based
     values is shown, not resolved."""
     res.proof = why

@@ -8,6 +8,7 @@ import re
 from dataclasses import dataclass, field
 from typing import Any
 
+from pipeline.backends.runner import CasError
 from pipeline.linkages.model import Linkage
 
 DEFAULT_MAX_ORDER = 4
@@ -138,9 +139,9 @@ class LinkageResult:
             return None
         return {k: v.to_json() if isinstance(v, Verdict) else v for k, v in self.if_stable.items()}
 
-    def stopped(self, error: Exception, seconds: float) -> "LinkageResult":
+    def stopped(self, error: CasError, seconds: float) -> "LinkageResult":
         """This result, ended by a back-end failure (its kind is the status) after ``seconds``."""
-        self.status, self.message = getattr(error, "kind", "cas-error"), str(error)
+        self.status, self.message = error.kind, str(error)
         self.seconds = seconds
         return self
 

@@ -16,12 +16,12 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
 
+from pipeline.api import kinematic_analysis
 from pipeline.backends.runner import CasError
+from pipeline.cspaces.model import ConstraintSpace
 from pipeline.errors import DefinitionError
-from pipeline.io.cspace_file import cspace_from_dict, is_cspace_data
-from pipeline.io.linkage_file import linkage_from_dict
-from pipeline.kinematics.cones import linkage_analysis
-from pipeline.kinematics.cspace import cspace_analysis
+from pipeline.io.cspace_file import is_cspace_data
+from pipeline.io.definition import model_from_dict
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult, Verdict
 from pipeline.linkages.model import SINGULARITY_FLAGS
 from pipeline.reports.published_cones import same_component_sets
@@ -107,16 +107,15 @@ def check_kinematic_file(path: Path, timeout: float = 300.0) -> KinematicRow:
     """Analyse one file and compare every published value (module docstring)."""
     try:
         data = tomllib.loads(path.read_text())
-        if is_cspace_data(data):
-            model = cspace_from_dict(data, str(path))
-            res = cspace_analysis(model, DEFAULT_MAX_ORDER, timeout)
+        model = model_from_dict(data, str(path))
+        if isinstance(model, ConstraintSpace):
             cones, flags = [], ("c_space_singularity", "kinematic_singularity")
+            order = DEFAULT_MAX_ORDER
         else:
-            model = linkage_from_dict(data, str(path))
             cones, flags = model.expect.cones, SINGULARITY_FLAGS
             order = max((c.order for c in cones), default=DEFAULT_MAX_ORDER) \
                 if model.parameters else DEFAULT_MAX_ORDER
-            res = linkage_analysis(model, order, timeout)
+        res = kinematic_analysis(model, order, timeout)
     except DefinitionError as e:
         return KinematicRow(str(path), path.stem, "", None, error=str(e))
     exp = model.expect

@@ -67,6 +67,9 @@ def reference_files(root: str | Path) -> list[Path]:
     return out
 
 
+REGRESS_SCHEMA = "flexion-regress/1"  # pipeline/reports/schemas/flexion-regress.schema.json
+
+
 def run_regression(root: str | Path, methods: tuple[str, ...] = METHODS, timeout: float = 300.0,
                    progress: Callable[[str], None] | None = None) -> list[RegressionRow]:
     files = reference_files(root)
