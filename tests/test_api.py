@@ -19,7 +19,7 @@ def test_vertex_names_and_exact_coordinates():
     fw = pipeline.framework([("A", "B"), (1, "A")], {"A": [0, 0], "B": ["1/2", 0],
                                                     1: [Fraction(1, 3), "sqrt(2)"]})
     assert fw.bars == (("A", "B"), ("v1", "A"))
-    assert fw.dimension == 2 and fw.field is not None and fw.field.generator == "sqrt(2)"
+    assert fw.dimension == 2 and not fw.field.is_rational and fw.field.generator == "sqrt(2)"
 
 
 def test_networkx_graph_keeps_isolated_vertices():

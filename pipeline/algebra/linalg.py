@@ -10,8 +10,9 @@
 
 >>> from fractions import Fraction
 >>> from pipeline.algebra.poly import Poly
+>>> from pipeline.algebra.field import QQ
 >>> c = lambda v: Poly.const(1, v)
->>> e = echelon([[c(1), c(2)], [c(2), c(4)]], None)
+>>> e = echelon([[c(1), c(2)], [c(2), c(4)]], QQ)
 >>> e.rank, e.pivot_rows, e.pivot_cols
 (1, [0], [0])
 >>> [[x.constant_value() for x in row] for row in e.kernel]
@@ -26,8 +27,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 from typing import Sequence
 
-from pipeline.algebra.numberfield import NumberField, inverse
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.field import Field
+from pipeline.algebra.poly import Poly
 
 Matrix = list[list[Poly]]
 
@@ -46,11 +47,11 @@ class Echelon:
     left_kernel: Matrix
 
 
-def _mul(a: Poly, b: Poly, field: NumberField | None) -> Poly:
-    return reduce_mod_minpoly(a * b, field.minpoly if field else None)
+def _mul(a: Poly, b: Poly, field: Field) -> Poly:
+    return field.reduce(a * b)
 
 
-def _rref(m: Matrix, field: NumberField | None) -> tuple[Matrix, list[int]]:
+def _rref(m: Matrix, field: Field) -> tuple[Matrix, list[int]]:
     a = [list(row) for row in m]
     rows, cols = len(a), len(a[0]) if a else 0
     pivots: list[int] = []
@@ -60,7 +61,7 @@ def _rref(m: Matrix, field: NumberField | None) -> tuple[Matrix, list[int]]:
         if piv is None:
             continue
         a[r], a[piv] = a[piv], a[r]
-        inv = inverse(a[r][c], field)
+        inv = field.inverse(a[r][c])
         a[r] = [_mul(x, inv, field) for x in a[r]]
         for i in range(rows):
             if i != r and not a[i][c].is_zero():
@@ -73,7 +74,7 @@ def _rref(m: Matrix, field: NumberField | None) -> tuple[Matrix, list[int]]:
     return a, pivots
 
 
-def _kernel(m: Matrix, field: NumberField | None) -> Matrix:
+def _kernel(m: Matrix, field: Field) -> Matrix:
     cols = len(m[0]) if m else 0
     red, pivots = _rref(m, field)
     free = [c for c in range(cols) if c not in pivots]
@@ -91,7 +92,7 @@ def transpose(m: Matrix) -> Matrix:
     return [list(col) for col in zip(*m)] if m else []
 
 
-def echelon(m: Matrix, field: NumberField | None) -> Echelon:
+def echelon(m: Matrix, field: Field) -> Echelon:
     """Rank, pivots, pivot-block inverse, kernel and left kernel of ``m``."""
     _, pivot_cols = _rref(m, field)
     _, pivot_rows = _rref(transpose(m), field)
@@ -104,32 +105,30 @@ def echelon(m: Matrix, field: NumberField | None) -> Echelon:
                    _kernel(transpose(m), field) if m else [])
 
 
-def independent_rows(rows: Sequence[Sequence[Poly]], field: NumberField | None) -> list[int]:
+def independent_rows(rows: Sequence[Sequence[Poly]], field: Field) -> list[int]:
     """Indices of a maximal linearly independent subset of ``rows`` (greedy, in order),
     by exact Gaussian elimination over ``Q(a)``; entries are field elements."""
-    mp = field.minpoly if field else None
     if any(not x.uses_only([0]) for row in rows for x in row):
-        return _independent_rows_fraction_free(rows, mp, field)
+        return _independent_rows_fraction_free(rows, field)
     basis: list[tuple[int, list[Poly]]] = []  # (pivot column, reduced row with 1 at pivot)
     chosen = []
     for k, row in enumerate(rows):
-        r = [reduce_mod_minpoly(x, mp) for x in row]
+        r = [field.reduce(x) for x in row]
         for col, b in basis:
             if not r[col].is_zero():
                 f = r[col]
-                r = [reduce_mod_minpoly(x - f * y, mp) for x, y in zip(r, b)]
+                r = [field.reduce(x - f * y) for x, y in zip(r, b)]
         pivot = next((j for j, x in enumerate(r) if not x.is_zero()), None)
         if pivot is None:
             continue
-        inv = inverse(r[pivot], field)
-        basis.append((pivot, [reduce_mod_minpoly(x * inv, mp) for x in r]))
+        inv = field.inverse(r[pivot])
+        basis.append((pivot, [field.reduce(x * inv) for x in r]))
         chosen.append(k)
     return chosen
 
 
 def _independent_rows_fraction_free(rows: Sequence[Sequence[Poly]],
-                                    mp: Sequence[Fraction] | None,
-                                    field: NumberField | None = None) -> list[int]:
+                                    field: Field) -> list[int]:
     """:func:`independent_rows` for entries in ``Q(a)[p1..pm]`` (symbolic parameters): rows
     are taken greedily while :func:`generic_rank` grows, so the rank is the one over the
     field of rational functions ``Q(a)(p1..pm)``, i.e. for generic parameter values."""
@@ -140,13 +139,12 @@ def _independent_rows_fraction_free(rows: Sequence[Sequence[Poly]],
     return chosen
 
 
-def generic_rank(rows: Sequence[Sequence[Poly]], field: NumberField | None) -> int:
+def generic_rank(rows: Sequence[Sequence[Poly]], field: Field) -> int:
     """Rank over ``Q(a)(p1..pm)`` of a matrix with entries in ``Q(a)[p1..pm]`` (variable 0
     of each Poly is ``a``), by Bareiss' fraction-free elimination: every step divides exactly
     by the previous pivot (:func:`exact_quotient`), so the entries stay minors of the matrix
     and their degrees stay bounded.  Exact: ``Q[a, p]/(minpoly)`` is an integral domain."""
-    mp = field.minpoly if field else None
-    m = [[reduce_mod_minpoly(x, mp) for x in row] for row in rows]
+    m = [[field.reduce(x) for x in row] for row in rows]
     if not m or not m[0]:
         return 0
     nrows, ncols = len(m), len(m[0])
@@ -159,7 +157,7 @@ def generic_rank(rows: Sequence[Sequence[Poly]], field: NumberField | None) -> i
         m[r], m[pivot] = m[pivot], m[r]
         for i in range(r + 1, nrows):
             for j in range(c + 1, ncols):
-                x = reduce_mod_minpoly(m[r][c] * m[i][j] - m[i][c] * m[r][j], mp)
+                x = field.reduce(m[r][c] * m[i][j] - m[i][c] * m[r][j])
                 m[i][j] = x if previous is None else exact_quotient(x, previous, field)
             m[i][c] = Poly(m[i][c].nvars)
         previous = m[r][c]
@@ -169,11 +167,10 @@ def generic_rank(rows: Sequence[Sequence[Poly]], field: NumberField | None) -> i
     return r
 
 
-def exact_quotient(f: Poly, g: Poly, field: NumberField | None) -> Poly:
+def exact_quotient(f: Poly, g: Poly, field: Field) -> Poly:
     """``f / g`` in ``Q(a)[p1..pm]`` when g divides f (as in Bareiss' algorithm): division
     with the lexicographic order on the parameters, leading coefficients inverted in Q(a).
     Raises ``ArithmeticError`` if g does not divide f."""
-    mp = field.minpoly if field else None
 
     def by_monomial(p: Poly) -> dict[tuple[int, ...], Poly]:
         out: dict[tuple[int, ...], dict] = {}
@@ -182,17 +179,17 @@ def exact_quotient(f: Poly, g: Poly, field: NumberField | None) -> Poly:
         return {k: Poly(p.nvars, v) for k, v in out.items()}
 
     gl = max(by_monomial(g))
-    g_lead_inv = inverse(by_monomial(g)[gl].restricted(1), field)
+    g_lead_inv = field.inverse(by_monomial(g)[gl].restricted(1))
     g_lead_inv = g_lead_inv.extended(g.nvars)
     quotient = Poly(f.nvars)
-    rest = reduce_mod_minpoly(f, mp)
+    rest = field.reduce(f)
     while not rest.is_zero():
         parts = by_monomial(rest)
         lead = max(parts)
         shift = tuple(a - b for a, b in zip(lead, gl))
         if any(k < 0 for k in shift):
             raise ArithmeticError("exact_quotient: the divisor does not divide")
-        term = reduce_mod_minpoly(parts[lead] * g_lead_inv, mp) * Poly(f.nvars, {(0,) + shift: Fraction(1)})
+        term = field.reduce(parts[lead] * g_lead_inv) * Poly(f.nvars, {(0,) + shift: Fraction(1)})
         quotient = quotient + term
-        rest = reduce_mod_minpoly(rest - term * g, mp)
+        rest = field.reduce(rest - term * g)
     return quotient

@@ -9,141 +9,30 @@ use only variable 0 (``a``), reduced modulo the minimal polynomial.  Singular co
 pipeline adjoins ``a`` as a variable with the equation ``minpoly(a) = 0`` (see
 ``docs/background.md``, "Number fields").
 
-sympy is imported only here, and only for radicals beyond a single quadratic field.
+sympy is imported only here (for radicals beyond a single quadratic field) and in
+:meth:`~pipeline.algebra.field.NumberField.root_bracket`.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 from fractions import Fraction
 from typing import Sequence
 
 from pipeline.algebra.expr import Node, rational_value, to_sympy
+from pipeline.algebra.field import QQ, Field, NumberField, from_coeffs
 from pipeline.algebra.poly import Poly, reduce_mod_minpoly
 from pipeline.errors import ExpressionError
 
 
-@dataclass(frozen=True)
-class NumberField:
-    """``Q(a)`` with ``a`` the real root ``approx`` of ``minpoly`` (coefficients from degree 0 up).
-
-    ``generator`` is a human-readable formula for ``a`` (display only, never sent to a CAS).
-    """
-
-    minpoly: tuple[Fraction, ...]
-    approx: float
-    generator: str
-
-    @property
-    def degree(self) -> int:
-        return len(self.minpoly) - 1
-
-    def minpoly_poly(self, nvars: int) -> Poly:
-        """The minimal polynomial as a polynomial in variable 0 of an ``nvars``-variable ring."""
-        return sum(
-            (Poly.var(nvars, 0) ** k * c for k, c in enumerate(self.minpoly) if c),
-            Poly(nvars),
-        )
-
-
-def _coeffs(p: Poly) -> list[Fraction]:
-    """Coefficient list (degree 0 up) of a polynomial in variable 0 only."""
-    if not p.uses_only([0]):
-        raise ValueError("not an element of the number field")
-    deg = max((e[0] for e in p.terms), default=0)
-    out = [Fraction(0)] * (deg + 1)
-    for e, c in p.terms.items():
-        out[e[0]] = c
-    return out
-
-
-def _from_coeffs(c: Sequence[Fraction], nvars: int) -> Poly:
-    terms = {}
-    for k, v in enumerate(c):
-        if v:
-            e = [0] * nvars
-            e[0] = k
-            terms[tuple(e)] = Fraction(v)
-    return Poly(nvars, terms)
-
-
-def _trim(c: list[Fraction]) -> list[Fraction]:
-    while len(c) > 1 and c[-1] == 0:
-        c.pop()
-    return c
-
-
-def _divmod(a: list[Fraction], b: list[Fraction]) -> tuple[list[Fraction], list[Fraction]]:
-    a, b = _trim(list(a)), _trim(list(b))
-    q = [Fraction(0)] * max(1, len(a) - len(b) + 1)
-    while len(a) >= len(b) and any(a):
-        k = len(a) - len(b)
-        f = a[-1] / b[-1]
-        q[k] = f
-        for i, v in enumerate(b):
-            a[i + k] -= f * v
-        a.pop()
-        a = _trim(a) if a else [Fraction(0)]
-    return q, a
-
-
-def _sub(a: list[Fraction], b: list[Fraction]) -> list[Fraction]:
-    n = max(len(a), len(b))
-    return _trim([(a[i] if i < len(a) else 0) - (b[i] if i < len(b) else 0) for i in range(n)])
-
-
-def _mul(a: list[Fraction], b: list[Fraction]) -> list[Fraction]:
-    out = [Fraction(0)] * (len(a) + len(b) - 1)
-    for i, x in enumerate(a):
-        for j, y in enumerate(b):
-            out[i + j] += x * y
-    return _trim(out)
-
-
-def inverse(p: Poly, field: NumberField | None) -> Poly:
-    """The inverse of a nonzero field element (extended Euclid modulo the minimal polynomial).
-
-    >>> f = NumberField((Fraction(-2), Fraction(0), Fraction(1)), 1.414, "sqrt(2)")
-    >>> inverse(Poly.var(1, 0), f).format(["a"])
-    '1/2*a'
-    """
-    if p.is_zero():
-        raise ZeroDivisionError("division by zero")
-    if field is None:
-        return Poly.const(p.nvars, 1 / p.constant_value())
-    r0, r1 = _trim(list(field.minpoly)), _trim(_coeffs(reduce_mod_minpoly(p, field.minpoly)))
-    s0, s1 = [Fraction(0)], [Fraction(1)]
-    while not (len(r1) == 1 and r1[0] == 0):  # invariant: s_i * p = r_i modulo minpoly
-        q, r = _divmod(r0, r1)
-        r0, r1 = r1, r
-        s0, s1 = s1, _sub(s0, _mul(q, s1))
-    # r0 is a nonzero constant since minpoly is irreducible
-    if len(_trim(list(r0))) != 1:
-        raise ZeroDivisionError("not invertible: the minimal polynomial is reducible")
-    inv = [c / r0[0] for c in s0]
-    return reduce_mod_minpoly(_from_coeffs(inv, p.nvars), field.minpoly)
-
-
-def is_zero(p: Poly, field: NumberField | None) -> bool:
-    """Exact zero test of an element of ``Q(a)[z]`` (reduction modulo the minimal polynomial)."""
-    return reduce_mod_minpoly(p, field.minpoly if field else None).is_zero()
-
-
-def approx_value(p: Poly, field: NumberField | None) -> float:
-    """Floating-point value of a field element, for display only."""
-    a = field.approx if field else 0.0
-    return float(sum(float(c) * a ** e[0] for e, c in p.terms.items()))
-
-
-def radical_field(radicals: Sequence[Node], nvars: int) -> tuple[NumberField | None, dict[Node, Poly]]:
+def radical_field(radicals: Sequence[Node], nvars: int) -> tuple[Field, dict[Node, Poly]]:
     """The field generated by the given ``sqrt`` nodes and each node's value in it.
 
     Radicands must be real and non-negative: coordinates are real numbers.  Returns
-    ``(None, values)`` when every radical is rational (``sqrt(4)``).
+    ``(QQ, values)`` when every radical is rational (``sqrt(4)``).
     """
     if not radicals:
-        return None, {}
+        return QQ, {}
     quadratic = _quadratic_field(list(dict.fromkeys(radicals)), nvars)
     if quadratic is not None:
         return quadratic
@@ -159,7 +48,7 @@ def radical_field(radicals: Sequence[Node], nvars: int) -> tuple[NumberField | N
         values.append(sympy.sqrt(radicand))
     irrational = [v for v in values if not v.is_Rational]
     if not irrational:
-        return None, {
+        return QQ, {
             node: Poly.const(nvars, Fraction(int(v.p), int(v.q))) for node, v in zip(unique, values)
         }
     x = sympy.Symbol("x")
@@ -178,10 +67,10 @@ def radical_field(radicals: Sequence[Node], nvars: int) -> tuple[NumberField | N
         else:
             rep = next(rep_iter)  # coefficients in alpha, highest degree first
             c = [Fraction(int(r.numerator), int(r.denominator)) for r in reversed(list(rep))]
-            result[node] = reduce_mod_minpoly(_from_coeffs(c, nvars), minpoly)
+            result[node] = reduce_mod_minpoly(from_coeffs(c, nvars), minpoly)
     # sanity: the representation evaluates to the radical numerically
     for node, v in zip(unique, values):
-        if abs(approx_value(result[node], field) - float(v)) > 1e-6 * (1 + abs(float(v))):
+        if abs(field.approx_value(result[node]) - float(v)) > 1e-6 * (1 + abs(float(v))):
             raise ExpressionError(f"internal error: radical {v} misrepresented in Q(a)")
     return field, result
 
@@ -207,7 +96,7 @@ def _square_free(n: int) -> tuple[int, int] | None:
 
 
 def _quadratic_field(unique: list[Node], nvars: int
-                     ) -> tuple[NumberField | None, dict[Node, Poly]] | None:
+                     ) -> tuple[Field, dict[Node, Poly]] | None:
     """The field of square roots of rationals that all lie in one ``Q(sqrt d)`` (d square-free),
     without sympy: ``sqrt(p/q) = (s/q) sqrt(d)`` where ``p q = s^2 d``.  None when a radicand is
     not rational (a nested radical), too large to factor by trial division, or when two
@@ -231,7 +120,7 @@ def _quadratic_field(unique: list[Node], nvars: int
     if len(ds) > 1:
         return None
     if not ds:
-        return None, {node: Poly.const(nvars, c) for node, (c, _) in parts.items()}
+        return QQ, {node: Poly.const(nvars, c) for node, (c, _) in parts.items()}
     d = ds.pop()
     field = NumberField((Fraction(-d), Fraction(0), Fraction(1)), math.sqrt(d), f"sqrt({d})")
     a = Poly.var(nvars, 0)

@@ -10,6 +10,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 
+from pipeline.algebra.field import Field
 from pipeline.backends.runner import run_script, scripts_dir
 from pipeline.backends.singular import GlobalAnswer
 from pipeline.systems.polysystem import PolySystem
@@ -26,7 +27,7 @@ def global_multiplicity_script(system: PolySystem) -> str:
     names = system.unknown_names()
     gens = system.equation_texts()
     mX = system.maximal_ideal_texts()
-    if system.field is not None:
+    if not system.field.is_rational:
         names = ["a"] + names
         gens = gens + [system.minpoly_text()]
         mX = [system.minpoly_text()] + mX
@@ -66,11 +67,11 @@ def _y_names(text: str) -> str:
     return re.sub(r"y\((\d+)\)", r"y\1", text)
 
 
-def u_resultant_script(gens: tuple[str, ...], field_minpoly: str | None,
+def u_resultant_script(gens: tuple[str, ...], field: Field,
                        lines_c: list[list[int]], seeds: tuple[int, ...]) -> str:
     e = len(gens)
     ys = ",".join(f"y{i}" for i in range(1, e + 1))
-    base = "QQ" if field_minpoly is None else f"toField(QQ[a]/({field_minpoly}))"
+    base = "QQ" if field.is_rational else f"toField(QQ[a]/({field.minpoly_text()}))"
     lines = ['<< "@@version " << version#"VERSION" << endl << flush;\n',
              'needsPackage "Resultants";\n',
              _load_package(),
@@ -91,14 +92,14 @@ def u_resultant_script(gens: tuple[str, ...], field_minpoly: str | None,
     return "".join(lines)
 
 
-def u_resultant(gens: tuple[str, ...], field_minpoly: str | None, lines_c: list[list[int]],
+def u_resultant(gens: tuple[str, ...], field: Field, lines_c: list[list[int]],
                 seeds: tuple[int, ...], timeout: float) -> tuple[list[UResultantAnswer], float, str]:
     """Macaulay U-resultant of a complete intersection primary to the origin
     (``uResultant`` of Flexion.m2) on each line ``u = (u0, c)``: one answer per line, or,
     when the resultant vanishes identically, one per seed of the generalised route (line by
     line, seed by seed)."""
     out = run_script(NAME, ["M2", "--script"],
-                     u_resultant_script(gens, field_minpoly, lines_c, seeds), ".m2", timeout)
+                     u_resultant_script(gens, field, lines_c, seeds), ".m2", timeout)
     answers = [UResultantAnswer(z == "true", r, int(x), int(d), f) for z, r, x, d, f in
                zip(out.tags["zero"], out.tags["route"], out.tags["exponent"], out.tags["degree"],
                    out.tags.get("factors", [""] * len(out.tags["zero"])))]

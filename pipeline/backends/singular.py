@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from math import factorial
 from typing import Any
 
+from pipeline.algebra.field import Field
 from pipeline.backends.runner import CasOutput, CasScriptError, run_script, scripts_dir
 from pipeline.systems.polysystem import PolySystem
 
@@ -47,20 +48,35 @@ def singular_version(out: CasOutput) -> str:
     return f"Singular {v[0]}.{v[1]}.{v[2]} ({v})" if len(v) == 4 and v.isdigit() else f"Singular {v}"
 
 
-def ring_lines(name: str, variables: str, minpoly: str | None, ordering: str = "dp") -> str:
-    """``ring name = ...;`` over Q, or over Q(a) (coefficients ``(0,a)`` with ``minpoly``, which
-    Singular accepts with global and local orderings): the one place where the coefficient
-    field of a Singular ring is written.  ``minpoly`` is a polynomial in ``a`` that we printed
-    ourselves (:meth:`~pipeline.algebra.numberfield.NumberField.minpoly_poly`).
+def ring_lines(name: str, variables: str, field: Field, ordering: str = "dp",
+               parameters: int = 0) -> str:
+    """``ring name = ...;`` over Q, or over Q(a) (coefficients ``(0,a)`` with the minimal
+    polynomial, which Singular accepts with global and local orderings): the one place where
+    the coefficient field of a Singular ring is written.  The minimal polynomial is printed
+    by :meth:`~pipeline.algebra.field.NumberField.minpoly_text` (only ``a`` and rationals).
 
-    >>> ring_lines("R", "x,y", None)
+    With ``parameters = m > 0`` the coefficients are the rational functions ``Q(p(1..m))``;
+    Singular allows a minimal polynomial only with a single parameter, so a field generator
+    ``a`` is then appended as the last *variable* (``ordering`` must cover it) and the caller
+    adds the minimal polynomial to its ideals: ``Q(p)[x, a]/(minpoly(a)) = Q(p)(a)[x]``, the
+    minimal polynomial staying irreducible over the purely transcendental ``Q(p)``.
+
+    >>> from fractions import Fraction
+    >>> from pipeline.algebra.field import QQ, NumberField
+    >>> ring_lines("R", "x,y", QQ)
     'ring R = 0,(x,y),dp;\\n'
-    >>> ring_lines("L", "q(1..2)", "a^2-2", "ds")
+    >>> k = NumberField((Fraction(-2), Fraction(0), Fraction(1)), 1.414, "sqrt(2)")
+    >>> ring_lines("L", "q(1..2)", k, "ds")
     'ring L = (0,a),(q(1..2)),ds;\\nminpoly = a^2-2;\\n'
+    >>> ring_lines("P", "x(1..2)", k, "(dp(2),dp(1))", parameters=3)
+    'ring P = (0,p(1..3)),(x(1..2),a),(dp(2),dp(1));\\n'
     """
-    if minpoly is None:
+    if parameters:
+        more = "" if field.is_rational else ",a"
+        return f"ring {name} = (0,p(1..{parameters})),({variables}{more}),{ordering};\n"
+    if field.is_rational:
         return f"ring {name} = 0,({variables}),{ordering};\n"
-    return f"ring {name} = (0,a),({variables}),{ordering};\nminpoly = {minpoly};\n"
+    return f"ring {name} = (0,a),({variables}),{ordering};\nminpoly = {field.minpoly_text()};\n"
 
 
 def library_line(library: str) -> str:
@@ -75,12 +91,12 @@ def _header(library: str = "flexion.lib") -> str:
 def _global_ring(system: PolySystem) -> str:
     """Ring over Q with the field generator ``a`` as a variable; ideal I includes minpoly(a)."""
     names = system.unknown_names()
-    if system.field is not None:
+    if not system.field.is_rational:
         names = ["a"] + names
     gens = system.equation_texts()
     mX = system.maximal_ideal_texts()
     ev = system.point_texts()
-    if system.field is not None:
+    if not system.field.is_rational:
         gens = gens + [system.minpoly_text()]
         mX = [system.minpoly_text()] + mX
         ev = ["a"] + ev
@@ -92,8 +108,7 @@ def _global_ring(system: PolySystem) -> str:
 
 def _local_ring(system: PolySystem) -> str:
     """Ring over Q or over (0,a) with minpoly; global order (localGerm switches to ds)."""
-    ring = ring_lines("R", ",".join(system.unknown_names()),
-                      None if system.field is None else system.minpoly_text())
+    ring = ring_lines("R", ",".join(system.unknown_names()), system.field)
     return (ring + f"ideal I = {_ideal(system.equation_texts())};\n"
             f"ideal pt = {_ideal(system.point_texts())};\n")
 
@@ -236,11 +251,11 @@ def _gens(text: str) -> tuple[str, ...]:
     return tuple(g for g in (s.strip() for s in text.split(",")) if g and g != "0")
 
 
-def linkage_head_lines(ring: str, variables: str, screws: list[list[str]], minpoly: str | None) -> list[str]:
+def linkage_head_lines(ring: str, variables: str, screws: list[list[str]], field: Field) -> list[str]:
     """Libraries, version line, the ring (over Q or Q(a)) and the list Y of joint screws."""
     lines = [f'LIB "{scripts_dir() / "flexion_linkage.lib"}";\n', 'LIB "primdec.lib";\n',
              'print("@@version " + string(system("version")));\n',
-             ring_lines(ring, variables, minpoly)]
+             ring_lines(ring, variables, field)]
     lines.append("list Y = " + ", ".join(f"list({','.join(s)})" for s in screws) + ";\n")
     if len(screws) == 1:
         lines.append("Y = list(Y);\n")
@@ -262,11 +277,11 @@ def loop_constraint_lines(cycles: list[list[tuple[int, int]]], k: int) -> list[s
     return lines
 
 
-def rx_ring_lines(n: int, minpoly: str | None, bracket: tuple[str, str] | None) -> list[str]:
+def rx_ring_lines(n: int, field: Field) -> list[str]:
     """The ring Rx of the joint rates and the ring Rq of the real radicals, with the variables
     the cone loop (:func:`order_loop_lines`) uses; ends in ring R."""
-    qring, _ = real_ring(n, minpoly, bracket)
-    lines = [ring_lines("Rx", f"x(1..{n})", minpoly)]
+    qring, _ = real_ring(n, field)
+    lines = [ring_lines("Rx", f"x(1..{n})", field)]
     lines.append("ideal K1 = 0;\nlist P;\n")
     lines.append(qring + "ideal previous = 1; ideal Pq; ideal Rr;\nsetring R;\n")
     lines.append("ideal H; int i; int same; int lin; int stop = 0;\n")
@@ -288,27 +303,26 @@ def order_loop_lines(n: int, max_order: int, bracket_extra: str, body) -> list[s
 
 
 def kinematic_cones_script(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
-                           minpoly: str | None, bracket: tuple[str, str] | None,
+                           field: Field,
                            max_order: int) -> str:
     """Script for :func:`kinematic_cones`: K^k by eliminating every higher jet of the
     series (the definition).  ``screws`` are field elements printed by :meth:`Poly.format`
     (only the name ``a`` and rationals); joints are 0-based in ``cycles``."""
-    lines = linkage_head_lines("R", f"t,{jet_variables(n, max_order)}", screws, minpoly)
-    _, extra = real_ring(n, minpoly, bracket)
-    lines += rx_ring_lines(n, minpoly, bracket)
+    lines = linkage_head_lines("R", f"t,{jet_variables(n, max_order)}", screws, field)
+    _, extra = real_ring(n, field)
+    lines += rx_ring_lines(n, field)
     lines += order_loop_lines(n, max_order, extra, lambda k: loop_constraint_lines(cycles, k))
     return "".join(lines)
 
 
 def kinematic_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
-                    minpoly: str | None, bracket: tuple[str, str] | None, max_order: int,
+                    field: Field, max_order: int,
                     timeout: float) -> tuple[list[ConeData], float, str]:
     """The cones K^1..K^max_order of a linkage (``flexion_linkage.lib``): over C by
     elimination and ``minAssGTZ``, over R by ``realrad`` (linear components are real
-    linear spaces and skip it).  ``bracket`` singles out the real root a of ``minpoly``:
-    ``("+", "")`` if it is the only positive root, ``("-", "")`` the only negative one, else
-    rationals (lo, hi) isolating it."""
-    out = run(kinematic_cones_script(n, screws, cycles, minpoly, bracket, max_order), timeout)
+    linear spaces and skip it); over Q(a) the real root a is singled out by
+    :meth:`~pipeline.algebra.field.NumberField.root_bracket` (see :func:`real_ring`)."""
+    out = run(kinematic_cones_script(n, screws, cycles, field, max_order), timeout)
     return parse_cones(out), out.seconds, singular_version(out)
 
 
@@ -360,13 +374,16 @@ def _cone_tail(k: int, n: int, extra: str) -> str:
         "kill C;\n")
 
 
-def real_ring(n: int, minpoly: str | None, bracket: tuple[str, str] | None,
+def real_ring(n: int, field: Field,
               rates: str = "x") -> tuple[str, str]:
     """The ring over Q for realrad (``ring Rq = ...;`` text: the joint rates first, then a
     and the square roots that fix the real root a, block ordering) and the extra generators
-    that fix a (see :func:`kinematic_cones`)."""
+    that fix the real root a: ``a = s1^2`` if it is the only positive root of the minimal
+    polynomial, ``a = -s1^2`` the only negative one, else ``lo + s1^2 = a = hi - s2^2`` for
+    rationals lo < a < hi isolating it (:meth:`~pipeline.algebra.field.NumberField.root_bracket`)."""
     extra, more = "", []
-    if minpoly is not None:
+    if not field.is_rational:
+        minpoly, bracket = field.minpoly_text(), field.root_bracket()
         if bracket[0] == "+":
             extra, more = f" + ideal({minpoly}, a - s1^2)", ["a", "s1"]
         elif bracket[0] == "-":
@@ -417,7 +434,7 @@ def _jet_condition_lines(n: int, max_order: int, lin: dict[str, Any], delta: int
 
 
 def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
-                         minpoly: str | None, bracket: tuple[str, str] | None, max_order: int,
+                         field: Field, max_order: int,
                          lin: dict[str, Any]) -> str:
     """Script for :func:`reduced_cones`: the jets are eliminated by linear algebra with the
     constant Jacobian (``lin``: texts of its kernel ``N``, left kernel ``W``, pivot rows and
@@ -425,7 +442,7 @@ def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
     of N, and the first-order equations ``K1``)."""
     delta = len(lin["N"][0]) if lin["N"] else 0
     nu = max(1, delta * max(0, max_order - 2))
-    lines = linkage_head_lines("S", f"t,e(1..{n}),p(1..{max(delta, 1)}),u(1..{nu})", screws, minpoly)
+    lines = linkage_head_lines("S", f"t,e(1..{n}),p(1..{max(delta, 1)}),u(1..{nu})", screws, field)
     cyc = ", ".join(f"list(intvec({','.join(str(j + 1) for j, _ in c)}), "
                     f"intvec({','.join(str(s) for _, s in c)}))" for c in cycles)
     lines.append(f"list cyc = {cyc};\n")
@@ -437,12 +454,12 @@ def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
         lines.append(f"D[{j + 1},1] = {' + '.join(terms) if terms else '0'};\n")
     lines.append("list cond;\nmatrix c; matrix Q; int i; int same; int lin; int stop = 0;\n")
     lines += _jet_condition_lines(n, max_order, lin, delta)
-    qring, extra = real_ring(n, minpoly, bracket)
+    qring, extra = real_ring(n, field)
     pimg = []
     for m in range(delta):
         terms = [f"({lin['L'][m][l]})*x({lin['RN'][l] + 1})" for l in range(delta) if lin["L"][m][l] != "0"]
         pimg.append(" + ".join(terms) if terms else "0")
-    lines.append(ring_lines("Rx", f"x(1..{n})", minpoly))
+    lines.append(ring_lines("Rx", f"x(1..{n})", field))
     lines.append(f"ideal K1 = {', '.join(lin['K1']) if lin['K1'] else '0'};\nlist P;\n")
     lines.append(qring + "ideal previous = 1; ideal Pq; ideal Rr;\n")
     lines.append("setring S;\n")
@@ -463,11 +480,11 @@ def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
 
 
 def reduced_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
-                  minpoly: str | None, bracket: tuple[str, str] | None, max_order: int,
+                  field: Field, max_order: int,
                   lin: dict[str, Any], timeout: float) -> tuple[list[ConeData], float, str]:
     """The cones K^1..K^max_order with the jets solved for by linear algebra (see
     :func:`reduced_cones_script`); same output as :func:`kinematic_cones`."""
-    out = run(reduced_cones_script(n, screws, cycles, minpoly, bracket, max_order, lin), timeout)
+    out = run(reduced_cones_script(n, screws, cycles, field, max_order, lin), timeout)
     return parse_cones(out), out.seconds, singular_version(out)
 
 
@@ -492,14 +509,14 @@ def parse_cones(out: CasOutput) -> list[ConeData]:
     return cones
 
 
-def intersection_dimensions(n: int, minpoly: str | None, bracket: tuple[str, str] | None,
+def intersection_dimensions(n: int, field: Field,
                             components: list[tuple[list[str], bool]], forms: list[str],
                             timeout: float) -> tuple[list[int], float]:
     """Real dimension of each cone component (generators in x1..xn, linear or not) cut by
     the linear forms ``forms`` (texts in x1..xn; only generated names, rationals and a)."""
-    qring, extra = real_ring(n, minpoly, bracket)
+    qring, extra = real_ring(n, field)
     px = lambda g: re.sub(r"x(\d+)", r"x(\1)", g)  # noqa: E731 - our own x1.. names
-    lines = ['LIB "realrad.lib";\n', ring_lines("Rx", f"x(1..{n})", minpoly)]
+    lines = ['LIB "realrad.lib";\n', ring_lines("Rx", f"x(1..{n})", field)]
     lines.append(f"ideal F = {', '.join(px(f) for f in forms) if forms else '0'};\n")
     lines.append(qring + "ideal Fq = imap(Rx, F);\n")
     for gens, linear in components:

@@ -20,31 +20,32 @@ from __future__ import annotations
 import time
 from dataclasses import replace
 
+from pipeline.algebra.field import Field
 from pipeline.backends.runner import CasTimeout, scripts_dir
 from pipeline.backends.singular import (
     ConeData,
     jet_variables,
     loop_constraint_lines,
     parse_cones,
+    ring_lines,
     run,
     singular_version,
 )
 
 
 def parametric_cone_script(n: int, m: int, screws: list[list[str]],
-                           cycles: list[list[tuple[int, int]]], minpoly: str | None,
-                           k: int) -> str:
+                           cycles: list[list[tuple[int, int]]], field: Field, k: int) -> str:
     """Script for the cone K^k of :func:`parametric_cones`: ``screws`` are texts in ``a`` and
-    ``p(1..m)`` printed by :meth:`Poly.format`; ``minpoly`` the field generator's minimal
-    polynomial in ``a`` (or ``None``).  The x variables come before ``a`` in a block order,
+    ``p(1..m)`` printed by :meth:`Poly.format`; over Q(a) the generator ``a`` is a ring
+    variable (:func:`~pipeline.backends.singular.ring_lines` with parameters).  The x variables come before ``a`` in a block order,
     so the reduced bases of linear components are linear in x."""
     jets = jet_variables(n, k)
-    extra = ",a" if minpoly else ""
+    minpoly = field.minpoly_text()
     order = f"(dp({1 + n * k}),dp(1))" if minpoly else "dp"
     xorder = f"(dp({n}),dp(1))" if minpoly else "dp"
     lines = [f'LIB "{scripts_dir() / "flexion_linkage.lib"}";\n', 'LIB "primdec.lib";\n',
              'print("@@version " + string(system("version")));\n',
-             f"ring R = (0,p(1..{m})),(t,{jets}{extra}),{order};\n",
+             ring_lines("R", f"t,{jets}", field, order, parameters=m),
              "list Y = " + ", ".join(f"list({','.join(s)})" for s in screws) + ";\n"]
     if len(screws) == 1:
         lines.append("Y = list(Y);\n")
@@ -53,8 +54,8 @@ def parametric_cone_script(n: int, m: int, screws: list[list[str]],
     lines.append("ideal H = " + (f"{minpoly}" if minpoly else "0") + ";\n")
     lines += loop_constraint_lines(cycles, k)
     lines.append(("ideal Kk = std(H);\n" if k == 1 else f"ideal Kk = eliminate(H, {higher});\n")
-                 + f"ring Rx = (0,p(1..{m})),(x(1..{n}){extra}),{xorder};\n"
-                 f"intvec wx = 1:{n}" + (", 0" if minpoly else "") + ";\n"
+                 + ring_lines("Rx", f"x(1..{n})", field, xorder, parameters=m)
+                 + f"intvec wx = 1:{n}" + (", 0" if minpoly else "") + ";\n"
                  "int i; int j; int lin; int rlin = 1;\n"
                  f"map toX = R, 0, x(1..{n}){zeros}" + (", a" if minpoly else "") + ";\n"
                  "option(redSB);\n"
@@ -80,7 +81,7 @@ def parametric_cone_script(n: int, m: int, screws: list[list[str]],
 
 
 def parametric_cones(n: int, m: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
-                     minpoly: str | None, max_order: int,
+                     field: Field, max_order: int,
                      timeout: float) -> tuple[list[ConeData], str, str]:
     """The cones K^1..K^max_order over ``Q(p1..pm)`` (module docstring), one Singular run per
     order so that the orders finished before a time-out are kept.  Returns the cones, the
@@ -94,7 +95,7 @@ def parametric_cones(n: int, m: int, screws: list[list[str]], cycles: list[list[
         if left <= 0:
             return cones, version, f"K^{k} not computed: the time limit of {timeout:g} s was used up"
         try:
-            out = run(parametric_cone_script(n, m, screws, cycles, minpoly, k), left)
+            out = run(parametric_cone_script(n, m, screws, cycles, field, k), left)
         except CasTimeout:
             return cones, version, f"K^{k} did not finish within the time limit of {timeout:g} s"
         version = singular_version(out)

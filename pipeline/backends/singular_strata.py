@@ -19,6 +19,7 @@ from __future__ import annotations
 
 from math import factorial
 
+from pipeline.algebra.field import Field
 from pipeline.backends.runner import CasOutput
 from pipeline.backends.singular import (
     ConeData,
@@ -36,13 +37,12 @@ from pipeline.backends.singular import (
 
 
 def stratum_cones_script(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
-                         rows: list[list[int]], minpoly: str | None,
-                         bracket: tuple[str, str] | None, max_order: int, s: int) -> str:
+                         rows: list[list[int]], field: Field, max_order: int, s: int) -> str:
     """Script for :func:`stratum_cones`.  ``rows[l]`` are the screw coordinates (0-based) kept
     for cycle l (:func:`pipeline.linkages.screws.motion_rows`); joints are 0-based in ``cycles``."""
-    lines = linkage_head_lines("R", f"t,{jet_variables(n, max_order)}", screws, minpoly)
-    _, extra = real_ring(n, minpoly, bracket)
-    lines += rx_ring_lines(n, minpoly, bracket)
+    lines = linkage_head_lines("R", f"t,{jet_variables(n, max_order)}", screws, field)
+    _, extra = real_ring(n, field)
+    lines += rx_ring_lines(n, field)
     height = sum(len(r) for r in rows)
 
     def body(k: int) -> list[str]:
@@ -66,24 +66,24 @@ def stratum_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
 
 
 def stratum_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
-                  rows: list[list[int]], minpoly: str | None, bracket: tuple[str, str] | None,
+                  rows: list[list[int]], field: Field,
                   max_order: int, s: int, timeout: float) -> tuple[list[ConeData], float, str]:
     """The cones ``K^1(L_s) .. K^max_order(L_s)`` of a linkage (module docstring), in the
     format of :func:`pipeline.backends.singular.kinematic_cones`."""
-    out = run(stratum_cones_script(n, screws, cycles, rows, minpoly, bracket, max_order, s),
+    out = run(stratum_cones_script(n, screws, cycles, rows, field, max_order, s),
               timeout)
     return parse_cones(out), out.seconds, singular_version(out)
 
 
-def _cspace_head(n: int, equations: list[str], point: list[str], minpoly: str | None,
+def _cspace_head(n: int, equations: list[str], point: list[str], field: Field,
                  max_order: int) -> list[str]:
     """Ring B of the constraint polynomials, their Jacobian, the ring R of the jets and the
     map ``q(j) -> q0_j + sum_i d_i(j) t^i / i!`` (all orders; truncation drops the rest)."""
     lines = [f'LIB "{_lib()}";\n', 'LIB "primdec.lib";\n',
              'print("@@version " + string(system("version")));\n',
-             ring_lines("B", f"q(1..{n})", minpoly),
+             ring_lines("B", f"q(1..{n})", field),
              f"ideal h = {', '.join(equations)};\n", "matrix Jh = jacob(h);\n",
-             ring_lines("R", f"t,{jet_variables(n, max_order)}", minpoly)]
+             ring_lines("R", f"t,{jet_variables(n, max_order)}", field)]
     images = []
     for j in range(n):
         # 1/i! in front: Singular reads t^i/m as t^(i/m)
@@ -102,13 +102,12 @@ def _lib() -> str:
     return str(scripts_dir() / "flexion_linkage.lib")
 
 
-def cspace_cones_script(n: int, equations: list[str], point: list[str], minpoly: str | None,
-                        bracket: tuple[str, str] | None, max_order: int, s: int | None = None) -> str:
+def cspace_cones_script(n: int, equations: list[str], point: list[str], field: Field, max_order: int, s: int | None = None) -> str:
     """Script for :func:`cspace_cones`: ``equations`` and ``point`` are texts in ``q(1..n)``
     and ``a`` only (printed by :meth:`Poly.format`)."""
-    lines = _cspace_head(n, equations, point, minpoly, max_order)
-    _, extra = real_ring(n, minpoly, bracket)
-    lines += rx_ring_lines(n, minpoly, bracket)
+    lines = _cspace_head(n, equations, point, field, max_order)
+    _, extra = real_ring(n, field)
+    lines += rx_ring_lines(n, field)
 
     def body(k: int) -> list[str]:
         out = [f"for (i = 1; i <= ncols(hh); i++) {{ H = H + tCoefficients(jet(hh[i], {k}, wt), 1, {k}); }}\n"]
@@ -120,22 +119,21 @@ def cspace_cones_script(n: int, equations: list[str], point: list[str], minpoly:
     return "".join(lines)
 
 
-def cspace_cones(n: int, equations: list[str], point: list[str], minpoly: str | None,
-                 bracket: tuple[str, str] | None, max_order: int, s: int | None,
+def cspace_cones(n: int, equations: list[str], point: list[str], field: Field, max_order: int, s: int | None,
                  timeout: float) -> tuple[list[ConeData], float, str]:
     """The cones ``K^k`` of ``V = {h = 0}`` at ``q0`` (``s = None``) or of its stratum
     ``L_s = {q in V | rank dh/dq < s}`` (module docstring)."""
-    out = run(cspace_cones_script(n, equations, point, minpoly, bracket, max_order, s), timeout)
+    out = run(cspace_cones_script(n, equations, point, field, max_order, s), timeout)
     return parse_cones(out), out.seconds, singular_version(out)
 
 
-def local_dimensions_script(n: int, equations: list[str], point: list[str], minpoly: str | None,
+def local_dimensions_script(n: int, equations: list[str], point: list[str], field: Field,
                             sizes: list[int]) -> str:
     """Script for :func:`local_dimensions`."""
     shift = ", ".join(f"q({j + 1}) + ({point[j]})" for j in range(n))
-    lines = [ring_lines("B", f"q(1..{n})", minpoly),
+    lines = [ring_lines("B", f"q(1..{n})", field),
              f"ideal h = {', '.join(equations)};\n",
-             ring_lines("L", f"q(1..{n})", minpoly, "ds"),
+             ring_lines("L", f"q(1..{n})", field, "ds"),
              f"map toOrigin = B, {shift};\n",
              "ideal hl = toOrigin(h);\n", "matrix Jl = jacob(hl);\n",
              'print("@@localdim V " + string(dim(std(hl))));\n']
@@ -144,12 +142,12 @@ def local_dimensions_script(n: int, equations: list[str], point: list[str], minp
     return "".join(lines)
 
 
-def local_dimensions(n: int, equations: list[str], point: list[str], minpoly: str | None,
+def local_dimensions(n: int, equations: list[str], point: list[str], field: Field,
                      sizes: list[int], timeout: float) -> tuple[dict[str, int], float]:
     """Complex local dimensions at q0 of V (key ``"V"``) and of ``L_s`` (key ``str(s)``):
     the Krull dimension of the localisation, from a ``ds`` standard basis (dimension -1
     means q0 is not in the set)."""
-    out: CasOutput = run(local_dimensions_script(n, equations, point, minpoly, sizes), timeout)
+    out: CasOutput = run(local_dimensions_script(n, equations, point, field, sizes), timeout)
     dims = {}
     for line in out.tags.get("localdim", []):
         key, d = line.split()
@@ -158,25 +156,25 @@ def local_dimensions(n: int, equations: list[str], point: list[str], minpoly: st
 
 
 def real_tangent_cone_script(n: int, equations: list[str], point: list[str],
-                             minpoly: str | None, bracket: tuple[str, str] | None) -> str:
+                             field: Field) -> str:
     """Script for :func:`real_tangent_cone_dimension`."""
     shift = ", ".join(f"q({j + 1}) + ({point[j]})" for j in range(n))
-    qring, extra = real_ring(n, minpoly, bracket, rates="q")
+    qring, extra = real_ring(n, field, rates="q")
     return "".join([
         'LIB "sing.lib";\n', 'LIB "realrad.lib";\n',
-        ring_lines("B", f"q(1..{n})", minpoly), f"ideal h = {', '.join(equations)};\n",
-        ring_lines("L", f"q(1..{n})", minpoly, "ds"), f"map toOrigin = B, {shift};\n",
+        ring_lines("B", f"q(1..{n})", field), f"ideal h = {', '.join(equations)};\n",
+        ring_lines("L", f"q(1..{n})", field, "ds"), f"map toOrigin = B, {shift};\n",
         "ideal TC = tangentcone(toOrigin(h));\n",
         qring, f"ideal TR = imap(L, TC){extra};\n",
         'print("@@realtc " + string(dim(std(realrad(TR)))));\n'])
 
 
 def real_tangent_cone_dimension(n: int, equations: list[str], point: list[str],
-                                minpoly: str | None, bracket: tuple[str, str] | None,
+                                field: Field,
                                 timeout: float) -> int:
     """Dimension of the real points of the algebraic tangent cone of V at q0 (the zero set
     of the lowest forms of all of the ideal, ``tangentcone`` of sing.lib, then ``realrad``).
     Every real point of V near q0 gives a secant direction whose limits lie in it, so
     dimension <= 0 proves that q0 is an isolated real point of V."""
-    out = run(real_tangent_cone_script(n, equations, point, minpoly, bracket), timeout)
+    out = run(real_tangent_cone_script(n, equations, point, field), timeout)
     return int(out.one("realtc"))

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pipeline.algebra.numberfield import NumberField
+from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
 
 
@@ -29,7 +29,7 @@ class ConstraintSpace:
     variables: tuple[str, ...]
     equations: tuple[Poly, ...]
     point: tuple[Poly, ...]
-    field: NumberField | None
+    field: Field
     expect: CspaceExpectation | None
     source: str = ""
     description: str = ""
@@ -48,5 +48,5 @@ class ConstraintSpace:
         return [p.format(["a"]) for p in self.point]
 
     def minpoly_text(self) -> str | None:
-        return None if self.field is None else self.field.minpoly_poly(1).format(["a"])
+        return self.field.minpoly_text()
 

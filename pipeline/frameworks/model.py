@@ -7,8 +7,8 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from pipeline.algebra.expr import Node
-from pipeline.algebra.numberfield import NumberField
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.field import Field
+from pipeline.algebra.poly import Poly
 
 
 @dataclass(frozen=True)
@@ -32,7 +32,7 @@ class Framework:
     name: str
     dimension: int
     points: dict[str, tuple[Poly, ...]]
-    field: NumberField | None
+    field: Field
     derived: dict[str, dict[str, Fraction]]
     bars: tuple[tuple[str, str], ...]
     equations: tuple[tuple[str, Node], ...]
@@ -47,11 +47,10 @@ class Framework:
         """Coordinates at X of a point or a derived point."""
         if name in self.points:
             return self.points[name]
-        mp = self.field.minpoly if self.field else None
         out = []
         for k in range(self.dimension):
             v = Poly(1)
             for p, w in self.derived[name].items():
                 v = v + self.points[p][k].scale(w)
-            out.append(reduce_mod_minpoly(v, mp))
+            out.append(self.field.reduce(v))
         return tuple(out)

@@ -15,8 +15,7 @@ from __future__ import annotations
 
 from pipeline.algebra.expr import Node, evaluate
 from pipeline.algebra.linalg import independent_rows
-from pipeline.algebra.numberfield import approx_value, inverse
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError
 from pipeline.frameworks.model import Framework
 from pipeline.systems.polysystem import PolySystem
@@ -47,7 +46,6 @@ def trivial_motions(fw: Framework, names: list[str]) -> list[list[Poly]]:
 
 def framework_system(fw: Framework) -> PolySystem:
     """The constraint system of ``fw`` at its configuration X (see the module docstring)."""
-    mp = fw.field.minpoly if fw.field else None
     free = [p for p in fw.points if fw.pinned is None or p not in fw.pinned]
     m = fw.dimension * len(free)
     nvars = m + 1
@@ -70,9 +68,9 @@ def framework_system(fw: Framework) -> PolySystem:
     equations, eq_labels = [], []
     for p, q in fw.bars:
         xp, xq = fw.coordinates(p), fw.coordinates(q)
-        length2 = reduce_mod_minpoly(sum(((a - b) ** 2 for a, b in zip(xp, xq)), Poly(1)), mp)
+        length2 = fw.field.reduce(sum(((a - b) ** 2 for a, b in zip(xp, xq)), Poly(1)))
         f = sum(((a - b) ** 2 for a, b in zip(coord[p], coord[q])), Poly(nvars)) - length2.extended(nvars)
-        equations.append(reduce_mod_minpoly(f, mp))
+        equations.append(fw.field.reduce(f))
         eq_labels.append(f"bar {p}-{q}")
 
     for k, (text, tree) in enumerate(fw.equations):
@@ -91,9 +89,8 @@ def _guidance_equation(fw: Framework, k: int, text: str, tree, coord: dict[str, 
                        point: tuple[Poly, ...], nvars: int) -> Poly:
     """The guidance equation ``equations[k]`` in the unknowns; X must satisfy it exactly (or
     within ``accuracy`` for approximate coordinates)."""
-    mp = fw.field.minpoly if fw.field else None
-    f = reduce_mod_minpoly(_equation_poly(fw, tree, coord, nvars), mp)
-    residual = reduce_mod_minpoly(f.substitute([None] + list(point)), mp)
+    f = fw.field.reduce(_equation_poly(fw, tree, coord, nvars))
+    residual = fw.field.reduce(f.substitute([None] + list(point)))
     if fw.accuracy is not None and _within_accuracy(residual, fw):
         return f
     if not residual.is_zero():
@@ -101,7 +98,7 @@ def _guidance_equation(fw: Framework, k: int, text: str, tree, coord: dict[str, 
         raise DefinitionError(
             fw.file, f"equations[{k}]",
             f"the configuration does not satisfy {text!r} = 0: the residual at X is {r.format(['a'])}"
-            + (f" (about {approx_value(r, fw.field):.6g}, a = {fw.field.generator})" if fw.field else ""))
+            + (f" (about {fw.field.approx_value(r):.6g}, a = {fw.field.generator})" if not fw.field.is_rational else ""))
     return f
 
 
@@ -114,7 +111,6 @@ def _trivial_motion_slice(fw: Framework, free: list[str], point: tuple[Poly, ...
     if fw.pinned is not None:
         _check_pinning(fw)
         return [], [], f"pinned points {', '.join(fw.pinned)} (coordinates fixed)"
-    mp = fw.field.minpoly if fw.field else None
     axes = "xyz"[: fw.dimension]
     motions = trivial_motions(fw, free)
     chosen = independent_rows(motions, fw.field)
@@ -125,7 +121,7 @@ def _trivial_motion_slice(fw: Framework, free: list[str], point: tuple[Poly, ...
         t = motions[k]
         f = sum(((Poly.var(nvars, i + 1) - point[i]) * t[i].extended(nvars)
                  for i in range(len(point))), Poly(nvars))
-        equations.append(reduce_mod_minpoly(f, mp))
+        equations.append(fw.field.reduce(f))
     how = (f"slice through X orthogonal to the {len(chosen)} independent trivial "
            f"infinitesimal motions at X ({', '.join(names[k] for k in chosen)})")
     return equations, [f"slice orthogonal to {names[k]}" for k in chosen], how
@@ -136,8 +132,8 @@ def _within_accuracy(residual: Poly, fw: Framework) -> bool:
     coordinate errors of size ``accuracy``?  The bound ``1000 * accuracy * (1 + c)^2`` with
     ``c`` the largest coordinate covers a quadratic equation with moderate coefficients; it is
     deliberately generous, since the numerical methods judge the data again."""
-    r = abs(approx_value(residual.restricted(1), fw.field))
-    c = max((abs(approx_value(x, fw.field)) for xs in fw.points.values() for x in xs), default=0.0)
+    r = abs(fw.field.approx_value(residual.restricted(1)))
+    c = max((abs(fw.field.approx_value(x)) for xs in fw.points.values() for x in xs), default=0.0)
     return r <= 1000 * float(fw.accuracy) * (1 + c) ** 2
 
 
@@ -164,7 +160,7 @@ def _equation_poly(fw: Framework, tree: Node, coord: dict[str, list[Poly]], nvar
     def divide(a: Poly, b: Poly) -> Poly:
         if not b.uses_only([0]):
             raise DefinitionError(fw.file, "equations", "can only divide by a number")
-        inv = inverse(b.restricted(1), fw.field)
+        inv = fw.field.inverse(b.restricted(1))
         return a * inv.extended(nvars)
 
     try:

@@ -25,7 +25,7 @@ from typing import Any
 
 from pipeline.algebra.expr import Node, sqrt_nodes
 from pipeline.algebra.numberfield import radical_field
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.poly import Poly
 from pipeline.cspaces.model import ConstraintSpace, CspaceExpectation
 from pipeline.errors import DefinitionError, ExpressionError
 from pipeline.io.linkage_file import expect_values
@@ -94,7 +94,6 @@ def cspace_from_dict(data: dict[str, Any], file: str = "<input>") -> ConstraintS
         fld, values = radical_field(radicals, 1)
     except ExpressionError as e:
         raise _fail(file, "equations", str(e)) from None
-    mp = fld.minpoly if fld else None
     point = tuple(field_value(file, f"point[{k}]", t, values, fld) for k, t in enumerate(point_trees))
 
     def lift(p: Poly) -> Poly:  # a field element (1 variable) into a, q1..qn
@@ -108,7 +107,7 @@ def cspace_from_dict(data: dict[str, Any], file: str = "<input>") -> ConstraintS
         where = f"equations[{k}]"
         if h.is_zero():
             raise _fail(file, where, "is the zero polynomial")
-        at_point = reduce_mod_minpoly(h.substitute([None] + [lift(p) for p in point]), mp)
+        at_point = fld.reduce(h.substitute([None] + [lift(p) for p in point]))
         if not at_point.is_zero():
             raise _fail(file, where, "does not vanish at the point (h(q0) = "
                                      f"{at_point.format(['a'] + list(variables))})")

@@ -20,7 +20,7 @@ from typing import Any
 
 from pipeline.algebra.expr import Node, names_in, parse, sqrt_nodes, walk
 from pipeline.algebra.numberfield import radical_field
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError, ExpressionError
 from pipeline.frameworks.model import Expectation, Framework
 from pipeline.io.values import check_header, coordinate_tree, field_value, is_name, read_toml
@@ -136,7 +136,6 @@ def _bars(file: str, bars_raw: Any, fw: Framework) -> tuple[tuple[str, str], ...
     if not isinstance(bars_raw, list):
         raise _fail(file, "bars", 'must be a list of pairs such as ["A", "B"]')
     known = set(fw.points) | set(fw.derived)
-    mp = fw.field.minpoly if fw.field else None
     bars, seen = [], {}
     for k, bar in enumerate(bars_raw):
         where = f"bars[{k}]"
@@ -152,7 +151,7 @@ def _bars(file: str, bars_raw: Any, fw: Framework) -> tuple[tuple[str, str], ...
         if key in seen:
             raise _fail(file, where, f"duplicate bar {p}-{q} (same as bars[{seen[key]}])")
         seen[key] = k
-        if all(reduce_mod_minpoly(a - b, mp).is_zero()
+        if all(fw.field.reduce(a - b).is_zero()
                for a, b in zip(fw.coordinates(p), fw.coordinates(q))):
             raise _fail(file, where, f"bar {p}-{q} has length zero ({p} and {q} coincide at X)")
         bars.append((p, q))

@@ -20,8 +20,9 @@ from pathlib import Path
 from typing import Any
 
 from pipeline.algebra.expr import Node, names_in, parse, sqrt_nodes, walk
-from pipeline.algebra.numberfield import NumberField, radical_field
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.field import Field
+from pipeline.algebra.numberfield import radical_field
+from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError, ExpressionError
 from pipeline.io.values import (
     check_header,
@@ -110,14 +111,13 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
         fld, values = radical_field(radicals, 1 + len(params))
     except ExpressionError as e:
         raise _fail(file, "joints", str(e)) from None
-    mp = fld.minpoly if fld else None
 
     def value(where: str, node: Node) -> Poly:
         return _parameter_value(file, where, node, values, fld, params)
 
-    screws = [_joint_screw(file, f"joints[{k}]", t, value, mp) for k, t in enumerate(trees)]
+    screws = [_joint_screw(file, f"joints[{k}]", t, value, fld) for k, t in enumerate(trees)]
     if any(f is not None for f in frames):
-        screws = _spatial_from_body_fixed(file, frames, betweens, screws, value, mp)
+        screws = _spatial_from_body_fixed(file, frames, betweens, screws, value, fld)
     expect = _expectation(file, expect_raw, cone_trees)
     inputs, output, ground = _kinematics(file, data.get("kinematics"), names, betweens)
     return Linkage(file, name, tuple(names), tuple(screws), tuple(betweens), fld, values, expect,
@@ -174,10 +174,10 @@ def _screw_trees(file: str, where: str, jt: dict[str, Any], params: tuple[str, .
     return entry
 
 
-def _joint_screw(file: str, where: str, t: dict, value, mp) -> tuple[Poly, ...]:
+def _joint_screw(file: str, where: str, t: dict, value, fld: Field) -> tuple[Poly, ...]:
     """The exact screw of one joint from its parsed data (:func:`joint_screw`)."""
     if "screw" in t:
-        y = [reduce_mod_minpoly(value(f"{where}.screw[{i}]", n), mp) for i, n in enumerate(t["screw"])]
+        y = [fld.reduce(value(f"{where}.screw[{i}]", n)) for i, n in enumerate(t["screw"])]
     else:
         e = [value(f"{where}.axis[{i}]", n) for i, n in enumerate(t["axis"])]
         if all(c.is_zero() for c in e):
@@ -185,7 +185,7 @@ def _joint_screw(file: str, where: str, t: dict, value, mp) -> tuple[Poly, ...]:
         p = None if t["type"] == "prismatic" else \
             [value(f"{where}.point[{i}]", n) for i, n in enumerate(t["point"])]
         h = value(f"{where}.pitch", t["pitch"][0]) if "pitch" in t else None
-        y = joint_screw(e, p, h, mp)
+        y = joint_screw(e, p, h, fld)
     if all(c.is_zero() for c in y):
         raise _fail(file, f"{where}.screw", "the zero screw is not a joint")
     return tuple(y)
@@ -315,7 +315,7 @@ def _frame_trees(file: str, where: str, frame: Any, params: tuple[str, ...] = ()
 
 
 def _spatial_from_body_fixed(file: str, frames: list, betweens: list[tuple[str, str]],
-                             body_screws: list, value, mp) -> list:
+                             body_screws: list, value, fld: Field) -> list:
     """Spatial screws from body-fixed ones (:func:`~pipeline.linkages.body_fixed.spatial_screws`)
     for a serial chain whose joints are listed from the ground in order, every joint with a
     frame whose rotation is exactly a rotation."""
@@ -331,15 +331,15 @@ def _spatial_from_body_fixed(file: str, frames: list, betweens: list[tuple[str, 
         offset = [value(f"{where}.offset[{i}]", n) for i, n in enumerate(frame["offset"])]
         r = [[value(f"{where}.rotation[{i}][{j}]", n) for j, n in enumerate(row)]
              for i, row in enumerate(frame["rotation"])]
-        if not is_rotation(r, mp):
+        if not is_rotation(r, fld):
             raise _fail(file, f"{where}.rotation", "is not a rotation (R^T R = I and det R = 1 "
                                                    "exactly)")
         exact.append((r, offset))
-    return spatial_screws(exact, body_screws, mp)
+    return spatial_screws(exact, body_screws, fld)
 
 
 def _parameter_value(file: str, where: str, tree: Node, radicals: dict[Node, Poly],
-                     fld: NumberField | None, params: tuple[str, ...]) -> Poly:
+                     fld: Field, params: tuple[str, ...]) -> Poly:
     """A field element, a polynomial in ``a, p1..pm`` (variable 0 = ``a``)."""
     return field_value(file, where, tree, radicals, fld, {p: i + 1 for i, p in enumerate(params)},
                         1 + len(params), "parameters")

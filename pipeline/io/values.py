@@ -14,8 +14,8 @@ from pathlib import Path
 from typing import Any
 
 from pipeline.algebra.expr import Node, evaluate, names_in, parse, walk
-from pipeline.algebra.numberfield import NumberField, inverse
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.field import Field
+from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError, ExpressionError
 
 
@@ -92,7 +92,7 @@ def check_header(file: str, data: dict[str, Any], allowed: set[str]) -> str:
 
 
 def field_value(file: str, where: str, tree: Node, radicals: dict[Node, Poly],
-                 fld: NumberField | None, names: dict[str, int] | None = None,
+                 fld: Field, names: dict[str, int] | None = None,
                  nvars: int = 1, what: str = "names") -> Poly:
     """The exact value of ``tree``: a field element (variable 0 is the generator ``a``), or
     with ``names`` a polynomial whose variable ``names[n]`` is the name n (``nvars`` variables
@@ -109,13 +109,13 @@ def field_value(file: str, where: str, tree: Node, radicals: dict[Node, Poly],
         if not b.uses_only([0]):
             raise _fail(file, where, f"division by an expression in the {what} (it must be a "
                                      "polynomial in them)")
-        return a * inverse(b, fld)
+        return a * fld.inverse(b)
 
     try:
         v = evaluate(tree, leaf, divide)
     except ZeroDivisionError:
         raise _fail(file, where, "division by zero") from None
-    return reduce_mod_minpoly(v, fld.minpoly if fld else None)
+    return fld.reduce(v)
 
 
 def polynomial_tree(file: str, where: str, text: str, allowed: set[str], describe: str) -> Node:

@@ -33,7 +33,6 @@ Definitions (seed 000; ``docs/background.md``, "Linkages"):
 from __future__ import annotations
 
 import time
-from fractions import Fraction
 from typing import Any
 
 from pipeline.algebra.linalg import echelon
@@ -50,30 +49,6 @@ from pipeline.kinematics.results import (
 )
 from pipeline.linkages.model import Linkage
 from pipeline.linkages.screws import fundamental_cycles, jacobian_at_zero, mobility_counts, rank
-
-
-def root_bracket(lk: Linkage) -> tuple[str, str] | None:
-    """Rationals lo < a < hi isolating the real root a of the minimal polynomial."""
-    if lk.field is None:
-        return None
-    import sympy
-
-    x = sympy.Symbol("x")
-    p = sympy.Poly(sum(sympy.Rational(c.numerator, c.denominator) * x ** k
-                       for k, c in enumerate(lk.field.minpoly)), x)
-    roots = p.real_roots()
-    a = lk.field.approx
-    if a > 0 and sum(1 for r in roots if r > 0) == 1:
-        return ("+", "")
-    if a < 0 and sum(1 for r in roots if r < 0) == 1:
-        return ("-", "")
-    for (lo, hi), _ in p.intervals():
-        if lo <= lk.field.approx <= hi:
-            lo, hi = Fraction(int(lo.p), int(lo.q)), Fraction(int(hi.p), int(hi.q))
-            if lo == hi:  # a rational root cannot occur for an irreducible minpoly
-                break
-            return (f"{lo.numerator}/{lo.denominator}", f"{hi.numerator}/{hi.denominator}")
-    raise ValueError("could not isolate the real root of the field generator")
 
 
 def hat_entries(y: tuple[Poly, ...]) -> list[Poly]:
@@ -149,14 +124,13 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
         res.seconds = time.perf_counter() - start
         return res
     screws = [[c.format(["a"]) for c in y] for y in lk.screws]
-    minpoly = None if lk.field is None else lk.field.minpoly_poly(1).format(["a"])
     try:
         if method == "direct":
             data, secs, version = singular.kinematic_cones(
-                lk.n, screws, cycles, minpoly, root_bracket(lk), max_order, timeout)
+                lk.n, screws, cycles, lk.field, max_order, timeout)
         else:
             data, secs, version = singular.reduced_cones(
-                lk.n, screws, cycles, minpoly, root_bracket(lk), max_order,
+                lk.n, screws, cycles, lk.field, max_order,
                 linear_data(lk, cycles), timeout)
     except CasError as e:
         return res.stopped(e, time.perf_counter() - start)
@@ -177,10 +151,9 @@ def _parametric(res: LinkageResult, lk: Linkage, cycles, max_order: int, timeout
     from pipeline.backends.singular_params import parametric_cones
 
     screws = [[c.format(lk.cas_names()) for c in y] for y in lk.screws]
-    minpoly = None if lk.field is None else lk.field.minpoly_poly(1).format(["a"])
     try:
         data, res.backend, why = parametric_cones(lk.n, len(lk.parameters), screws, cycles,
-                                                  minpoly, max_order, timeout)
+                                                  lk.field, max_order, timeout)
     except CasError as e:
         res.status, res.message = e.kind, str(e)
         return
@@ -210,11 +183,9 @@ def _strata(res: LinkageResult, lk: Linkage, cycles, max_order: int, timeout: fl
     rows = [motion_rows(lk, c) for c in cycles]
     max_rank = min(sum(len(r) for r in rows), lk.n)
     screws = [[c.format(["a"]) for c in y] for y in lk.screws]
-    minpoly = None if lk.field is None else lk.field.minpoly_poly(1).format(["a"])
-    bracket = root_bracket(lk)
 
     def compute(s: int, limit: float) -> list:
-        return stratum_cones(lk.n, screws, cycles, rows, minpoly, bracket, max_order, s, limit)[0]
+        return stratum_cones(lk.n, screws, cycles, rows, lk.field, max_order, s, limit)[0]
 
     collect_strata(res, max_rank, compute, timeout)
     apply_stratification(res, max_rank, 6 * len(cycles))
@@ -353,8 +324,6 @@ def _input_output(res: LinkageResult, lk: Linkage, timeout: float) -> None:
     cone = res.cones[res.kappa - 1]
     comps = [(c.equations, c.real_how.startswith("linear"), c.real_dimension)
              for c in cone.components if c.real_dimension > 0]
-    minpoly = None if lk.field is None else lk.field.minpoly_poly(1).format(["a"])
-    bracket = root_bracket(lk)
     checks = []
     if lk.inputs:
         checks.append(("input_singularity", [f"x{j + 1}" for j in lk.inputs], len(lk.inputs),
@@ -368,7 +337,7 @@ def _input_output(res: LinkageResult, lk: Linkage, timeout: float) -> None:
         else:
             try:
                 dims, _ = singular.intersection_dimensions(
-                    lk.n, minpoly, bracket, [(c[0], c[1]) for c in comps], forms, timeout)
+                    lk.n, lk.field, [(c[0], c[1]) for c in comps], forms, timeout)
             except CasError as e:
                 setattr(res, key, Verdict.undecided(f"not decided: {e}"))
                 continue

@@ -24,7 +24,7 @@ from __future__ import annotations
 import time
 
 from pipeline.algebra.linalg import echelon
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.poly import Poly
 from pipeline.backends.runner import CasError
 from pipeline.backends.singular_strata import (
     cspace_cones,
@@ -36,7 +36,6 @@ from pipeline.kinematics.cones import (
     apply_stratification,
     decide_cone_verdicts,
     isolated_redundancy,
-    root_bracket,
 )
 from pipeline.kinematics.plane_curve import real_branches
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult, Verdict, cones_from_data
@@ -45,7 +44,6 @@ from pipeline.kinematics.strata import collect_strata
 
 def jacobian_at_point(cs: ConstraintSpace) -> list[list[Poly]]:
     """``dh_i/dq_j`` at q0, as field elements (polynomials in ``a``, one variable)."""
-    mp = cs.field.minpoly if cs.field else None
     lifted = [None] + [p.extended(cs.n + 1)
                        for p in cs.point]
     rows = []
@@ -58,7 +56,7 @@ def jacobian_at_point(cs: ConstraintSpace) -> list[list[Poly]]:
                     d = list(e)
                     d[j] -= 1
                     terms[tuple(d)] = terms.get(tuple(d), 0) + c * e[j]
-            value = reduce_mod_minpoly(Poly(cs.n + 1, terms).substitute(lifted), mp)
+            value = cs.field.reduce(Poly(cs.n + 1, terms).substitute(lifted))
             row.append(value.restricted(1))
         rows.append(row)
     return rows
@@ -70,16 +68,16 @@ def cspace_analysis(cs: ConstraintSpace, max_order: int = DEFAULT_MAX_ORDER,
     start = time.perf_counter()
     r = echelon(jacobian_at_point(cs), cs.field).rank
     max_rank = min(len(cs.equations), cs.n)
-    field_text = "Q" if cs.field is None else f"Q(a), a = {cs.field.generator}"
+    field_text = cs.field.describe()
     res = LinkageResult(cs.file, cs.name, field_text, cs.n, [], r, cs.n - r, {})
     res.kind, res.unknowns = "constraints", list(cs.variables)
     res.constraint_singularity = r < max_rank
-    eqs, pt, mp, br = cs.equation_texts(), cs.point_texts(), cs.minpoly_text(), root_bracket(cs)
+    eqs, pt, fld = cs.equation_texts(), cs.point_texts(), cs.field
     deadline = start + timeout
     left = lambda: max(1.0, deadline - time.perf_counter())  # noqa: E731
     try:
-        data, _, version = cspace_cones(cs.n, eqs, pt, mp, br, max_order, None, left())
-        dims, _ = local_dimensions(cs.n, eqs, pt, mp, list(range(r + 1, max_rank + 1)), left())
+        data, _, version = cspace_cones(cs.n, eqs, pt, fld, max_order, None, left())
+        dims, _ = local_dimensions(cs.n, eqs, pt, fld, list(range(r + 1, max_rank + 1)), left())
     except CasError as e:
         return res.stopped(e, time.perf_counter() - start)
     res.backend = version
@@ -90,7 +88,7 @@ def cspace_analysis(cs: ConstraintSpace, max_order: int = DEFAULT_MAX_ORDER,
     decide_cone_verdicts(res, data, max_order)
     if res.kappa is not None:
         collect_strata(res, max_rank, lambda s, limit: cspace_cones(
-            cs.n, eqs, pt, mp, br, max_order, s, limit)[0], left())
+            cs.n, eqs, pt, fld, max_order, s, limit)[0], left())
         for st in res.rank_strata:
             st.complex_local_dimension = dims.get(str(st.below))
         apply_stratification(res, max_rank, len(cs.equations))
@@ -142,7 +140,7 @@ def _proofs(res: LinkageResult, cs: ConstraintSpace, dims: dict[str, int],
         # tangent cone decides isolation when it is {0}
         try:
             d = real_tangent_cone_dimension(cs.n, cs.equation_texts(), cs.point_texts(),
-                                            cs.minpoly_text(), root_bracket(cs), min(timeout, 60.0))
+                                            cs.field, min(timeout, 60.0))
         except CasError as e:
             res.evidence.append(f"real tangent cone: not computed ({e.kind})")
             d = None

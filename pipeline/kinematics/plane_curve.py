@@ -53,7 +53,7 @@ class PlaneCurveBranches:
 def real_branches(cs) -> PlaneCurveBranches | None:
     """The branch count above for a :class:`~pipeline.io.cspace_file.ConstraintSpace` with two
     variables and one equation over Q; ``None`` for anything else."""
-    if cs.n != 2 or len(cs.equations) != 1 or cs.field is not None:
+    if cs.n != 2 or len(cs.equations) != 1 or not cs.field.is_rational:
         return None
     import sympy
 

@@ -10,15 +10,15 @@ motions, screw coordinates"; ``docs/background.md``, "Linkages").
   (seed 000 L864-L898), where ``Ad_(R, r) (w; v) = (R w; r x R w + R v)``.
 
 Entries are field elements (:class:`~pipeline.algebra.poly.Poly` in ``a`` and the
-parameters) reduced modulo the minimal polynomial ``minpoly`` of the field, if any.
+parameters) reduced in the coefficient field (:meth:`~pipeline.algebra.field.NumberField.reduce`).
 """
 
 from __future__ import annotations
 
-from fractions import Fraction
 from typing import Sequence
 
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.field import Field
+from pipeline.algebra.poly import Poly
 
 Vector = list[Poly]
 Matrix = list[list[Poly]]
@@ -30,7 +30,7 @@ def cross(a: Sequence[Poly], b: Sequence[Poly]) -> Vector:
 
 
 def joint_screw(axis: Vector, point: Vector | None, pitch: Poly | None,
-                minpoly: tuple[Fraction, ...] | None) -> Vector:
+                field: Field) -> Vector:
     """The screw of a joint: ``(0; e)`` for a prismatic joint (``point`` None), else
     ``(e; p x e + h e)`` (``pitch`` None means h = 0, a revolute joint)."""
     if point is None:
@@ -38,22 +38,22 @@ def joint_screw(axis: Vector, point: Vector | None, pitch: Poly | None,
     else:
         v = cross(point, axis)
         y = list(axis) + [v[i] + pitch * axis[i] if pitch is not None else v[i] for i in range(3)]
-    return [reduce_mod_minpoly(c, minpoly) for c in y]
+    return [field.reduce(c) for c in y]
 
 
-def _matmul(a: Matrix, b: Matrix, minpoly) -> Matrix:
+def _matmul(a: Matrix, b: Matrix, field: Field) -> Matrix:
     nv = a[0][0].nvars
-    return [[reduce_mod_minpoly(sum((a[i][k] * b[k][j] for k in range(3)), Poly(nv)), minpoly)
+    return [[field.reduce(sum((a[i][k] * b[k][j] for k in range(3)), Poly(nv)))
              for j in range(3)] for i in range(3)]
 
 
-def _apply(m: Matrix, v: Sequence[Poly], minpoly) -> Vector:
+def _apply(m: Matrix, v: Sequence[Poly], field: Field) -> Vector:
     nv = m[0][0].nvars
-    return [reduce_mod_minpoly(sum((m[i][k] * v[k] for k in range(3)), Poly(nv)), minpoly)
+    return [field.reduce(sum((m[i][k] * v[k] for k in range(3)), Poly(nv)))
             for i in range(3)]
 
 
-def is_rotation(r: Matrix, minpoly: tuple[Fraction, ...] | None) -> bool:
+def is_rotation(r: Matrix, field: Field) -> bool:
     """``R^T R = I`` and ``det R = 1``, exactly."""
     nv = r[0][0].nvars
     identity = [[Poly.const(nv, 1) if i == j else Poly(nv) for j in range(3)] for i in range(3)]
@@ -61,12 +61,12 @@ def is_rotation(r: Matrix, minpoly: tuple[Fraction, ...] | None) -> bool:
     det = (r[0][0] * (r[1][1] * r[2][2] - r[1][2] * r[2][1])
            - r[0][1] * (r[1][0] * r[2][2] - r[1][2] * r[2][0])
            + r[0][2] * (r[1][0] * r[2][1] - r[1][1] * r[2][0]))
-    return _matmul(rt, r, minpoly) == identity and \
-        reduce_mod_minpoly(det, minpoly) == Poly.const(nv, 1)
+    return _matmul(rt, r, field) == identity and \
+        field.reduce(det) == Poly.const(nv, 1)
 
 
 def spatial_screws(frames: Sequence[tuple[Matrix, Vector]], body_screws: Sequence[Sequence[Poly]],
-                   minpoly: tuple[Fraction, ...] | None) -> list[tuple[Poly, ...]]:
+                   field: Field) -> list[tuple[Poly, ...]]:
     """``Y_j = Ad_(A_j) ^jX_j`` with ``A_j = B_1 ... B_j`` for ``frames[j] = B_j = (R_j, r_j)``
     (rotations checked by the caller with :func:`is_rotation`)."""
     nv = body_screws[0][0].nvars
@@ -74,11 +74,11 @@ def spatial_screws(frames: Sequence[tuple[Matrix, Vector]], body_screws: Sequenc
     pos = [Poly(nv)] * 3
     out = []
     for (r, offset), x in zip(frames, body_screws):
-        pos = [reduce_mod_minpoly(p + q, minpoly)
-               for p, q in zip(pos, _apply(rot, offset, minpoly))]  # A_j = A_(j-1) B_j
-        rot = _matmul(rot, r, minpoly)
-        rw = _apply(rot, x[:3], minpoly)
-        moment = [reduce_mod_minpoly(a + b, minpoly)
-                  for a, b in zip(cross(pos, rw), _apply(rot, x[3:], minpoly))]
+        pos = [field.reduce(p + q)
+               for p, q in zip(pos, _apply(rot, offset, field))]  # A_j = A_(j-1) B_j
+        rot = _matmul(rot, r, field)
+        rw = _apply(rot, x[:3], field)
+        moment = [field.reduce(a + b)
+                  for a, b in zip(cross(pos, rw), _apply(rot, x[3:], field))]
         out.append(tuple(rw + moment))
     return out

@@ -6,7 +6,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from pipeline.algebra.expr import Node
-from pipeline.algebra.numberfield import NumberField
+from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
 
 SINGULARITY_FLAGS = ("c_space_singularity", "kinematic_singularity", "input_singularity",
@@ -45,7 +45,7 @@ class Linkage:
     joint_names: tuple[str, ...]
     screws: tuple[tuple[Poly, ...], ...]
     between: tuple[tuple[str, str], ...]
-    field: NumberField | None
+    field: Field
     radicals: dict[Node, Poly]
     expect: LinkageExpectation | None
     source: str = ""
@@ -67,9 +67,9 @@ class Linkage:
         """``Q``, ``Q(a), a = ...`` or ``Q(g)(p1, ...)`` for people (the user's parameter names;
         the field generator is then shown as ``g`` = :meth:`generator_display`)."""
         if not self.parameters:
-            return "Q" if self.field is None else f"Q(a), a = {self.field.generator}"
+            return self.field.describe()
         names = ", ".join(self.parameters)
-        if self.field is None:
+        if self.field.is_rational:
             return f"Q({names})"
         g = self.generator_display()
         return f"Q({g})({names}), {g} = {self.field.generator}"

@@ -26,7 +26,7 @@
 from __future__ import annotations
 
 from pipeline.algebra.linalg import independent_rows
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.poly import Poly
 from pipeline.linkages.model import Linkage
 
 Cycle = list[tuple[int, int]]  # (joint index, sigma)
@@ -98,10 +98,9 @@ def bracket(x: tuple[Poly, ...], y: tuple[Poly, ...], lk: Linkage) -> tuple[Poly
     def cross(a, b):
         return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
-    mp = lk.field.minpoly if lk.field else None
     w = cross(x[:3], y[:3])
     v = [p - q for p, q in zip(cross(x[:3], y[3:]), cross(y[:3], x[3:]))]
-    return tuple(reduce_mod_minpoly(c, mp) for c in w + v)
+    return tuple(lk.field.reduce(c) for c in w + v)
 
 
 def lie_closure_basis(screws: list[tuple[Poly, ...]], lk: Linkage) -> list[tuple[Poly, ...]]:

@@ -15,8 +15,7 @@ a revolute axis is scaled to unit length, which only reparametrises its joint va
 
 from __future__ import annotations
 
-from pipeline.algebra.numberfield import inverse
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.poly import Poly
 from pipeline.linkages.model import Linkage
 from pipeline.linkages.screws import fundamental_cycles
 from pipeline.systems.polysystem import PolySystem
@@ -46,8 +45,7 @@ def linkage_system(lk: Linkage) -> PolySystem:
     if lk.parameters:
         raise NotAlgebraic(f"symbolic parameters ({', '.join(lk.parameters)}) need values: the "
                            "multiplicity is computed for numbers")
-    mp = lk.field.minpoly if lk.field else None
-    red = lambda p: reduce_mod_minpoly(p, mp)  # noqa: E731
+    red = lk.field.reduce
     kinds, labels, axis_length2 = [], [], []
     for j, y in enumerate(lk.screws):
         w, v = y[:3], y[3:]
@@ -83,7 +81,7 @@ def linkage_system(lk: Linkage) -> PolySystem:
         if length is None:
             raise NotAlgebraic(f"joint {lk.joint_names[j]}: |e|^2 is not a square in the field; "
                                "give the axis with unit length")
-        inv_len = inverse(length, lk.field).extended(nv)
+        inv_len = lk.field.inverse(length).extended(nv)
         e = [red(a * inv_len) for a in w]
         vv = [red(a * inv_len) for a in v]
         p0 = [e[1] * vv[2] - e[2] * vv[1], e[2] * vv[0] - e[0] * vv[2], e[0] * vv[1] - e[1] * vv[0]]

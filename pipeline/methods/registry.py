@@ -65,6 +65,6 @@ def flexion_order_of_system(file: str, name: str, system: PolySystem,
     """Run ``methods`` independently on ``system`` at its point X and gather their answers
     (``file``, ``name`` and ``kind`` say where the system came from, for the report)."""
     results = [run_method(m, system, timeout) for m in methods]
-    field = "Q" if system.field is None else f"Q(a), a = {system.field.generator}"
+    field = system.field.describe()
     return FlexionResult(file, name, system.m, len(system.equations), field,
                          system.trivial_motions, results, kind, tuple(system.unknown_labels))

@@ -95,7 +95,7 @@ def uresultant_method(system: PolySystem, timeout: float) -> MethodResult:
     if e == 0:
         evidence.append("Q is the maximal ideal of X: its U-resultant is u0, multiplicity 1")
         readings["U-resultant of Q"] = 1
-    elif k == e and system.field is not None:
+    elif k == e and not system.field.is_rational:
         evidence.append("Macaulay U-resultant of Q: not run over Q(a) (Macaulay2 1.21's homogenize "
                         "fails on polynomial rings over its number fields); generalised form only")
     elif k == e:
@@ -126,7 +126,7 @@ def _macaulay_readings(system: PolySystem, data: singular.UResultantData, left: 
     k = data.min_generators
     lines_c = linear_forms(data.tangent_dimension, 2, SEED + 1)
     try:
-        answers, secs, version = macaulay2.u_resultant(data.gens, system.minpoly_text(),
+        answers, secs, version = macaulay2.u_resultant(data.gens, system.field,
                                                        lines_c, GCP_SEEDS, max(1.0, left))
     except CasError as err:
         evidence.append(f"Macaulay U-resultant of Q: {err}")

@@ -11,7 +11,7 @@ turned back into generated names.
 from __future__ import annotations
 
 from pipeline.algebra.expr import Node, evaluate
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.poly import Poly
 from pipeline.backends import singular
 from pipeline.linkages.model import Linkage
 
@@ -34,7 +34,7 @@ def published_text(lk: Linkage, tree: Node) -> str:
         return Poly.var(nv, m + int(node[1][1:]))
 
     p = evaluate(tree, leaf, lambda a, b: a.scale(1 / b.constant_value()))
-    p = reduce_mod_minpoly(p, lk.field.minpoly if lk.field else None)
+    p = lk.field.reduce(p)
     return p.format(lk.cas_names() + [f"x({i})" for i in range(1, lk.n + 1)])
 
 
@@ -43,13 +43,8 @@ def same_component_sets(lk: Linkage, published, computed, timeout: float = 60.0)
     computed ones (:class:`~pipeline.kinematics.cones.ConeComponent`) define the same
     sets over C?  With parameters: over Q(p), the field generator a variable whose minimal
     polynomial is added to every ideal."""
-    mp = "" if lk.field is None else lk.field.minpoly_poly(1).format(["a"])
-    if lk.parameters:
-        variables = f"x(1..{lk.n})" + (",a" if mp else "")
-        ring = f"ring R = (0,p(1..{len(lk.parameters)})),({variables}),dp;\n"
-        extra = f", {mp}" if mp else ""
-    else:
-        ring, extra = singular.ring_lines("R", f"x(1..{lk.n})", mp or None), ""
+    ring = singular.ring_lines("R", f"x(1..{lk.n})", lk.field, parameters=len(lk.parameters))
+    extra = f", {lk.field.minpoly_text()}" if lk.parameters and not lk.field.is_rational else ""
     lines = [singular.library_line("flexion_linkage.lib"), ring, "list pub; list com;\n"]
     lines += [f"pub[{i + 1}] = ideal({', '.join(published_text(lk, t) for _, t in comp)}{extra});\n"
               for i, comp in enumerate(published)]

@@ -9,7 +9,8 @@ the file's stated accuracy for approximate coordinates.
 >>> from pipeline.algebra.poly import Poly
 >>> from pipeline.systems.polysystem import PolySystem
 >>> z = Poly.var(2, 1)
->>> fs = float_system(PolySystem((z * z - 1,), (Poly.const(2, 1),), None, ("x",), ("f",)))
+>>> from pipeline.algebra.field import QQ
+>>> fs = float_system(PolySystem((z * z - 1,), (Poly.const(2, 1),), QQ, ("x",), ("f",)))
 >>> fs.polys[0] == {(2,): 1 + 0j, (0,): -1 + 0j}, fs.point.tolist(), fs.perturbable
 (True, [(1+0j)], (True,))
 """
@@ -20,7 +21,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pipeline.algebra.numberfield import approx_value
 from pipeline.algebra.poly import Poly
 from pipeline.systems.polysystem import PolySystem
 
@@ -51,7 +51,7 @@ class FloatSystem:
 def _float_poly(p: Poly, system: PolySystem) -> FloatPoly:
     """Coefficients of ``p`` in ``z_1..z_m`` with ``a`` evaluated (see :class:`FloatSystem`)."""
     out: FloatPoly = {}
-    a = system.field.approx if system.field else 0.0
+    a = system.field.approx
     for e, c in p.terms.items():
         key = e[1:]
         out[key] = out.get(key, 0j) + complex(float(c) * a ** e[0])
@@ -61,7 +61,7 @@ def _float_poly(p: Poly, system: PolySystem) -> FloatPoly:
 def float_system(system: PolySystem) -> FloatSystem:
     """The floating-point image of ``system`` (see :class:`FloatSystem`)."""
     polys = tuple(_float_poly(f, system) for f in system.equations)
-    point = np.array([complex(approx_value(_field_part(x), system.field)) for x in system.point])
+    point = np.array([complex(system.field.approx_value(_field_part(x))) for x in system.point])
     perturbable = tuple(j < system.constraint_count for j in range(len(polys)))
     accuracy = ROUNDING if system.accuracy is None else max(ROUNDING, float(system.accuracy))
     return FloatSystem(polys, point, perturbable, accuracy)

@@ -11,8 +11,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from fractions import Fraction
 
-from pipeline.algebra.numberfield import NumberField, is_zero
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.field import Field
+from pipeline.algebra.poly import Poly
 
 
 @dataclass(frozen=True)
@@ -20,7 +20,7 @@ class PolySystem:
     """Equations ``f_1 = ... = f_l = 0`` in unknowns ``z_1..z_m`` over ``Q`` or ``Q(a)``.
 
     Polynomials have ``m + 1`` variables: variable 0 is the field generator ``a`` (absent
-    when ``field`` is ``None``), variable ``i`` is ``z_i``.  ``point`` holds the coordinates of
+    when ``field`` is Q), variable ``i`` is ``z_i``.  ``point`` holds the coordinates of
     ``X`` as field elements.
 
     The last ``slice_equations`` equations are the linear slice that removes the trivial
@@ -32,7 +32,7 @@ class PolySystem:
 
     equations: tuple[Poly, ...]
     point: tuple[Poly, ...]
-    field: NumberField | None
+    field: Field
     unknown_labels: tuple[str, ...]
     equation_labels: tuple[str, ...]
     trivial_motions: str = ""
@@ -65,34 +65,28 @@ class PolySystem:
 
     def minpoly_text(self) -> str | None:
         """The minimal polynomial of ``a`` in CAS syntax, or ``None`` over Q."""
-        if self.field is None:
-            return None
-        return self.field.minpoly_poly(self.nvars).format(self.cas_names())
+        return self.field.minpoly_text()
 
     def equation_texts(self) -> list[str]:
         names = self.cas_names()
-        return [reduce_mod_minpoly(f, self._minpoly()).format(names) for f in self.equations]
+        return [self.field.reduce(f).format(names) for f in self.equations]
 
     def point_texts(self) -> list[str]:
         names = self.cas_names()
-        return [reduce_mod_minpoly(x, self._minpoly()).format(names) for x in self.point]
+        return [self.field.reduce(x).format(names) for x in self.point]
 
     def maximal_ideal_texts(self) -> list[str]:
         """Generators ``z_i - X_i`` of the maximal ideal of ``X`` (over ``Q(a)``)."""
         names = self.cas_names()
         return [
-            reduce_mod_minpoly(Poly.var(self.nvars, i + 1) - x, self._minpoly()).format(names)
+            self.field.reduce(Poly.var(self.nvars, i + 1) - x).format(names)
             for i, x in enumerate(self.point)
         ]
 
     def residuals(self) -> list[Poly]:
         """``f_j(X)`` for every equation, as field elements."""
         values = [None] + list(self.point)
-        mp = self._minpoly()
-        return [reduce_mod_minpoly(f.substitute(values), mp) for f in self.equations]
+        return [self.field.reduce(f.substitute(values)) for f in self.equations]
 
     def satisfied_at_point(self) -> bool:
-        return all(is_zero(r, self.field) for r in self.residuals())
-
-    def _minpoly(self):
-        return self.field.minpoly if self.field else None
+        return all(self.field.is_zero(r) for r in self.residuals())

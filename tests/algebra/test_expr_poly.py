@@ -10,8 +10,9 @@ import pytest
 import sympy
 
 from pipeline.algebra.expr import parse, rational_value, to_sympy
+from pipeline.algebra.field import QQ
 from pipeline.algebra.linalg import independent_rows
-from pipeline.algebra.numberfield import inverse, radical_field
+from pipeline.algebra.numberfield import radical_field
 from pipeline.algebra.poly import Poly, reduce_mod_minpoly
 from pipeline.errors import ExpressionError
 
@@ -69,7 +70,7 @@ def test_radicals_are_represented_exactly():
     # Q(sqrt2, sqrt3, sqrt10) = Q(sqrt2, sqrt3, sqrt5) has degree 8; the nested radical has a
     # minimal polynomial of degree 4 over Q (sqrt10 in its square) and adds a factor 2
     assert sympy.degree(sympy.minimal_polynomial(to_sympy(nodes[2]), sympy.Symbol("x"))) == 4
-    assert field is not None and field.degree == 16
+    assert not field.is_rational and field.degree == 16
     alpha = sympy.sympify(field.generator)
     value = sum(sympy.Rational(c.numerator, c.denominator) * alpha ** k for k, c in enumerate(field.minpoly))
     assert abs(sympy.N(value, 80)) < 1e-50
@@ -82,14 +83,14 @@ def test_radicals_are_represented_exactly():
 def test_inverse_in_number_field():
     field, values = radical_field([parse("sqrt(2)"), parse("sqrt(5)")], 1)
     x = values[parse("sqrt(2)")] + values[parse("sqrt(5)")] * 3 + 1
-    y = reduce_mod_minpoly(x * inverse(x, field), field.minpoly)
+    y = field.reduce(x * field.inverse(x))
     assert y == Poly.const(1, 1)
 
 
 def test_independent_rows_finds_the_rank():
     one, zero = Poly.const(1, 1), Poly(1)
     rows = [[one, zero], [one * 2, zero], [zero, one], [one, one]]
-    assert independent_rows(rows, None) == [0, 2]
+    assert independent_rows(rows, QQ) == [0, 2]
 
 
 def test_negative_radicand_is_rejected():

@@ -9,8 +9,9 @@ import pytest
 import sympy
 
 from pipeline.algebra.expr import parse, sqrt_nodes
-from pipeline.algebra.numberfield import approx_value, radical_field
-from pipeline.algebra.poly import Poly, reduce_mod_minpoly
+from pipeline.algebra.field import QQ
+from pipeline.algebra.numberfield import radical_field
+from pipeline.algebra.poly import Poly
 
 
 def _field_of(*texts: str):
@@ -24,15 +25,14 @@ def _field_of(*texts: str):
                                    ("sqrt(0)", "sqrt(5)"), ("sqrt(99999989)",)])
 def test_each_radical_squares_to_its_radicand(texts):
     nodes, (field, values) = _field_of(*texts)
-    mp = field.minpoly if field else None
     for node in nodes:
         v = values[node]
         radicand = sympy.sympify(_text(node[1]))
-        square = reduce_mod_minpoly(v * v, mp)
+        square = field.reduce(v * v)
         if radicand.is_Rational:
             assert square == Poly.const(1, Fraction(int(radicand.p), int(radicand.q)))
         expected = float(sympy.N(sympy.sqrt(radicand), 30))
-        assert abs(approx_value(v, field) - expected) < 1e-12 * (1 + expected)
+        assert abs(field.approx_value(v) - expected) < 1e-12 * (1 + expected)
 
 
 def test_one_quadratic_field_is_sqrt_of_the_square_free_part():
@@ -42,7 +42,7 @@ def test_one_quadratic_field_is_sqrt_of_the_square_free_part():
 
 def test_rational_square_roots_need_no_field():
     _, (field, values) = _field_of("sqrt(4)", "sqrt(9/16)")
-    assert field is None and sorted(p.terms[(0,)] for p in values.values()) == [Fraction(3, 4), 2]
+    assert field is QQ and sorted(p.terms[(0,)] for p in values.values()) == [Fraction(3, 4), 2]
 
 
 def test_negative_radicand_is_refused():

@@ -9,6 +9,7 @@ from fractions import Fraction
 import pytest
 import sympy
 
+from pipeline.algebra.field import QQ, NumberField
 from pipeline.algebra.poly import Poly
 from pipeline.linkages.body_fixed import is_rotation, joint_screw, spatial_screws
 
@@ -44,9 +45,9 @@ def homogeneous(r, p) -> sympy.Matrix:
 
 def test_revolute_helical_and_prismatic_screws():
     axis, point = vec(0, 0, 1), vec(1, 2, 0)
-    assert values(joint_screw(axis, point, None, None)) == [0, 0, 1, 2, -1, 0]   # (e; p x e)
-    assert values(joint_screw(axis, point, c(3), None)) == [0, 0, 1, 2, -1, 3]   # + h e
-    assert values(joint_screw(axis, None, None, None)) == [0, 0, 0, 0, 0, 1]     # (0; e)
+    assert values(joint_screw(axis, point, None, QQ)) == [0, 0, 1, 2, -1, 0]   # (e; p x e)
+    assert values(joint_screw(axis, point, c(3), QQ)) == [0, 0, 1, 2, -1, 3]   # + h e
+    assert values(joint_screw(axis, None, None, QQ)) == [0, 0, 0, 0, 0, 1]     # (0; e)
 
 
 def test_rotations_are_checked_exactly():
@@ -54,8 +55,8 @@ def test_rotations_are_checked_exactly():
     reflection = [vec(1, 0, 0), vec(0, 1, 0), vec(0, 0, -1)]
     thirds = [vec("3/5", "-4/5", 0), vec("4/5", "3/5", 0), vec(0, 0, 1)]
     almost = [vec("3/5", "-4/5", 0), vec("4/5", "3/5", 0), vec(0, 0, "1.0000001")]
-    assert is_rotation(quarter, None) and is_rotation(thirds, None)
-    assert not is_rotation(reflection, None) and not is_rotation(almost, None)
+    assert is_rotation(quarter, QQ) and is_rotation(thirds, QQ)
+    assert not is_rotation(reflection, QQ) and not is_rotation(almost, QQ)
 
 
 @pytest.mark.parametrize("chain", [
@@ -75,13 +76,13 @@ def test_spatial_screws_equal_the_adjoint_of_the_product_of_frames(chain):
         a = a * homogeneous([[sympy.Rational(str(v)) for v in row] for row in rows],
                             [sympy.Rational(str(v)) for v in p])
         expected.append(unhat(a * hat([sympy.Rational(str(v)) for v in x]) * a.inv()))
-    got = spatial_screws(frames, body, None)
+    got = spatial_screws(frames, body, QQ)
     assert [values(y) for y in got] == [[Fraction(str(v)) for v in e] for e in expected]
 
 
 def test_entries_in_a_number_field_are_reduced():
     # sqrt(2)/2 as a/2 in Q(a), a^2 = 2: the rotation by 45 degrees about z
-    mp = (Fraction(-2), Fraction(0), Fraction(1))
+    mp = NumberField((Fraction(-2), Fraction(0), Fraction(1)), 2 ** 0.5, "sqrt(2)")
     a = Poly.var(1, 0)
     h = a * Fraction(1, 2)
     r = [[h, -h, c(0)], [h, h, c(0)], [c(0), c(0), c(1)]]

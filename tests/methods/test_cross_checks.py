@@ -8,6 +8,7 @@ import random
 
 import pytest
 
+from pipeline.algebra.field import QQ
 from pipeline.api import flexion_order
 from pipeline.backends import macaulay2
 from pipeline.frameworks.families import nested_flat_triangles
@@ -57,7 +58,7 @@ def test_generalised_characteristic_polynomial_when_the_resultant_vanishes():
     # G = ((y2-1) y1^2, (y2-1) y2^2) contains the line y2 = 1, so its U-resultant is 0; at
     # the origin y2 - 1 is a unit, the local ring is K[y]/(y1^2, y2^2) of length 4.
     gens = ("(y(2)-1)*y(1)^2", "(y(2)-1)*y(2)^2")
-    answers, _, _ = macaulay2.u_resultant(gens, None, [[3, 7]], (1, 2), 120)
+    answers, _, _ = macaulay2.u_resultant(gens, QQ, [[3, 7]], (1, 2), 120)
     assert [a.zero for a in answers] == [True, True]
     assert [a.route for a in answers] == ["gcp", "gcp"]
     assert [a.exponent for a in answers] == [4, 4]
