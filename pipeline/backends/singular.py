@@ -8,10 +8,9 @@ from __future__ import annotations
 
 import re
 from dataclasses import dataclass
-from math import factorial
-from typing import Any
 
 from pipeline.algebra.field import Field
+from pipeline.algebra.poly import Poly
 from pipeline.backends.runner import CasOutput, CasScriptError, run_script, scripts_dir
 from pipeline.systems.polysystem import PolySystem
 
@@ -251,15 +250,28 @@ def _gens(text: str) -> tuple[str, ...]:
     return tuple(g for g in (s.strip() for s in text.split(",")) if g and g != "0")
 
 
-def linkage_head_lines(ring: str, variables: str, screws: list[list[str]], field: Field) -> list[str]:
-    """Libraries, version line, the ring (over Q or Q(a)) and the list Y of joint screws."""
-    lines = [f'LIB "{scripts_dir() / "flexion_linkage.lib"}";\n', 'LIB "primdec.lib";\n',
+def linkage_head_lines(ring: str, variables: str, screws: list[list[str]], field: Field,
+                       cycles: list[list[tuple[int, int]]] | None = None,
+                       ordering: str = "dp", parameters: int = 0) -> list[str]:
+    """Libraries, version line, the ring (:func:`ring_lines`), the list Y of joint screws
+    and, given ``cycles`` (joints 0-based), the list ``cyc`` of the fundamental cycles as
+    ``list(intvec joints, intvec signs)`` (1-based, for ``allLoopConstraints``)."""
+    lines = [library_line("flexion_linkage.lib"), 'LIB "primdec.lib";\n',
              'print("@@version " + string(system("version")));\n',
-             ring_lines(ring, variables, field)]
-    lines.append("list Y = " + ", ".join(f"list({','.join(s)})" for s in screws) + ";\n")
-    if len(screws) == 1:
-        lines.append("Y = list(Y);\n")
+             ring_lines(ring, variables, field, ordering, parameters),
+             "list Y = list(" + ", ".join(f"list({','.join(s)})" for s in screws) + ");\n"]
+    if cycles is not None:
+        lines.append(f"list cyc = list({', '.join(_cycle_text(c) for c in cycles)});\n")
     return lines
+
+
+def _cycle_text(cycle: list[tuple[int, int]]) -> str:
+    return (f"list(intvec({','.join(str(j + 1) for j, _ in cycle)}), "
+            f"intvec({','.join(str(s) for _, s in cycle)}))")
+
+
+def intvec_text(values: list[int]) -> str:
+    return f"intvec({','.join(str(v) for v in values)})"
 
 
 def jet_variables(n: int, max_order: int) -> str:
@@ -267,51 +279,85 @@ def jet_variables(n: int, max_order: int) -> str:
     return ",".join(f"d{i}(1..{n})" for i in range(1, max_order + 1))
 
 
-def loop_constraint_lines(cycles: list[list[tuple[int, int]]], k: int) -> list[str]:
-    """``H = H + loopConstraints(...)`` for every cycle (joints 0-based in ``cycles``)."""
-    lines = []
-    for c in cycles:
-        js = ",".join(str(j + 1) for j, _ in c)
-        ss = ",".join(str(sg) for _, sg in c)
-        lines.append(f"H = H + loopConstraints(Y, intvec({js}), intvec({ss}), {k});\n")
-    return lines
+def real_ring(n: int, field: Field, rates: str = "x") -> str:
+    """``ring Rq = ...;`` over Q for realrad (the rates first, then a and the square roots
+    that fix the real root a, block ordering) and ``ideal fixA``: the equations that fix the
+    real root a: ``a = s1^2`` if it is the only positive root of the minimal polynomial,
+    ``a = -s1^2`` the only negative one, else ``lo + s1^2 = a = hi - s2^2`` for rationals
+    lo < a < hi isolating it (:meth:`~pipeline.algebra.field.NumberField.root_bracket`);
+    ``fixA = 0`` over Q."""
+    fix, more = "0", []
+    if not field.is_rational:
+        minpoly, bracket = field.minpoly_text(), field.root_bracket()
+        if bracket[0] in "+-":
+            fix, more = f"{minpoly}, a {'-' if bracket[0] == '+' else '+'} s1^2", ["a", "s1"]
+        else:
+            lo, hi = bracket
+            fix, more = f"{minpoly}, a - ({lo}) - s1^2, ({hi}) - a - s2^2", ["a", "s1", "s2"]
+    variables = ",".join([f"{rates}(1..{n})"] + more)
+    order = f"(dp({n}),dp({len(more)}))" if more else "dp"
+    return f"ring Rq = 0,({variables}),{order};\nideal fixA = {fix};\n"
 
 
-def rx_ring_lines(n: int, field: Field) -> list[str]:
-    """The ring Rx of the joint rates and the ring Rq of the real radicals, with the variables
-    the cone loop (:func:`order_loop_lines`) uses; ends in ring R."""
-    qring, _ = real_ring(n, field)
-    lines = [ring_lines("Rx", f"x(1..{n})", field)]
-    lines.append("ideal K1 = 0;\nlist P;\n")
-    lines.append(qring + "ideal previous = 1; ideal Pq; ideal Rr;\nsetring R;\n")
-    lines.append("ideal H; int i; int same; int lin; int stop = 0;\n")
-    return lines
+# The loop over the orders k = 1..max_order, the same for every kind of cone; it stops after
+# the first order whose real cone is {0} (every higher cone is {0} too).  Placeholders: the
+# ring of the jets, the Singular statement that defines the ideal Kk of order k there, the
+# images of that ring's variables in the joint rates x(1..n).  The procedures are those of
+# m2scripts/flexion_linkage.lib (their headers say what they compute).
+_CONE_LOOP = """\
+option(redSB);
+int k; int i; int stop = 0;
+for (k = 1; k <= {max_order} && !stop; k++)
+{{
+  setring {jets};
+  {cone_of_order_k}
+  setring Rx;
+  map toX = {jets}, {images};
+  ideal C = std(toX(Kk) + K1);
+  print("@@cone " + string(k) + " " + string(dim(C)) + " " + string(C));
+  list cx = coneComponents(C, 1:{n});
+  setring Rq;
+  list cq = imap(Rx, cx);
+  list rq = realCone(cq, fixA, previous, {n});
+  for (i = 1; i <= size(cq); i++)
+  {{
+    print("@@comp " + string(k) + " " + string(cq[i][2]) + " " + string(rq[2][i]) + " "
+          + string(cq[i][3]));
+    print("@@compgens " + cq[i][4]);
+  }}
+  print("@@real " + string(k) + " " + string(dim(rq[1])) + " " + string(rq[3]) + " "
+        + string(rq[4]));
+  previous = rq[1];
+  if (dim(previous) <= 0) {{ stop = 1; }}
+  kill cq; kill rq;
+  setring Rx; kill toX; kill C; kill cx;
+  setring {jets}; kill Kk;
+}}
+"""
 
 
-def order_loop_lines(n: int, max_order: int, bracket_extra: str, body) -> list[str]:
-    """For k = 1..max_order: ``body(k)`` builds H in ring R, then the cone of order k; stops
-    after the first order whose real cone is {0} (every higher cone is {0} too)."""
-    lines = []
-    for k in range(1, max_order + 1):
-        lines.append("if (!stop) {\nsetring R;\nH = 0;\n")
-        lines.extend(body(k))
-        lines.append(f"ideal Kk = kinematicCone(H, {n}, {k});\n"
-                     f"setring Rx;\nmap toX = R, 0, x(1..{n});\n")
-        lines.append(_cone_tail(k, n, bracket_extra))
-        lines.append("kill toX;\nsetring R; kill Kk;\n}\n")
-    return lines
+def cone_loop_lines(n: int, field: Field, max_order: int, jets: str, cone_of_order_k: str,
+                    images: str | None = None, first_order: list[str] | None = None) -> list[str]:
+    """The ring Rx of the joint rates (with the first-order equations ``K1``, texts in
+    ``x(1..n)``; none by default), the real ring Rq with ``fixA`` and the previous real cone,
+    then the loop over the orders (:data:`_CONE_LOOP`).  ``cone_of_order_k`` defines ``ideal
+    Kk`` in the ring ``jets`` from the loop variable k; ``images`` maps that ring to Rx (by
+    default t -> 0, d1(j) -> x(j), higher jets -> 0)."""
+    k1 = ", ".join(first_order) if first_order else "0"
+    return [ring_lines("Rx", f"x(1..{n})", field), f"ideal K1 = {k1};\n",
+            real_ring(n, field), "ideal previous = 1;\n",
+            _CONE_LOOP.format(max_order=max_order, jets=jets, cone_of_order_k=cone_of_order_k,
+                              images=images or f"0, x(1..{n})", n=n)]
 
 
 def kinematic_cones_script(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
-                           field: Field,
-                           max_order: int) -> str:
+                           field: Field, max_order: int) -> str:
     """Script for :func:`kinematic_cones`: K^k by eliminating every higher jet of the
     series (the definition).  ``screws`` are field elements printed by :meth:`Poly.format`
     (only the name ``a`` and rationals); joints are 0-based in ``cycles``."""
-    lines = linkage_head_lines("R", f"t,{jet_variables(n, max_order)}", screws, field)
-    _, extra = real_ring(n, field)
-    lines += rx_ring_lines(n, field)
-    lines += order_loop_lines(n, max_order, extra, lambda k: loop_constraint_lines(cycles, k))
+    lines = linkage_head_lines("R", f"t,{jet_variables(n, max_order)}", screws, field, cycles)
+    lines += cone_loop_lines(n, field, max_order, "R",
+                             f"ideal Kk = kinematicCone(allLoopConstraints(Y, cyc, k), {n}, k);")
     return "".join(lines)
 
 
@@ -326,165 +372,81 @@ def kinematic_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int
     return parse_cones(out), out.seconds, singular_version(out)
 
 
-def _cone_tail(k: int, n: int, extra: str) -> str:
-    """Singular text of one order after its ideal ``Kk`` and the map ``toX`` to ``Rx``
-    exist: std in the joint rates, prime components over the coefficient field (Q or Q(a)), real radicals, the comparison
-    with the previous order (printed as ``@@cone``, ``@@comp``, ``@@compgens``, ``@@real``)."""
-    return (
-        "setring Rx;\n"
-        "option(redSB);\n"  # reduced bases: equal components print the same generators
-        "ideal C = std(toX(Kk) + K1);\n"
-        f'print("@@cone {k} " + string(dim(C)) + " " + string(C));\n'
-        "P = minAssGTZ(C);\n"
-        "setring Rq;\n"
-        "ideal CR = 1;\n"
-        "setring Rx;\n"
-        "for (i = 1; i <= size(P); i++) {\n"
-        "  ideal Pi = std(P[i]);\n"
-        "  lin = 1;\n"
-        "  for (int j = 1; j <= ncols(Pi); j++) { if (deg(Pi[j]) > 1) { lin = 0; } }\n"
-        "  kill j;\n"
-        "  int cd = dim(Pi);\n"
-        "  setring Rq;\n"
-        "  Pq = imap(Rx, Pi);\n"
-        # a linear space defined over the real field: its real points are dense in it
-        f"  if (lin) {{ Rr = std(Pq{extra}); }} else {{ Rr = std(realrad(Pq{extra})); }}\n"
-        "  CR = intersect(CR, Rr);\n"
-        f'  print("@@comp {k} " + string(cd) + " " + string(dim(Rr)) + " " + string(lin));\n'
-        "  kill cd;\n"
-        "  setring Rx;\n"
-        '  print("@@compgens " + string(Pi));\n'
-        "  kill Pi;\n"
-        "}\n"
-        "setring Rq;\n"
-        "CR = std(CR);\n"
-        "same = (size(reduce(CR, std(previous))) == 0) && (size(reduce(previous, CR)) == 0);\n"
-        # the real points form a linear space iff the reduced basis (x before a, s) has only
-        # elements of degree <= 1 in x
-        "int rlin = 1;\n"
-        "intvec wx = 1:nvars(Rq);\n"
-        f"for (i = {n} + 1; i <= nvars(Rq); i++) {{ wx[i] = 0; }}\n"
-        "for (i = 1; i <= ncols(CR); i++) { if (deg(CR[i], wx) > 1) { rlin = 0; } }\n"
-        f'print("@@real {k} " + string(dim(CR)) + " " + string(same) + " " + string(rlin));\n'
-        "kill rlin; kill wx;\n"
-        "previous = CR;\n"
-        "if (dim(CR) <= 0) { stop = 1; }\n"
-        "kill CR;\n"
-        "setring Rx;\n"
-        "kill C;\n")
+@dataclass(frozen=True)
+class ConstantJacobian:
+    """The linear term ``J12`` of the loop products at q = 0 (12 rows per cycle, one column
+    per joint; entries field elements) with its exact linear algebra
+    (:func:`pipeline.algebra.linalg.echelon`): the kernel ``N`` (n x delta, columns a
+    basis), a basis ``W`` of the left kernel (rows), the pivot rows and columns of an
+    invertible block and its inverse ``Minv``, and for ``N`` its own pivot rows ``RN`` and
+    block inverse ``L`` (so that ``p = L x[RN]`` recovers the parameters of ``x = N p``)."""
+
+    rows: list[list[Poly]]
+    kernel: list[list[Poly]]
+    left_kernel: list[list[Poly]]
+    pivot_rows: list[int]
+    pivot_cols: list[int]
+    block_inverse: list[list[Poly]]
+    kernel_pivot_rows: list[int]
+    kernel_block_inverse: list[list[Poly]]
+
+    @property
+    def delta(self) -> int:
+        return len(self.kernel[0]) if self.kernel else 0
 
 
-def real_ring(n: int, field: Field,
-              rates: str = "x") -> tuple[str, str]:
-    """The ring over Q for realrad (``ring Rq = ...;`` text: the joint rates first, then a
-    and the square roots that fix the real root a, block ordering) and the extra generators
-    that fix the real root a: ``a = s1^2`` if it is the only positive root of the minimal
-    polynomial, ``a = -s1^2`` the only negative one, else ``lo + s1^2 = a = hi - s2^2`` for
-    rationals lo < a < hi isolating it (:meth:`~pipeline.algebra.field.NumberField.root_bracket`)."""
-    extra, more = "", []
-    if not field.is_rational:
-        minpoly, bracket = field.minpoly_text(), field.root_bracket()
-        if bracket[0] == "+":
-            extra, more = f" + ideal({minpoly}, a - s1^2)", ["a", "s1"]
-        elif bracket[0] == "-":
-            extra, more = f" + ideal({minpoly}, a + s1^2)", ["a", "s1"]
-        else:
-            lo, hi = bracket
-            extra = f" + ideal({minpoly}, a - ({lo}) - s1^2, ({hi}) - a - s2^2)"
-            more = ["a", "s1", "s2"]
-    variables = ",".join([f"{rates}(1..{n})"] + more)
-    order = f"(dp({n}),dp({len(more)}))" if more else "dp"
-    return f"ring Rq = 0,({variables}),{order};\n", extra
-
-
-def _jet_condition_lines(n: int, max_order: int, lin: dict[str, Any], delta: int) -> list[str]:
-    """The conditions ``cond[i]`` (i = 2..max_order) on the free first-order parameters p, the
-    jets d_i solved by linear algebra with the constant Jacobian, and a consistency check per
-    order (see :func:`reduced_cones_script`)."""
-    lines = []
-    subst_e = ", ".join(f"e({j + 1}), 0" for j in range(n))
-    for i in range(2, max_order + 1):
-        lines.append(f"c = jetCoefficient(Y, cyc, D, {i}, {n});\n"
-                     f"Q = subst(c, {subst_e});\n"
-                     "ideal ci;\n")
-        for r, w in enumerate(lin["W"]):
-            terms = [f"({w[k]})*Q[{k + 1},1]" for k in range(len(w)) if w[k] != "0"]
-            lines.append(f"ci[{r + 1}] = {' + '.join(terms) if terms else '0'};\n")
-        lines.append(f"cond[{i}] = ci;\nkill ci;\n")
-        if i < max_order:
-            # the t^i coefficient is J12 d_i / i! + Q: d_i = y_p + N u_i with
-            # y_p[C] = -i! Minv Q[R] (exact when the conditions hold)
-            for j in range(n):
-                parts = []
-                if j in lin["C"]:
-                    k = lin["C"].index(j)
-                    parts += [f"-{factorial(i)}*({lin['Minv'][k][l]})*Q[{r + 1},1]"
-                              for l, r in enumerate(lin["R"]) if lin["Minv"][k][l] != "0"]
-                base = (i - 2) * delta
-                parts += [f"({lin['N'][j][m]})*u({base + m + 1})" for m in range(delta)]
-                lines.append(f"D[{j + 1},{i}] = {' + '.join(parts) if parts else '0'};\n")
-            # consistency check: with d_i put in for the open jet, H^(i) vanishes modulo the
-            # conditions of orders 2..i
-            lines.append(f"matrix ck = jetCoefficient(Y, cyc, D, {i}, {n});\n"
-                         f"ck = subst(ck, {', '.join(f'e({j + 1}), D[{j + 1},{i}]' for j in range(n))});\n"
-                         "ideal allc = " + " + ".join(f"cond[{t}]" for t in range(2, i + 1)) + ";\n"
-                         f'print("@@check {i} " + string(size(reduce(ideal(ck), std(allc))) == 0));\n'
-                         "kill ck; kill allc;\n")
-    return lines
+def _matrix(name: str, entries: list[list[Poly]], nrows: int, ncols: int) -> str:
+    """``matrix name[r][c] = ...;`` of field elements (at least 1 x 1: an empty matrix is a
+    zero one, which the procedures treat alike)."""
+    r, c = max(1, nrows), max(1, ncols)
+    text = ", ".join(entries[i][j].format(["a"]) if i < len(entries) and j < len(entries[i])
+                     else "0" for i in range(r) for j in range(c))
+    return f"matrix {name}[{r}][{c}] = {text};\n"
 
 
 def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
-                         field: Field, max_order: int,
-                         lin: dict[str, Any]) -> str:
-    """Script for :func:`reduced_cones`: the jets are eliminated by linear algebra with the
-    constant Jacobian (``lin``: texts of its kernel ``N``, left kernel ``W``, pivot rows and
-    columns and the pivot-block inverse ``Minv``, the inverse ``L`` of the pivot rows ``RN``
-    of N, and the first-order equations ``K1``)."""
-    delta = len(lin["N"][0]) if lin["N"] else 0
+                         field: Field, max_order: int, jac: ConstantJacobian) -> str:
+    """Script for :func:`reduced_cones`: the jets are solved for by linear algebra with the
+    constant Jacobian (``reducedJets``), the cone of order k is ``reducedCone``."""
+    delta, rk = jac.delta, len(jac.pivot_rows)
     nu = max(1, delta * max(0, max_order - 2))
-    lines = linkage_head_lines("S", f"t,e(1..{n}),p(1..{max(delta, 1)}),u(1..{nu})", screws, field)
-    cyc = ", ".join(f"list(intvec({','.join(str(j + 1) for j, _ in c)}), "
-                    f"intvec({','.join(str(s) for _, s in c)}))" for c in cycles)
-    lines.append(f"list cyc = {cyc};\n")
-    if len(cycles) == 1:
-        lines.append("cyc = list(cyc);\n")
-    lines.append(f"matrix D[{n}][{max_order}];\n")
-    for j in range(n):
-        terms = [f"({lin['N'][j][m]})*p({m + 1})" for m in range(delta)]
-        lines.append(f"D[{j + 1},1] = {' + '.join(terms) if terms else '0'};\n")
-    lines.append("list cond;\nmatrix c; matrix Q; int i; int same; int lin; int stop = 0;\n")
-    lines += _jet_condition_lines(n, max_order, lin, delta)
-    qring, extra = real_ring(n, field)
+    ufirst = 2 + n + max(delta, 1)  # the index of u(1) among t, e(1..n), p(..), u(..)
+    lines = linkage_head_lines("S", f"t,e(1..{n}),p(1..{max(delta, 1)}),u(1..{nu})",
+                               screws, field, cycles)
+    lines += [_matrix("N", jac.kernel, n, delta),
+              _matrix("W", jac.left_kernel, len(jac.left_kernel), len(jac.rows)),
+              _matrix("Minv", jac.block_inverse, rk, rk),
+              f"matrix D[{n}][{max_order}];\n",
+              f"matrix P[{max(delta, 1)}][1] = p(1..{max(delta, 1)});\n",
+              "matrix NP = N * P;\n",  # the first-order jet x = N p
+              f"int j; for (j = 1; j <= {n}; j++) {{ D[j, 1] = NP[j, 1]; }}\n",
+              f"list jr = reducedJets(Y, cyc, D, {max_order}, W, Minv, "
+              f"{intvec_text([r + 1 for r in jac.pivot_rows] or [0])}, "
+              f"{intvec_text([c + 1 for c in jac.pivot_cols] or [0])}, {rk}, N, {delta}, {ufirst});\n",
+              f"for (j = 2; j < {max_order}; j++) "
+              '{ print("@@check " + string(j) + " " + string(jr[3][j])); }\n']
     pimg = []
     for m in range(delta):
-        terms = [f"({lin['L'][m][l]})*x({lin['RN'][l] + 1})" for l in range(delta) if lin["L"][m][l] != "0"]
+        terms = [f"({jac.kernel_block_inverse[m][l].format(['a'])})*x({jac.kernel_pivot_rows[l] + 1})"
+                 for l in range(delta) if not jac.kernel_block_inverse[m][l].is_zero()]
         pimg.append(" + ".join(terms) if terms else "0")
-    lines.append(ring_lines("Rx", f"x(1..{n})", field))
-    lines.append(f"ideal K1 = {', '.join(lin['K1']) if lin['K1'] else '0'};\nlist P;\n")
-    lines.append(qring + "ideal previous = 1; ideal Pq; ideal Rr;\n")
-    lines.append("setring S;\n")
-    images = ", ".join(["0"] * (1 + n) + pimg)
-    for k in range(1, max_order + 1):
-        lines.append("if (!stop) {\nsetring S;\n")
-        if k == 1:
-            lines.append("ideal Kk = 0;\n")
-        else:
-            lines.append("ideal Kk = " + " + ".join(f"cond[{i}]" for i in range(2, k + 1)) + ";\n")
-            if k > 2 and delta > 0:
-                elim = "*".join(f"u({v})" for v in range(1, delta * (k - 2) + 1))
-                lines.append(f"Kk = eliminate(Kk, {elim});\n")
-        lines.append(f"setring Rx;\nmap toX = S, {images};\n")
-        lines.append(_cone_tail(k, n, extra))
-        lines.append("kill toX;\nsetring S; kill Kk;\n}\n")
+    first_order = []
+    for r in jac.pivot_rows:
+        terms = [f"({jac.rows[r][j].format(['a'])})*x({j + 1})" for j in range(n)
+                 if not jac.rows[r][j].is_zero()]
+        first_order.append(" + ".join(terms))
+    lines += cone_loop_lines(n, field, max_order, "S",
+                             f"ideal Kk = reducedCone(jr[1], k, {delta}, {ufirst});",
+                             ", ".join(["0"] * (1 + n) + pimg), first_order)
     return "".join(lines)
 
 
 def reduced_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
-                  field: Field, max_order: int,
-                  lin: dict[str, Any], timeout: float) -> tuple[list[ConeData], float, str]:
+                  field: Field, max_order: int, jac: ConstantJacobian,
+                  timeout: float) -> tuple[list[ConeData], float, str]:
     """The cones K^1..K^max_order with the jets solved for by linear algebra (see
     :func:`reduced_cones_script`); same output as :func:`kinematic_cones`."""
-    out = run(reduced_cones_script(n, screws, cycles, field, max_order, lin), timeout)
+    out = run(reduced_cones_script(n, screws, cycles, field, max_order, jac), timeout)
     return parse_cones(out), out.seconds, singular_version(out)
 
 
@@ -513,20 +475,17 @@ def intersection_dimensions(n: int, field: Field,
                             components: list[tuple[list[str], bool]], forms: list[str],
                             timeout: float) -> tuple[list[int], float]:
     """Real dimension of each cone component (generators in x1..xn, linear or not) cut by
-    the linear forms ``forms`` (texts in x1..xn; only generated names, rationals and a)."""
-    qring, extra = real_ring(n, field)
+    the linear forms ``forms`` (texts in x1..xn; only generated names, rationals and a):
+    ``realDimensionsCut`` of flexion_linkage.lib."""
     px = lambda g: re.sub(r"x(\d+)", r"x(\1)", g)  # noqa: E731 - our own x1.. names
-    lines = ['LIB "realrad.lib";\n', ring_lines("Rx", f"x(1..{n})", field)]
-    lines.append(f"ideal F = {', '.join(px(f) for f in forms) if forms else '0'};\n")
-    lines.append(qring + "ideal Fq = imap(Rx, F);\n")
-    for gens, linear in components:
-        body = ", ".join(px(g) for g in gens) if gens else "0"
-        lines.append("setring Rx;\n"
-                     f"ideal G = {body};\n"
-                     "setring Rq;\n"
-                     "ideal Gq = imap(Rx, G) + Fq;\n"
-                     + (f"Gq = std(Gq{extra});\n" if linear else f"Gq = std(realrad(Gq{extra}));\n")
-                     + 'print("@@dim " + string(dim(Gq)));\n'
-                     "kill Gq; setring Rx; kill G;\n")
+    comps = ", ".join(f"list(ideal({', '.join(px(g) for g in gens) or '0'}), {int(linear)})"
+                      for gens, linear in components)
+    lines = [library_line("flexion_linkage.lib"), ring_lines("Rx", f"x(1..{n})", field),
+             f"ideal F = {', '.join(px(f) for f in forms) if forms else '0'};\n",
+             f"list G = list({comps});\n",
+             real_ring(n, field),
+             "intvec dims = realDimensionsCut(imap(Rx, G), imap(Rx, F), fixA);\n",
+             f"for (int i = 1; i <= {len(components)}; i++) "
+             '{ print("@@dim " + string(dims[i])); }\n']
     out = run("".join(lines), timeout)
     return [int(d) for d in out.tags.get("dim", [])], out.seconds

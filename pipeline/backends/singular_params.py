@@ -7,7 +7,7 @@ minimal polynomial only with a single parameter, so a field generator ``a`` (a s
 the screws) becomes the last ring *variable* with its minimal polynomial among the
 generators: ``Q(p)[x, a]/(minpoly(a)) = Q(p)(a)[x]`` since the minimal polynomial stays
 irreducible over the purely transcendental ``Q(p)``.  The jets are eliminated as in the
-direct method (``loopConstraints`` of ``m2scripts/flexion_linkage.lib``), the components
+direct method (``allLoopConstraints`` and ``kinematicCone`` of ``m2scripts/flexion_linkage.lib``), the components
 come from ``minAssGTZ`` over ``Q(p)``.  ``realrad`` has no meaning for symbolic parameters:
 a component that is a linear space in x has real dimension = complex dimension (its
 equations are real for real parameters); for any other component the complex dimension is
@@ -21,11 +21,11 @@ import time
 from dataclasses import replace
 
 from pipeline.algebra.field import Field
-from pipeline.backends.runner import CasTimeout, scripts_dir
+from pipeline.backends.runner import CasTimeout
 from pipeline.backends.singular import (
     ConeData,
     jet_variables,
-    loop_constraint_lines,
+    linkage_head_lines,
     parse_cones,
     ring_lines,
     run,
@@ -37,47 +37,42 @@ def parametric_cone_script(n: int, m: int, screws: list[list[str]],
                            cycles: list[list[tuple[int, int]]], field: Field, k: int) -> str:
     """Script for the cone K^k of :func:`parametric_cones`: ``screws`` are texts in ``a`` and
     ``p(1..m)`` printed by :meth:`Poly.format`; over Q(a) the generator ``a`` is a ring
-    variable (:func:`~pipeline.backends.singular.ring_lines` with parameters).  The x variables come before ``a`` in a block order,
-    so the reduced bases of linear components are linear in x."""
-    jets = jet_variables(n, k)
+    variable (:func:`~pipeline.backends.singular.ring_lines` with parameters).  The x
+    variables come before ``a`` in a block order, so the reduced bases of linear components
+    are linear in x (``coneComponents``, ``isLinearIn`` of flexion_linkage.lib)."""
     minpoly = field.minpoly_text()
     order = f"(dp({1 + n * k}),dp(1))" if minpoly else "dp"
     xorder = f"(dp({n}),dp(1))" if minpoly else "dp"
-    lines = [f'LIB "{scripts_dir() / "flexion_linkage.lib"}";\n', 'LIB "primdec.lib";\n',
-             'print("@@version " + string(system("version")));\n',
-             ring_lines("R", f"t,{jets}", field, order, parameters=m),
-             "list Y = " + ", ".join(f"list({','.join(s)})" for s in screws) + ";\n"]
-    if len(screws) == 1:
-        lines.append("Y = list(Y);\n")
-    higher = "*".join(["t"] + [f"d{i}({j})" for i in range(2, k + 1) for j in range(1, n + 1)])
     zeros = "".join(", 0" for _ in range(n * (k - 1)))
-    lines.append("ideal H = " + (f"{minpoly}" if minpoly else "0") + ";\n")
-    lines += loop_constraint_lines(cycles, k)
-    lines.append(("ideal Kk = std(H);\n" if k == 1 else f"ideal Kk = eliminate(H, {higher});\n")
-                 + ring_lines("Rx", f"x(1..{n})", field, xorder, parameters=m)
-                 + f"intvec wx = 1:{n}" + (", 0" if minpoly else "") + ";\n"
-                 "int i; int j; int lin; int rlin = 1;\n"
-                 f"map toX = R, 0, x(1..{n}){zeros}" + (", a" if minpoly else "") + ";\n"
-                 "option(redSB);\n"
-                 "ideal C = std(toX(Kk));\n"
-                 f'print("@@cone {k} " + string(dim(C)) + " " + string(C));\n'
-                 "list P = minAssGTZ(C);\n"
-                 "ideal CR = 1;\n"
-                 "for (i = 1; i <= size(P); i++) {\n"
-                 "  ideal Pi = std(P[i]);\n"
-                 "  CR = intersect(CR, Pi);\n"
-                 "  lin = 1;\n"
-                 "  for (j = 1; j <= ncols(Pi); j++) { if (deg(Pi[j], wx) > 1) { lin = 0; } }\n"
-                 f'  print("@@comp {k} " + string(dim(Pi)) + " " + string(dim(Pi)) + " " + string(lin));\n'
-                 '  print("@@compgens " + string(Pi));\n'
-                 "  kill Pi;\n"
-                 "}\n"
-                 # the set is a linear space iff the reduced basis of the radical (the
-                 # intersection of the primes) is linear in x: a union of two lines is not
-                 "CR = std(CR);\n"
-                 "for (j = 1; j <= ncols(CR); j++) { if (deg(CR[j], wx) > 1) { rlin = 0; } }\n"
-                 f'print("@@real {k} " + string(dim(C)) + " 0 " + string(rlin));\n')
+    weights = f"1:{n}" + (", 0" if minpoly else "")
+    lines = linkage_head_lines("R", f"t,{jet_variables(n, k)}", screws, field, cycles,
+                               order, parameters=m)
+    lines += [f"ideal Kk = kinematicCone(ideal({minpoly or 0}) + allLoopConstraints(Y, cyc, {k}), "
+              f"{n}, {k});\n",
+              ring_lines("Rx", f"x(1..{n})", field, xorder, parameters=m),
+              f"intvec wx = {weights};\n",
+              f"map toX = R, 0, x(1..{n}){zeros}" + (", a" if minpoly else "") + ";\n",
+              _PARAMETRIC_TAIL.format(k=k)]
     return "".join(lines)
+
+
+# After the ideal Kk of order k and the map toX to the rates: the complex cone, its prime
+# components over Q(p) and whether the set is a linear space in x: it is iff the reduced
+# basis of the radical (the intersection of the primes) is linear in x (a union of two lines
+# is not).  The "real" line repeats the complex dimension (no realrad over Q(p)).
+_PARAMETRIC_TAIL = """option(redSB);
+ideal C = std(toX(Kk));
+print("@@cone {k} " + string(dim(C)) + " " + string(C));
+list cx = coneComponents(C, wx);
+ideal CR = 1;
+for (int i = 1; i <= size(cx); i++)
+{{
+  CR = intersect(CR, cx[i][1]);
+  print("@@comp {k} " + string(cx[i][2]) + " " + string(cx[i][2]) + " " + string(cx[i][3]));
+  print("@@compgens " + cx[i][4]);
+}}
+print("@@real {k} " + string(dim(C)) + " 0 " + string(isLinearIn(std(CR), wx)));
+"""
 
 
 def parametric_cones(n: int, m: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],

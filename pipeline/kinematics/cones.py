@@ -33,7 +33,6 @@ Definitions (seed 000; ``docs/background.md``, "Linkages"):
 from __future__ import annotations
 
 import time
-from typing import Any
 
 from pipeline.algebra.linalg import echelon
 from pipeline.algebra.poly import Poly
@@ -59,9 +58,9 @@ def hat_entries(y: tuple[Poly, ...]) -> list[Poly]:
     return [z, -w3, w2, v1, w3, z, -w1, v2, -w2, w1, z, v3]
 
 
-def linear_data(lk: Linkage, cycles) -> dict[str, Any]:
-    """Kernel, left kernel and pivots of the linear term ``J12`` of the loop products (one
-    12-row block per cycle), as texts for the Singular script of ``reduced_cones``."""
+def constant_jacobian(lk: Linkage, cycles) -> singular.ConstantJacobian:
+    """The linear term ``J12`` of the loop products (one 12-row block per cycle, rows as
+    :func:`hat_entries`) with its kernel, left kernel and pivots, for ``reduced_cones``."""
     rows = []
     for cycle in cycles:
         sign = {j: s for j, s in cycle}
@@ -69,22 +68,11 @@ def linear_data(lk: Linkage, cycles) -> dict[str, Any]:
                 else [Poly(1)] * 12 for j in range(lk.n)]
         rows += [[cols[j][r] for j in range(lk.n)] for r in range(12)]
     ech = echelon(rows, lk.field)
-    fmt = lambda p: p.format(["a"])  # noqa: E731 - field elements: only a and rationals
-    n_mat = [[v[j] for v in ech.kernel] for j in range(lk.n)]
-    lin: dict[str, Any] = {"N": [[fmt(x) for x in row] for row in n_mat] if ech.kernel else [],
-                           "W": [[fmt(x) for x in w] for w in ech.left_kernel],
-                           "R": ech.pivot_rows, "C": ech.pivot_cols,
-                           "Minv": [[fmt(x) for x in row] for row in ech.block_inverse]}
-    if ech.kernel:
-        en = echelon(n_mat, lk.field)
-        lin["RN"], lin["L"] = en.pivot_rows, [[fmt(x) for x in row] for row in en.block_inverse]
-    else:
-        lin["RN"], lin["L"] = [], []
-    lin["K1"] = []
-    for r in ech.pivot_rows:
-        terms = [f"({fmt(rows[r][j])})*x({j + 1})" for j in range(lk.n) if not rows[r][j].is_zero()]
-        lin["K1"].append(" + ".join(terms))
-    return lin
+    n_mat = [[v[j] for v in ech.kernel] for j in range(lk.n)] if ech.kernel else []
+    en = echelon(n_mat, lk.field) if ech.kernel else None
+    return singular.ConstantJacobian(
+        rows, n_mat, ech.left_kernel, ech.pivot_rows, ech.pivot_cols, ech.block_inverse,
+        en.pivot_rows if en else [], en.block_inverse if en else [])
 
 
 def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
@@ -131,7 +119,7 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
         else:
             data, secs, version = singular.reduced_cones(
                 lk.n, screws, cycles, lk.field, max_order,
-                linear_data(lk, cycles), timeout)
+                constant_jacobian(lk, cycles), timeout)
     except CasError as e:
         return res.stopped(e, time.perf_counter() - start)
     res.backend = version

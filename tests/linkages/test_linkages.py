@@ -8,7 +8,6 @@ import json
 
 import pytest
 
-from pipeline.backends import singular
 from pipeline.io.linkage_file import load_linkage
 from pipeline.kinematics.cones import linkage_analysis
 from pipeline.linkages.screws import bracket, lie_closure_dimension, mobility_counts
@@ -210,9 +209,17 @@ def test_singularity_statements_are_only_the_safe_ones():
 
 
 @needs_singular
-def test_jet_check_catches_a_wrong_particular_solution(monkeypatch):
-    # without the factor i! the jet of order 2 does not solve H^(2) on the double Watt
-    monkeypatch.setattr(singular, "factorial", lambda i: 1)
+def test_jet_check_catches_a_wrong_particular_solution(monkeypatch, tmp_path):
+    # without the factor i! in reducedJets the jet of order 2 does not solve H^(2) on the
+    # double Watt: a copy of the libraries with that bug must fail the internal check
+    for lib in (REPO / "m2scripts").iterdir():
+        if lib.is_file():
+            (tmp_path / lib.name).write_text(lib.read_text())
+    lib = tmp_path / "flexion_linkage.lib"
+    text = lib.read_text()
+    assert text.count("f = f - factorial(i) * Minv") == 1
+    lib.write_text(text.replace("f = f - factorial(i) * Minv", "f = f - Minv"))
+    monkeypatch.setenv("FLEXION_M2SCRIPTS", str(tmp_path))
     res = linkage_analysis(load_linkage(LINKAGES / "double_watt.toml"), 3, 60)
     assert res.status == "cas-error" and "internal check failed" in res.message
 
