@@ -7,6 +7,7 @@ from dataclasses import dataclass
 
 from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
+from pipeline.algebra.ring import PolyRing
 
 
 @dataclass(frozen=True)
@@ -38,11 +39,13 @@ class ConstraintSpace:
     def n(self) -> int:
         return len(self.variables)
 
-    def names(self) -> list[str]:
-        return ["a"] + [f"q({i})" for i in range(1, self.n + 1)]
+    @property
+    def ring(self) -> PolyRing:
+        """``field[q(1)..q(n)]`` with generated names (the user's names are labels only)."""
+        return PolyRing(self.field, tuple(f"q({i})" for i in range(1, self.n + 1)))
 
     def equation_texts(self) -> list[str]:
-        return [h.format(self.names()) for h in self.equations]
+        return [self.ring.format(h) for h in self.equations]
 
     def point_texts(self) -> list[str]:
         return [p.format(["a"]) for p in self.point]

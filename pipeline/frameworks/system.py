@@ -16,9 +16,10 @@ from __future__ import annotations
 from pipeline.algebra.expr import Node, evaluate
 from pipeline.algebra.linalg import independent_rows
 from pipeline.algebra.poly import Poly
+from pipeline.algebra.ring import PolyRing
 from pipeline.errors import DefinitionError
 from pipeline.frameworks.model import Framework
-from pipeline.systems.polysystem import PolySystem
+from pipeline.systems.polysystem import PolySystem, unknown_names
 
 
 def trivial_motions(fw: Framework, names: list[str]) -> list[list[Poly]]:
@@ -47,8 +48,7 @@ def trivial_motions(fw: Framework, names: list[str]) -> list[list[Poly]]:
 def framework_system(fw: Framework) -> PolySystem:
     """The constraint system of ``fw`` at its configuration X (see the module docstring)."""
     free = [p for p in fw.points if fw.pinned is None or p not in fw.pinned]
-    m = fw.dimension * len(free)
-    nvars = m + 1
+    ring = PolyRing(fw.field, unknown_names(fw.dimension * len(free)))
     axes = "xyz"[: fw.dimension]
     labels = tuple(f"{ax}_{p}" for p in free for ax in axes)
 
@@ -56,27 +56,27 @@ def framework_system(fw: Framework) -> PolySystem:
     index = 1
     for p in fw.points:
         if p in free:
-            coord[p] = [Poly.var(nvars, index + k) for k in range(fw.dimension)]
+            coord[p] = list(ring.gens[index - 1:index - 1 + fw.dimension])
             index += fw.dimension
         else:
-            coord[p] = [c.extended(nvars) for c in fw.points[p]]
+            coord[p] = [ring.from_field(c) for c in fw.points[p]]
     for d, weights in fw.derived.items():
-        coord[d] = [sum((coord[p][k].scale(w) for p, w in weights.items()), Poly(nvars))
+        coord[d] = [sum((coord[p][k].scale(w) for p, w in weights.items()), ring.zero())
                     for k in range(fw.dimension)]
-    point = tuple(c.extended(nvars) for p in free for c in fw.points[p])
+    point = tuple(ring.from_field(c) for p in free for c in fw.points[p])
 
     equations, eq_labels = [], []
     for p, q in fw.bars:
         xp, xq = fw.coordinates(p), fw.coordinates(q)
         length2 = fw.field.reduce(sum(((a - b) ** 2 for a, b in zip(xp, xq)), Poly(1)))
-        f = sum(((a - b) ** 2 for a, b in zip(coord[p], coord[q])), Poly(nvars)) - length2.extended(nvars)
-        equations.append(fw.field.reduce(f))
+        f = sum(((a - b) ** 2 for a, b in zip(coord[p], coord[q])), ring.zero()) - ring.from_field(length2)
+        equations.append(ring.reduce(f))
         eq_labels.append(f"bar {p}-{q}")
 
     for k, (text, tree) in enumerate(fw.equations):
-        equations.append(_guidance_equation(fw, k, text, tree, coord, point, nvars))
+        equations.append(_guidance_equation(fw, k, text, tree, coord, point, ring))
         eq_labels.append(f"equation {text}")
-    slices, slice_labels, how = _trivial_motion_slice(fw, free, point, nvars)
+    slices, slice_labels, how = _trivial_motion_slice(fw, free, point, ring)
     equations += slices
     eq_labels += slice_labels
     slice_count = len(slices)
@@ -86,15 +86,14 @@ def framework_system(fw: Framework) -> PolySystem:
 
 
 def _guidance_equation(fw: Framework, k: int, text: str, tree, coord: dict[str, list[Poly]],
-                       point: tuple[Poly, ...], nvars: int) -> Poly:
+                       point: tuple[Poly, ...], ring: PolyRing) -> Poly:
     """The guidance equation ``equations[k]`` in the unknowns; X must satisfy it exactly (or
     within ``accuracy`` for approximate coordinates)."""
-    f = fw.field.reduce(_equation_poly(fw, tree, coord, nvars))
-    residual = fw.field.reduce(f.substitute([None] + list(point)))
-    if fw.accuracy is not None and _within_accuracy(residual, fw):
+    f = ring.reduce(_equation_poly(fw, tree, coord, ring))
+    r = ring.evaluate(f, [ring.to_field(x) for x in point])
+    if fw.accuracy is not None and _within_accuracy(r, fw):
         return f
-    if not residual.is_zero():
-        r = residual.restricted(1)
+    if not r.is_zero():
         raise DefinitionError(
             fw.file, f"equations[{k}]",
             f"the configuration does not satisfy {text!r} = 0: the residual at X is {r.format(['a'])}"
@@ -102,7 +101,7 @@ def _guidance_equation(fw: Framework, k: int, text: str, tree, coord: dict[str, 
     return f
 
 
-def _trivial_motion_slice(fw: Framework, free: list[str], point: tuple[Poly, ...], nvars: int
+def _trivial_motion_slice(fw: Framework, free: list[str], point: tuple[Poly, ...], ring: PolyRing
                           ) -> tuple[list[Poly], list[str], str]:
     """Without pinned points: the slice ``sum_i <x_i - X_i, t_i> = 0`` for a basis t of the
     trivial infinitesimal motions at X (``docs/background.md``, "Trivial motions"); with
@@ -119,9 +118,8 @@ def _trivial_motion_slice(fw: Framework, free: list[str], point: tuple[Poly, ...
     equations = []
     for k in chosen:
         t = motions[k]
-        f = sum(((Poly.var(nvars, i + 1) - point[i]) * t[i].extended(nvars)
-                 for i in range(len(point))), Poly(nvars))
-        equations.append(fw.field.reduce(f))
+        f = sum(((z - x) * ring.from_field(c) for z, x, c in zip(ring.gens, point, t)), ring.zero())
+        equations.append(ring.reduce(f))
     how = (f"slice through X orthogonal to the {len(chosen)} independent trivial "
            f"infinitesimal motions at X ({', '.join(names[k] for k in chosen)})")
     return equations, [f"slice orthogonal to {names[k]}" for k in chosen], how
@@ -132,7 +130,7 @@ def _within_accuracy(residual: Poly, fw: Framework) -> bool:
     coordinate errors of size ``accuracy``?  The bound ``1000 * accuracy * (1 + c)^2`` with
     ``c`` the largest coordinate covers a quadratic equation with moderate coefficients; it is
     deliberately generous, since the numerical methods judge the data again."""
-    r = abs(fw.field.approx_value(residual.restricted(1)))
+    r = abs(fw.field.approx_value(residual))
     c = max((abs(fw.field.approx_value(x)) for xs in fw.points.values() for x in xs), default=0.0)
     return r <= 1000 * float(fw.accuracy) * (1 + c) ** 2
 
@@ -148,20 +146,19 @@ def _check_pinning(fw: Framework) -> None:
                               f"framework free (pin {need}, or leave out 'pinned')")
 
 
-def _equation_poly(fw: Framework, tree: Node, coord: dict[str, list[Poly]], nvars: int) -> Poly:
+def _equation_poly(fw: Framework, tree: Node, coord: dict[str, list[Poly]], ring: PolyRing) -> Poly:
     def leaf(n: Node) -> Poly:
         if n[0] == "num":
-            return Poly.const(nvars, n[1])
+            return ring.const(n[1])
         if n[0] == "sqrt":
-            return fw.radicals[n].extended(nvars)
+            return ring.from_field(fw.radicals[n])
         axis, _, p = n[1].partition("_")
         return coord[p]["xyz".index(axis)]
 
     def divide(a: Poly, b: Poly) -> Poly:
         if not b.uses_only([0]):
             raise DefinitionError(fw.file, "equations", "can only divide by a number")
-        inv = fw.field.inverse(b.restricted(1))
-        return a * inv.extended(nvars)
+        return a * ring.from_field(fw.field.inverse(ring.to_field(b)))
 
     try:
         return evaluate(tree, leaf, divide)

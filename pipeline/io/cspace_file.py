@@ -25,7 +25,7 @@ from typing import Any
 
 from pipeline.algebra.expr import Node, sqrt_nodes
 from pipeline.algebra.numberfield import radical_field
-from pipeline.algebra.poly import Poly
+from pipeline.algebra.ring import PolyRing
 from pipeline.cspaces.model import ConstraintSpace, CspaceExpectation
 from pipeline.errors import DefinitionError, ExpressionError
 from pipeline.io.linkage_file import expect_values
@@ -96,10 +96,8 @@ def cspace_from_dict(data: dict[str, Any], file: str = "<input>") -> ConstraintS
         raise _fail(file, "equations", str(e)) from None
     point = tuple(field_value(file, f"point[{k}]", t, values, fld) for k, t in enumerate(point_trees))
 
-    def lift(p: Poly) -> Poly:  # a field element (1 variable) into a, q1..qn
-        return p.extended(n + 1)
-
-    lifted = {node: lift(v) for node, v in values.items()}
+    ring = PolyRing(fld, tuple(f"q({i})" for i in range(1, n + 1)))
+    lifted = {node: ring.from_field(v) for node, v in values.items()}
     names = {v: 1 + i for i, v in enumerate(variables)}
     equations = []
     for k, tree in enumerate(trees):
@@ -107,10 +105,10 @@ def cspace_from_dict(data: dict[str, Any], file: str = "<input>") -> ConstraintS
         where = f"equations[{k}]"
         if h.is_zero():
             raise _fail(file, where, "is the zero polynomial")
-        at_point = fld.reduce(h.substitute([None] + [lift(p) for p in point]))
+        at_point = ring.evaluate(h, point)
         if not at_point.is_zero():
             raise _fail(file, where, "does not vanish at the point (h(q0) = "
-                                     f"{at_point.format(['a'] + list(variables))})")
+                                     f"{at_point.format(['a'])})")
         equations.append(h)
 
     return ConstraintSpace(file, name, tuple(variables), tuple(equations), point, fld,

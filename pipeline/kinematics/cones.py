@@ -197,8 +197,8 @@ def apply_stratification(res: LinkageResult, max_rank: int, rows: int) -> None:
             if strata.value is not None:
                 res.if_stable["kinematic_singularity"] = strata.assumed()
         elif strata.value is not None and current.value != strata.value:
-            res.if_stable["kinematic_singularity"] = Verdict.undecided(
-                f"disagree: cone criteria {current.value}, rank strata {strata.value}")
+            res.if_stable["kinematic_singularity"] = Verdict.undecided(res.disagree(
+                f"kinematic_singularity: cone criteria {current.value}, rank strata {strata.value}"))
     if res.isolated:
         isolated_redundancy(res, max_rank, rows)
         return
@@ -235,10 +235,10 @@ def _regular_by_rank(res: LinkageResult) -> None:
     expected = res.joints - res.rank_j
     keys = ("c_space_singularity", "kinematic_singularity", "underconstrained")
     if res.delta_loc is not None and res.delta_loc != expected:
+        line = res.disagree(f"the constant rank theorem gives a manifold of dimension "
+                            f"{expected}, the cones {res.delta_loc}")
         for key in keys:
-            setattr(res, key, Verdict.undecided(
-                f"disagree: the constant rank theorem gives a manifold of dimension "
-                f"{expected}, the cones {res.delta_loc}"))
+            setattr(res, key, Verdict.undecided(line))
         return
     res.evidence.append(f"constant rank theorem: V is a manifold of dimension {expected} near q")
     for key in keys:

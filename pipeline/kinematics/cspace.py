@@ -44,22 +44,7 @@ from pipeline.kinematics.strata import collect_strata
 
 def jacobian_at_point(cs: ConstraintSpace) -> list[list[Poly]]:
     """``dh_i/dq_j`` at q0, as field elements (polynomials in ``a``, one variable)."""
-    lifted = [None] + [p.extended(cs.n + 1)
-                       for p in cs.point]
-    rows = []
-    for h in cs.equations:
-        row = []
-        for j in range(1, cs.n + 1):
-            terms: dict = {}
-            for e, c in h.terms.items():
-                if e[j]:
-                    d = list(e)
-                    d[j] -= 1
-                    terms[tuple(d)] = terms.get(tuple(d), 0) + c * e[j]
-            value = cs.field.reduce(Poly(cs.n + 1, terms).substitute(lifted))
-            row.append(value.restricted(1))
-        rows.append(row)
-    return rows
+    return cs.ring.jacobian_at(cs.equations, cs.point)
 
 
 def cspace_analysis(cs: ConstraintSpace, max_order: int = DEFAULT_MAX_ORDER,
@@ -105,15 +90,16 @@ def _set_proven(res: LinkageResult, why: str, delta_loc: int, c_space: bool,
     res.evidence.append("proven: " + why)
     if res.delta_loc is not None and res.delta_loc < delta_loc:
         # K^kappa contains C^K V, so its dimension cannot be smaller
-        res.delta_loc = f"disagree: the cones give {res.delta_loc}, the proof {delta_loc}"
+        res.disagree(f"delta_loc: the cones give {res.delta_loc}, the proof {delta_loc}")
+        res.delta_loc = None
     else:
         res.delta_loc = delta_loc
     for key, value in (("c_space_singularity", c_space), ("kinematic_singularity", kinematic)):
         current = getattr(res, key)
         if current is not None and current.value is not None and value is not None \
                 and current.value != value:
-            setattr(res, key, Verdict.undecided(f"disagree: the cones give {current.value}, "
-                                                f"the proof {value}"))
+            setattr(res, key, Verdict.undecided(res.disagree(
+                f"{key}: the cones give {current.value}, the proof {value}")))
         elif value is not None:
             setattr(res, key, Verdict.decided(value, why))
     regular = c_space is False

@@ -133,6 +133,14 @@ class LinkageResult:
     backend: str = ""
     seconds: float = 0.0
     evidence: list[str] = field(default_factory=list)
+    # two routes that contradict each other, one line each; the value concerned is then
+    # left undecided (None, or an undecided Verdict), never chosen
+    disagreements: list[str] = field(default_factory=list)
+
+    def disagree(self, what: str) -> str:
+        """Record a contradiction between two routes; returns the line (for a Verdict)."""
+        self.disagreements.append(what)
+        return f"disagree: {what}"
 
     def _if_stable_json(self) -> dict[str, Any] | None:
         if self.if_stable is None:
@@ -163,6 +171,7 @@ class LinkageResult:
             "plane_curve": None if self.plane_curve is None else self.plane_curve.to_json(),
             "proof": self.proof, "isolated": self.isolated,
             "backend": self.backend, "seconds": round(self.seconds, 4), "evidence": self.evidence,
+            "disagreements": self.disagreements,
         }
 
 

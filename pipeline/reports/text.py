@@ -63,7 +63,9 @@ def linkage_text(res) -> str:
     if res.status != "ok":
         out.append(f"  => {res.status}: {res.message}")
         return "\n".join(out)
-    return "\n".join(out + _verdict_lines(res) + _strata_lines(res))
+    out += _verdict_lines(res) + _strata_lines(res)
+    out += [f"  !! DISAGREEMENT: {line}" for line in res.disagreements]
+    return "\n".join(out)
 
 
 def _linkage_head_lines(res) -> list[str]:

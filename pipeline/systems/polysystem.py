@@ -13,6 +13,12 @@ from fractions import Fraction
 
 from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
+from pipeline.algebra.ring import PolyRing
+
+
+def unknown_names(m: int) -> tuple[str, ...]:
+    """The generated names ``z1..zm`` of the unknowns of a system."""
+    return tuple(f"z{i}" for i in range(1, m + 1))
 
 
 @dataclass(frozen=True)
@@ -56,9 +62,14 @@ class PolySystem:
     def nvars(self) -> int:
         return self.m + 1
 
+    @property
+    def ring(self) -> PolyRing:
+        """``field[z1..zm]``, the ring of the equations."""
+        return PolyRing(self.field, unknown_names(self.m))
+
     def cas_names(self) -> list[str]:
         """Generated variable names: ``a`` for the field generator, then ``z1..zm``."""
-        return ["a"] + [f"z{i}" for i in range(1, self.m + 1)]
+        return ["a"] + list(unknown_names(self.m))
 
     def unknown_names(self) -> list[str]:
         return self.cas_names()[1:]
@@ -68,20 +79,15 @@ class PolySystem:
         return self.field.minpoly_text()
 
     def equation_texts(self) -> list[str]:
-        names = self.cas_names()
-        return [self.field.reduce(f).format(names) for f in self.equations]
+        return [self.ring.format(f) for f in self.equations]
 
     def point_texts(self) -> list[str]:
-        names = self.cas_names()
-        return [self.field.reduce(x).format(names) for x in self.point]
+        return [self.ring.format(x) for x in self.point]
 
     def maximal_ideal_texts(self) -> list[str]:
         """Generators ``z_i - X_i`` of the maximal ideal of ``X`` (over ``Q(a)``)."""
-        names = self.cas_names()
-        return [
-            self.field.reduce(Poly.var(self.nvars, i + 1) - x).format(names)
-            for i, x in enumerate(self.point)
-        ]
+        ring = self.ring
+        return [ring.format(z - x) for z, x in zip(ring.gens, self.point)]
 
     def residuals(self) -> list[Poly]:
         """``f_j(X)`` for every equation, as field elements."""

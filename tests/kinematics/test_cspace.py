@@ -160,3 +160,25 @@ def test_cusp_leaves_rank_deficiency_open():
     # C^K V = {0} and C^K L_1 = {0}: equal cones say nothing about the points of the cusp
     res = cspace_analysis(curve("y^2 - x^3"))
     assert res.rank_deficient.value is None
+
+
+def test_a_contradiction_between_cones_and_proof_is_shown_not_chosen():
+    # K^kappa contains C^K V, so a proof giving a larger delta_loc than the cones contradicts
+    # them: delta_loc is left undecided and the contradiction is listed (no CAS needed)
+    import jsonschema
+
+    from pipeline.kinematics.cspace import _set_proven
+    from pipeline.kinematics.results import LinkageResult, Verdict
+    from pipeline.reports.json_schema import json_schema
+    from pipeline.reports.text import linkage_text
+
+    res = LinkageResult("f.toml", "t", "Q", 2, [], 1, 1, {}, kind="constraints")
+    res.delta_loc, res.kappa, res.kappa_proven = 0, 1, True
+    res.c_space_singularity = Verdict.decided(True, "the cones")
+    _set_proven(res, "a branch count", 1, False, None)
+    assert res.delta_loc is None
+    assert res.c_space_singularity.value is None
+    assert res.c_space_singularity.reason.startswith("disagree: c_space_singularity")
+    assert len(res.disagreements) == 2 and res.disagreements[0].startswith("delta_loc: the cones give 0")
+    jsonschema.validate(res.to_json(), json_schema("linkage"))
+    assert "!! DISAGREEMENT: delta_loc" in linkage_text(res)

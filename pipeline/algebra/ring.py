@@ -1,0 +1,101 @@
+"""Polynomial rings ``K[z_1..z_m]`` over the coefficient field K = Q or Q(a).
+
+A :class:`PolyRing` knows its field and the generated names of its variables; its elements
+are :class:`~pipeline.algebra.poly.Poly` objects in ``1 + m`` variables, variable 0 being the
+field generator ``a`` (unused over Q) and variable ``i`` the unknown ``z_i``.  Everything
+that depends on the ring goes through it: the generators, moving field elements in and out
+(:meth:`from_field`, :meth:`to_field`), reduction modulo the minimal polynomial, partial
+derivatives, evaluation at a point, and printing in CAS syntax with generated names only.
+
+>>> from pipeline.algebra.field import QQ
+>>> R = PolyRing(QQ, ("x", "y"))
+>>> x, y = R.gens
+>>> f = x ** 2 * y - 3 * y
+>>> R.format(f), R.format(R.derivative(f, 0)), R.format(R.derivative(f, 1))
+('x^2*y-3*y', '2*x*y', 'x^2-3')
+>>> R.evaluate(f, [R.field_element(2), R.field_element(1)]).constant_value()
+Fraction(1, 1)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+from typing import Sequence
+
+from pipeline.algebra.field import Field
+from pipeline.algebra.poly import Number, Poly
+
+
+@dataclass(frozen=True)
+class PolyRing:
+    """``field[names]``: the unknowns get the names ``names`` (generated names such as
+    ``z1`` or ``q(1)``, never a user's text, since :meth:`format` prints them)."""
+
+    field: Field
+    names: tuple[str, ...]
+
+    @property
+    def m(self) -> int:
+        """The number of unknowns."""
+        return len(self.names)
+
+    @property
+    def nvars(self) -> int:
+        """Variables of the underlying :class:`Poly`: the generator ``a``, then the unknowns."""
+        return 1 + self.m
+
+    @property
+    def gens(self) -> tuple[Poly, ...]:
+        """The unknowns as ring elements."""
+        return tuple(Poly.var(self.nvars, i) for i in range(1, self.nvars))
+
+    def const(self, c: Number) -> Poly:
+        return Poly.const(self.nvars, c)
+
+    def zero(self) -> Poly:
+        return Poly(self.nvars)
+
+    @staticmethod
+    def field_element(c: Number) -> Poly:
+        """A rational number as a field element (a polynomial in ``a`` alone)."""
+        return Poly.const(1, c)
+
+    def from_field(self, x: Poly) -> Poly:
+        """A field element (a polynomial in ``a`` alone) as a constant of the ring."""
+        return x.extended(self.nvars)
+
+    def to_field(self, p: Poly) -> Poly:
+        """A constant of the ring as a field element (error if an unknown occurs)."""
+        return p.restricted(1)
+
+    def reduce(self, p: Poly) -> Poly:
+        """``p`` with the powers of ``a`` reduced modulo the minimal polynomial."""
+        return self.field.reduce(p)
+
+    def derivative(self, p: Poly, i: int) -> Poly:
+        """The partial derivative of ``p`` with respect to the unknown ``i`` (0-based)."""
+        k = i + 1
+        terms: dict[tuple[int, ...], Fraction] = {}
+        for e, c in p.terms.items():
+            if e[k]:
+                d = list(e)
+                d[k] -= 1
+                terms[tuple(d)] = terms.get(tuple(d), Fraction(0)) + c * e[k]
+        return Poly(self.nvars, terms)
+
+    def evaluate(self, p: Poly, point: Sequence[Poly]) -> Poly:
+        """``p`` at the point whose coordinates are the field elements ``point``: a field
+        element, reduced."""
+        if len(point) != self.m:
+            raise ValueError(f"point: {len(point)} coordinates for {self.m} unknowns")
+        return self.to_field(self.reduce(p.substitute([None] + [self.from_field(x) for x in point])))
+
+    def jacobian_at(self, polys: Sequence[Poly], point: Sequence[Poly]) -> list[list[Poly]]:
+        """The matrix ``d f_i / d z_j`` at the point, as field elements."""
+        return [[self.evaluate(self.derivative(f, j), point) for j in range(self.m)] for f in polys]
+
+    def format(self, p: Poly) -> str:
+        """``p`` in the syntax shared by Singular and Macaulay2, reduced, with the generated
+        names (``a`` for the field generator)."""
+        return self.reduce(p).format(("a",) + self.names)
