@@ -16,9 +16,10 @@ a revolute axis is scaled to unit length, which only reparametrises its joint va
 from __future__ import annotations
 
 from pipeline.algebra.poly import Poly
+from pipeline.algebra.ring import PolyRing
 from pipeline.linkages.model import Linkage
 from pipeline.linkages.screws import fundamental_cycles
-from pipeline.systems.polysystem import PolySystem
+from pipeline.systems.polysystem import PolySystem, unknown_names
 
 
 class NotAlgebraic(ValueError):
@@ -62,26 +63,25 @@ def linkage_system(lk: Linkage) -> PolySystem:
         else:
             raise NotAlgebraic(f"joint {name} is helical: its motion is not algebraic in the "
                                "joint variable")
-    m = len(labels)
-    nv = m + 1
-    index, equations, eq_labels, point = 1, [], [], []
+    ring = PolyRing(lk.field, unknown_names(len(labels)))
+    nv = ring.nvars
+    unknowns = iter(ring.gens)
+    equations, eq_labels, point = [], [], []
     motion: dict[int, tuple] = {}
     for j, y in enumerate(lk.screws):
-        w, v = [a.extended(nv) for a in y[:3]], [a.extended(nv) for a in y[3:]]
+        w, v = [ring.from_field(a) for a in y[:3]], [ring.from_field(a) for a in y[3:]]
         if kinds[j] == "P":
-            d = Poly.var(nv, index)
-            index += 1
-            point.append(Poly(nv))
+            d = next(unknowns)
+            point.append(ring.zero())
             motion[j] = ("P", d, v)
             continue
-        c, s = Poly.var(nv, index), Poly.var(nv, index + 1)
-        index += 2
-        point += [Poly.const(nv, 1), Poly(nv)]
+        c, s = next(unknowns), next(unknowns)
+        point += [ring.const(1), ring.zero()]
         length = _sqrt_in_field(axis_length2[j])
         if length is None:
             raise NotAlgebraic(f"joint {lk.joint_names[j]}: |e|^2 is not a square in the field; "
                                "give the axis with unit length")
-        inv_len = lk.field.inverse(length).extended(nv)
+        inv_len = ring.from_field(lk.field.inverse(length))
         e = [red(a * inv_len) for a in w]
         vv = [red(a * inv_len) for a in v]
         p0 = [e[1] * vv[2] - e[2] * vv[1], e[2] * vv[0] - e[0] * vv[2], e[0] * vv[1] - e[1] * vv[0]]
@@ -94,7 +94,7 @@ def linkage_system(lk: Linkage) -> PolySystem:
             prod = [[red(x) for x in row] for row in _matmul(prod, _joint_matrix(motion[j], sigma, nv))]
         for r in range(3):
             for col in range(4):
-                f = red(prod[r][col] - (Poly.const(nv, 1) if r == col else Poly(nv)))
+                f = red(prod[r][col] - (ring.const(1) if r == col else ring.zero()))
                 if not f.is_zero():
                     equations.append(f)
                     eq_labels.append(f"cycle {l}, entry ({r + 1},{col + 1})")
