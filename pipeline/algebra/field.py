@@ -94,12 +94,15 @@ QQ = RationalField()
 class NumberField:
     """``Q(a)`` with ``a`` the real root ``approx`` of ``minpoly`` (coefficients from degree 0 up).
 
-    ``generator`` is a human-readable formula for ``a`` (display only, never sent to a CAS).
+    ``generator`` is a human-readable formula for ``a`` (display only, never sent to a CAS);
+    ``approx_fraction`` a rational approximation of ``a`` to many digits (60 from the
+    definition files) for :meth:`approx_value`, which otherwise evaluates in doubles.
     """
 
     minpoly: tuple[Fraction, ...]
     approx: float
     generator: str
+    approx_fraction: Fraction | None = None
 
     @property
     def is_rational(self) -> bool:
@@ -149,8 +152,13 @@ class NumberField:
         return self.reduce(from_coeffs(inv, p.nvars))
 
     def approx_value(self, p: Poly) -> float:
-        """Floating-point value of a field element, for display only."""
-        return float(sum(float(c) * self.approx ** e[0] for e, c in p.terms.items()))
+        """Floating-point value of a field element.  With ``approx_fraction`` the sum
+        ``sum c_k a^k`` is evaluated in rational arithmetic and rounded once: in doubles, a
+        field of degree 32 loses every digit to cancellation."""
+        if self.approx_fraction is None:
+            return float(sum(float(c) * self.approx ** e[0] for e, c in p.terms.items()))
+        x = self.approx_fraction
+        return float(sum((c * x ** e[0] for e, c in p.terms.items()), Fraction(0)))
 
     def root_bracket(self) -> tuple[str, str]:
         """How to single out the real root ``a``: ``("+", "")`` if it is the only positive

@@ -19,6 +19,7 @@ Fraction(2, 1)
 
 from __future__ import annotations
 
+import sys
 from fractions import Fraction
 from typing import Iterable, Sequence, Union
 
@@ -186,7 +187,8 @@ class Poly:
             )
             sign = "-" if c < 0 else "+"
             a = abs(c)
-            num = str(a.numerator) if a.denominator == 1 else f"{a.numerator}/{a.denominator}"
+            num = _int_text(a.numerator) if a.denominator == 1 else \
+                f"{_int_text(a.numerator)}/{_int_text(a.denominator)}"
             if mono and a == 1:
                 body = mono
             elif mono:
@@ -199,6 +201,21 @@ class Poly:
 
     def __repr__(self) -> str:
         return f"Poly({self.format([f'v{i}' for i in range(self.nvars)])})"
+
+
+def _int_text(n: int) -> str:
+    """Decimal digits of ``n``, also beyond Python's 4300-digit limit for ``str(int)`` (the
+    inputs are bounded by :data:`pipeline.algebra.expr.MAX_DIGITS`, but a polynomial built
+    from them may have longer coefficients)."""
+    try:
+        return str(n)
+    except ValueError:
+        limit = sys.get_int_max_str_digits()
+        sys.set_int_max_str_digits(0)
+        try:
+            return str(n)
+        finally:
+            sys.set_int_max_str_digits(limit)
 
 
 def reduce_mod_minpoly(p: Poly, minpoly: Sequence[Fraction] | None, var: int = 0) -> Poly:

@@ -13,7 +13,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from pipeline.algebra.expr import Node, evaluate, names_in, parse, walk
+from pipeline.algebra.expr import MAX_DIGITS, Node, evaluate, names_in, parse, walk
 from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError, ExpressionError
@@ -43,6 +43,8 @@ def coordinate_tree(file: str, where: str, value: Any, approximate: bool = False
     if isinstance(value, bool):
         raise _fail(file, where, f"expected an exact number, got {value!r}")
     if isinstance(value, int):
+        if abs(value).bit_length() > MAX_DIGITS * 3.33:
+            raise _fail(file, where, f"an integer of more than {MAX_DIGITS} digits")
         return ("num", Fraction(value))
     if isinstance(value, float) and not math.isfinite(value):
         raise _fail(file, where, f"{value!r} is not a number")
@@ -75,6 +77,10 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         raise _fail(file, "", "not UTF-8 text") from None
     except tomllib.TOMLDecodeError as e:
         raise _fail(file, "", f"TOML syntax error: {e}") from None
+    except ValueError as e:  # an integer beyond Python's 4300-digit conversion limit
+        raise _fail(file, "", f"cannot read a number: {str(e).split(';')[0]}") from None
+    except RecursionError:
+        raise _fail(file, "", "arrays or tables nested too deeply") from None
 
 
 def check_header(file: str, data: dict[str, Any], allowed: set[str]) -> str:

@@ -62,5 +62,7 @@ def _text(node) -> str:
         return f"(-{_text(node[1])})"
     if kind == "pow":
         return f"({_text(node[1])})**{node[2]}"
-    op = {"add": "+", "sub": "-", "mul": "*", "div": "/"}[kind]
-    return f"({_text(node[1])}{op}{_text(node[2])})"
+    if kind == "inv":
+        return f"(1/{_text(node[1])})"
+    op = {"add": "+", "mul": "*"}[kind]
+    return "(" + op.join(_text(c) for c in node[1:]) + ")"

@@ -50,7 +50,8 @@ def test_names_and_header():
 
 
 def test_polynomial_strings():
-    assert polynomial_tree("f", "eq", "x^2 - y", {"x", "y"}, "use x, y")[0] == "sub"
+    assert polynomial_tree("f", "eq", "x^2 - y", {"x", "y"}, "use x, y") == \
+        ("add", ("pow", ("name", "x"), 2), ("neg", ("name", "y")))
     with pytest.raises(DefinitionError, match="unknown symbol 'z' \\(use x, y\\)"):
         polynomial_tree("f", "eq", "x + z", {"x", "y"}, "use x, y")
     with pytest.raises(DefinitionError, match="sqrt may only be taken of a number"):
