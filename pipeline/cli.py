@@ -2,13 +2,15 @@
 
 Exit status: 0 answered (and, for ``regress``, every file agrees with its published value);
 1 the methods disagree, or a computed value differs from the published one; 2 bad input
-(one message naming the file, the field and the problem); 3 no method could answer.
+(one message naming the file, the field and the problem); 3 no method could answer;
+128 + N ended by signal N (130 SIGINT, 143 SIGTERM), after stopping the CAS.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 from pathlib import Path
 from typing import Any, Callable
@@ -70,6 +72,31 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Run one command.  SIGINT, SIGTERM and SIGHUP end it with one line on stderr and exit
+    status 128 + the signal number; the running CAS (its whole process group) is killed and
+    its temporary folder removed first (:func:`pipeline.backends.runner.run_script`)."""
+    from pipeline.backends.runner import Interrupted, raise_interrupted
+
+    previous = {s: signal.getsignal(s) for s in (signal.SIGTERM, signal.SIGHUP)}
+    try:
+        for s in previous:
+            signal.signal(s, raise_interrupted)
+    except ValueError:  # not the main thread: leave the handlers alone
+        previous = {}
+    try:
+        return _command(argv)
+    except KeyboardInterrupt:
+        print("flexion: interrupted (SIGINT); the CAS processes were stopped", file=sys.stderr)
+        return 128 + signal.SIGINT
+    except Interrupted as e:
+        print(f"flexion: stopped by {e}; the CAS processes were stopped", file=sys.stderr)
+        return 128 + e.signum
+    finally:
+        for s, handler in previous.items():
+            signal.signal(s, handler)
+
+
+def _command(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     try:
         checked_timeout(args.timeout)

@@ -19,7 +19,17 @@ class DefinitionError(ValueError):
         self.field = field
         self.problem = problem
         where = f"{file}: {field}" if field else file
-        super().__init__(f"{where}: {problem}")
+        super().__init__(one_line(f"{where}: {problem}"))
+
+
+def one_line(text: str) -> str:
+    """``text`` with control characters (newlines, terminal escapes) written as escapes, so
+    that a message is one line and prints as it reads.
+
+    >>> one_line("points.A\\nB: x\\x1b[31m")
+    'points.A\\\\nB: x\\\\x1b[31m'
+    """
+    return "".join(c if c.isprintable() or c == " " else repr(c)[1:-1] for c in text)
 
 
 class ExpressionError(ValueError):

@@ -28,7 +28,8 @@ from pipeline.errors import ExpressionError
 
 Node = tuple  # ('num', Fraction) | ('name', str) | (op, child, ...)
 
-_TOKEN = re.compile(r"\s*(?:(\d+(?:\.\d*)?|\.\d+)|([A-Za-z_][A-Za-z0-9_]*)|(\*\*|[-+*/^()]))")
+_TOKEN = re.compile(r"\s*(?:([0-9]+(?:\.[0-9]*)?|\.[0-9]+)|([A-Za-z_][A-Za-z0-9_]*)|(\*\*|[-+*/^()]))",
+                    re.ASCII)  # only ASCII digits are digits
 FUNCTIONS = ("sqrt",)
 MAX_EXPONENT = 64
 MAX_DIGITS = 1000         # of one number literal

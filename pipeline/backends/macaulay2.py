@@ -11,7 +11,7 @@ import re
 from dataclasses import dataclass
 
 from pipeline.algebra.field import Field
-from pipeline.backends.runner import run_script, scripts_dir
+from pipeline.backends.runner import reads_cas_output, run_script, scripts_dir
 from pipeline.backends.singular import GlobalAnswer
 from pipeline.systems.polysystem import PolySystem
 
@@ -40,14 +40,15 @@ def global_multiplicity_script(system: PolySystem) -> str:
             '<< "@@done" << endl << flush;\n')
 
 
+@reads_cas_output(NAME)
 def global_multiplicity(system: PolySystem, timeout: float) -> GlobalAnswer:
     """``globalMultiplicity`` of Flexion.m2: saturation, then primaryDecomposition of the
     component through X."""
     out = run_script(NAME, ["M2", "--script"], global_multiplicity_script(system), ".m2", timeout)
     iso = out.one("isolated") == "true"
-    mult = int(out.one("mult"))
-    return GlobalAnswer("saturation", int(out.one("gdim")), iso, mult if iso else None,
-                        int(out.one("ncomp")), int(out.one("ndeg")), out.seconds,
+    mult = out.integer("mult")
+    return GlobalAnswer("saturation", out.integer("gdim"), iso, mult if iso else None,
+                        out.integer("ncomp"), out.integer("ndeg"), out.seconds,
                         f"Macaulay2 {out.one('version')}")
 
 
@@ -92,6 +93,7 @@ def u_resultant_script(gens: tuple[str, ...], field: Field,
     return "".join(lines)
 
 
+@reads_cas_output(NAME)
 def u_resultant(gens: tuple[str, ...], field: Field, lines_c: list[list[int]],
                 seeds: tuple[int, ...], timeout: float) -> tuple[list[UResultantAnswer], float, str]:
     """Macaulay U-resultant of a complete intersection primary to the origin

@@ -8,7 +8,9 @@ exit code 0 after an error; docs/backends.md, "Singular").
 
 from __future__ import annotations
 
+import functools
 import os
+import shutil
 import signal
 import subprocess
 import tempfile
@@ -61,12 +63,56 @@ class CasOutput:
     tags: dict[str, list[str]]
     stdout: str
     seconds: float
+    backend: str = "CAS"
 
     def one(self, key: str) -> str:
+        """The last ``@@key`` value; a run that printed its end marker without it is a
+        :class:`CasScriptError`."""
         values = self.tags.get(key)
         if not values:
-            raise KeyError(key)
+            raise CasScriptError(self.backend, f"printed no result line @@{key} (an incomplete "
+                                               "or unexpected output)", self.stdout)
         return values[-1]
+
+    def integer(self, key: str) -> int:
+        """:meth:`one` as an integer (else a :class:`CasScriptError`)."""
+        text = self.one(key)
+        try:
+            return int(text)
+        except ValueError:
+            raise CasScriptError(self.backend, f"printed @@{key} {text[:40]!r}, not an integer",
+                                 self.stdout) from None
+
+
+def reads_cas_output(backend: str):
+    """Decorator for a back-end function that runs a script and reads its output: a
+    ``KeyError``, ``ValueError`` or ``IndexError`` while reading (output of an unexpected
+    shape) becomes a :class:`CasScriptError` of ``backend`` instead of a traceback."""
+    def wrap(function):
+        @functools.wraps(function)
+        def checked(*args, **kwargs):
+            try:
+                return function(*args, **kwargs)
+            except (KeyError, ValueError, IndexError, StopIteration) as e:
+                raise CasScriptError(backend, f"unexpected output ({type(e).__name__}: {e})") \
+                    from None
+        return checked
+    return wrap
+
+
+class Interrupted(BaseException):
+    """The run was ended by a signal (SIGTERM, SIGHUP); like ``KeyboardInterrupt`` for SIGINT
+    it passes through every ``except Exception``, and :func:`run_script` stops its CAS on the
+    way out."""
+
+    def __init__(self, signum: int) -> None:
+        self.signum = signum
+        super().__init__(signal.Signals(signum).name)
+
+
+def raise_interrupted(signum: int, frame) -> None:
+    """A signal handler that raises :class:`Interrupted`."""
+    raise Interrupted(signum)
 
 
 def scripts_dir() -> Path:
@@ -91,48 +137,94 @@ def parse_tags(stdout: str) -> dict[str, list[str]]:
     return tags
 
 
+POST_KILL_WAIT = 2.0  # seconds to collect the output of a killed CAS (a grandchild that left
+                     # its process group may hold the pipes open)
+
+
 def run_script(backend: str, argv: list[str], script: str, suffix: str, timeout: float,
                error_marker: str | None = None) -> CasOutput:
-    """Write ``script`` to a temporary file, run ``argv + [file]`` with a wall-clock limit.
+    """Write ``script`` to a temporary folder, run ``argv + [file]`` with a wall-clock limit.
 
-    ``error_marker``: a line prefix by which the program reports errors on stdout.
-    Raises a :class:`CasError` subclass on every failure.
+    The CAS runs in its own session; on a time-out, and on any exception or signal while it
+    runs (``KeyboardInterrupt``, :class:`Interrupted`), its whole process group is killed and
+    the temporary folder removed before the exception goes on.  ``error_marker``: a line
+    prefix by which the program reports errors on stdout.  Raises a :class:`CasError`
+    subclass on every failure of the CAS or of the temporary folder (no space, not writable).
     """
-    with tempfile.TemporaryDirectory(prefix="flexion-") as tmp:
+    try:
+        tmp = tempfile.mkdtemp(prefix="flexion-")
+    except OSError as e:
+        raise CasScriptError(backend, f"cannot create a temporary folder ({e.strerror}); set "
+                                      "TMPDIR to a writable folder with free space") from None
+    try:
         path = Path(tmp) / f"job{suffix}"
-        path.write_text(script)
-        start = time.perf_counter()
         try:
-            proc = subprocess.Popen(argv + [str(path)], stdout=subprocess.PIPE,
-                                    stderr=subprocess.PIPE, text=True, cwd=tmp,
-                                    start_new_session=True)
-        except FileNotFoundError:
-            raise CasNotFound(backend, f"{argv[0]} is not installed (run scripts/setup.sh)") from None
-        try:
-            out, err = proc.communicate(timeout=timeout)
-        except subprocess.TimeoutExpired:
-            _kill_group(proc)
-            out, err = proc.communicate()
-            raise CasTimeout(backend, f"no answer within the time limit of {timeout:g} s",
-                             out) from None
-        seconds = time.perf_counter() - start
+            path.write_text(script)
+        except OSError as e:
+            raise CasScriptError(backend, f"cannot write the script to {tmp} ({e.strerror}); "
+                                          "set TMPDIR to a folder with free space") from None
+        out, err, returncode, seconds = _run(backend, argv + [str(path)], tmp, timeout)
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
     if error_marker is not None:
         errors = [ln for ln in out.splitlines() if ln.startswith(error_marker)]
         if errors:
             raise CasScriptError(backend, "reported an error: " + " | ".join(
                 e.strip() for e in errors[:3]), out + err)
-    if proc.returncode < 0:
-        raise CasCrash(backend, f"killed by signal {-proc.returncode}", out + err)
-    if proc.returncode != 0:
+    if returncode < 0:
+        raise CasCrash(backend, f"killed by signal {-returncode}", out + err)
+    if returncode != 0:
         first = next((ln for ln in err.splitlines() if ln.strip()), "no message")
-        raise CasScriptError(backend, f"exit status {proc.returncode}: {first.strip()}", out + err)
+        raise CasScriptError(backend, f"exit status {returncode}: {first.strip()}", out + err)
     if SENTINEL not in out.split():
         raise CasCrash(backend, "stopped before the end of the script (no sentinel)", out + err)
-    return CasOutput(parse_tags(out), out, seconds)
+    return CasOutput(parse_tags(out), out, seconds, backend)
+
+
+def _run(backend: str, argv: list[str], cwd: str, timeout: float) -> tuple[str, str, int, float]:
+    """Start the CAS in its own session and wait at most ``timeout`` seconds."""
+    start = time.perf_counter()
+    try:
+        proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                errors="replace", cwd=cwd, start_new_session=True)
+    except FileNotFoundError:
+        raise CasNotFound(backend, f"{argv[0]} is not installed (run scripts/setup.sh)") from None
+    except OSError as e:  # not executable, not a program, ...
+        raise CasNotFound(backend, f"{argv[0]} cannot be run ({e.strerror or e}); check PATH") \
+            from None
+    try:
+        out, err = proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        _kill_group(proc)
+        out, _ = _collect(proc)
+        raise CasTimeout(backend, f"no answer within the time limit of {timeout:g} s", out) from None
+    except BaseException:
+        _kill_group(proc)
+        _collect(proc)
+        raise
+    return out, err, proc.returncode, time.perf_counter() - start
+
+
+def _collect(proc: subprocess.Popen) -> tuple[str, str]:
+    """The output of a killed process, waiting at most :data:`POST_KILL_WAIT` seconds."""
+    try:
+        return proc.communicate(timeout=POST_KILL_WAIT)
+    except (subprocess.TimeoutExpired, ValueError, OSError):
+        for pipe in (proc.stdout, proc.stderr):
+            try:
+                if pipe is not None:
+                    pipe.close()
+            except OSError:
+                pass
+        try:
+            proc.wait(timeout=POST_KILL_WAIT)
+        except subprocess.TimeoutExpired:
+            pass
+        return "", ""
 
 
 def _kill_group(proc: subprocess.Popen) -> None:
     try:
         os.killpg(proc.pid, signal.SIGKILL)
-    except ProcessLookupError:
+    except (ProcessLookupError, PermissionError):
         pass

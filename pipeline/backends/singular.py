@@ -11,7 +11,13 @@ from dataclasses import dataclass
 
 from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
-from pipeline.backends.runner import CasOutput, CasScriptError, run_script, scripts_dir
+from pipeline.backends.runner import (
+    CasOutput,
+    CasScriptError,
+    reads_cas_output,
+    run_script,
+    scripts_dir,
+)
 from pipeline.systems.polysystem import PolySystem
 
 NAME = "Singular"
@@ -129,13 +135,15 @@ def local_germ_script(system: PolySystem) -> str:
             'print("@@vdim " + string(answer[2]));\n')
 
 
+@reads_cas_output(NAME)
 def local_germ(system: PolySystem, timeout: float) -> LocalGerm:
     """Local dimension and multiplicity at X by a local standard basis (``localGerm``)."""
     out = run(local_germ_script(system), timeout)
-    d, mu = int(out.one("dim")), int(out.one("vdim"))
+    d, mu = out.integer("dim"), out.integer("vdim")
     return LocalGerm(d, mu if d == 0 else None, out.seconds, singular_version(out))
 
 
+@reads_cas_output(NAME)
 def isolated_by_saturation(system: PolySystem, timeout: float) -> tuple[bool, float, str]:
     """Whether X is isolated in V(I), by ``I : m_X^infinity`` (``isolatedBySaturation``)."""
     script = (_header() + _global_ring(system) +
@@ -151,13 +159,14 @@ def global_multiplicity_script(system: PolySystem) -> str:
                     enumerate(["route", "gdim", "isolated", "mult", "ncomp", "ndeg"], start=1)))
 
 
+@reads_cas_output(NAME)
 def global_multiplicity(system: PolySystem, timeout: float) -> GlobalAnswer:
     """The 3-step algorithm of seed 001 (``globalMultiplicity`` in flexion.lib)."""
     out = run(global_multiplicity_script(system), timeout)
     iso = out.one("isolated") == "1"
-    mult = int(out.one("mult"))
-    return GlobalAnswer(out.one("route"), int(out.one("gdim")), iso, mult if iso else None,
-                        int(out.one("ncomp")), int(out.one("ndeg")), out.seconds, singular_version(out))
+    mult = out.integer("mult")
+    return GlobalAnswer(out.one("route"), out.integer("gdim"), iso, mult if iso else None,
+                        out.integer("ncomp"), out.integer("ndeg"), out.seconds, singular_version(out))
 
 
 @dataclass(frozen=True)
@@ -216,6 +225,7 @@ def uresultant_script(system: PolySystem, forms: list[list[int]]) -> str:
     return "".join(lines)
 
 
+@reads_cas_output(NAME)
 def uresultant_data(system: PolySystem, forms: list[list[int]], timeout: float) -> UResultantData:
     """Dimension at infinity, the component at X in its tangent space, and Chow forms."""
     out = run(uresultant_script(system, forms), timeout)
@@ -225,9 +235,9 @@ def uresultant_data(system: PolySystem, forms: list[list[int]], timeout: float) 
         n, ex = line.split()
         chow.append((int(n), int(ex)))
     gens = tuple(g.strip() for g in out.one("gens").split(",")) if iso and out.tags.get("gens") and out.one("gens") else ()
-    return UResultantData(int(out.one("gdim")), int(out.one("infdim")), iso,
-                          int(out.one("e")) if iso else -1, int(out.one("r")) if iso else -1,
-                          int(out.one("k")) if iso else -1, gens, out.one("chowof"),
+    return UResultantData(out.integer("gdim"), out.integer("infdim"), iso,
+                          out.integer("e") if iso else -1, out.integer("r") if iso else -1,
+                          out.integer("k") if iso else -1, gens, out.one("chowof"),
                           tuple(chow), out.seconds, singular_version(out))
 
 
@@ -361,6 +371,7 @@ def kinematic_cones_script(n: int, screws: list[list[str]], cycles: list[list[tu
     return "".join(lines)
 
 
+@reads_cas_output(NAME)
 def kinematic_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
                     field: Field, max_order: int,
                     timeout: float) -> tuple[list[ConeData], float, str]:
@@ -441,6 +452,7 @@ def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
     return "".join(lines)
 
 
+@reads_cas_output(NAME)
 def reduced_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
                   field: Field, max_order: int, jac: ConstantJacobian,
                   timeout: float) -> tuple[list[ConeData], float, str]:
@@ -471,6 +483,7 @@ def parse_cones(out: CasOutput) -> list[ConeData]:
     return cones
 
 
+@reads_cas_output(NAME)
 def intersection_dimensions(n: int, field: Field,
                             components: list[tuple[list[str], bool]], forms: list[str],
                             timeout: float) -> tuple[list[int], float]:

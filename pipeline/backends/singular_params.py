@@ -21,8 +21,9 @@ import time
 from dataclasses import replace
 
 from pipeline.algebra.field import Field
-from pipeline.backends.runner import CasTimeout
+from pipeline.backends.runner import CasTimeout, reads_cas_output
 from pipeline.backends.singular import (
+    NAME,
     ConeData,
     jet_variables,
     linkage_head_lines,
@@ -75,6 +76,7 @@ print("@@real {k} " + string(dim(C)) + " 0 " + string(isLinearIn(std(CR), wx)));
 """
 
 
+@reads_cas_output(NAME)
 def parametric_cones(n: int, m: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
                      field: Field, max_order: int,
                      timeout: float) -> tuple[list[ConeData], str, str]:

@@ -18,8 +18,9 @@ printed by :meth:`Poly.format`; nothing from a definition file is pasted.
 from __future__ import annotations
 
 from pipeline.algebra.field import Field
-from pipeline.backends.runner import CasOutput
+from pipeline.backends.runner import CasOutput, reads_cas_output
 from pipeline.backends.singular import (
+    NAME,
     ConeData,
     cone_loop_lines,
     intvec_text,
@@ -47,6 +48,7 @@ def stratum_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
     return "".join(lines)
 
 
+@reads_cas_output(NAME)
 def stratum_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
                   rows: list[list[int]], field: Field,
                   max_order: int, s: int, timeout: float) -> tuple[list[ConeData], float, str]:
@@ -84,6 +86,7 @@ def cspace_cones_script(n: int, equations: list[str], point: list[str], field: F
     return "".join(lines)
 
 
+@reads_cas_output(NAME)
 def cspace_cones(n: int, equations: list[str], point: list[str], field: Field, max_order: int,
                  s: int | None, timeout: float) -> tuple[list[ConeData], float, str]:
     """The cones ``K^k`` of ``V = {h = 0}`` at ``q0`` (``s = None``) or of its stratum
@@ -106,6 +109,7 @@ def local_dimensions_script(n: int, equations: list[str], point: list[str], fiel
         '{ print("@@localdim " + string(sizes[i]) + " " + string(dim(std(hl + minor(Jl, sizes[i]))))); }\n'])
 
 
+@reads_cas_output(NAME)
 def local_dimensions(n: int, equations: list[str], point: list[str], field: Field,
                      sizes: list[int], timeout: float) -> tuple[dict[str, int], float]:
     """Complex local dimensions at q0 of V (key ``"V"``) and of ``L_s`` (key ``str(s)``):
@@ -133,6 +137,7 @@ def real_tangent_cone_script(n: int, equations: list[str], point: list[str],
         'print("@@realtc " + string(dim(std(realrad(TR)))));\n'])
 
 
+@reads_cas_output(NAME)
 def real_tangent_cone_dimension(n: int, equations: list[str], point: list[str],
                                 field: Field,
                                 timeout: float) -> int:
@@ -141,4 +146,4 @@ def real_tangent_cone_dimension(n: int, equations: list[str], point: list[str],
     Every real point of V near q0 gives a secant direction whose limits lie in it, so
     dimension <= 0 proves that q0 is an isolated real point of V."""
     out = run(real_tangent_cone_script(n, equations, point, field), timeout)
-    return int(out.one("realtc"))
+    return out.integer("realtc")

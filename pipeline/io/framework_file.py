@@ -23,7 +23,14 @@ from pipeline.algebra.numberfield import radical_field
 from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError, ExpressionError
 from pipeline.frameworks.model import Expectation, Framework
-from pipeline.io.values import check_header, coordinate_tree, field_value, is_name, read_toml
+from pipeline.io.values import (
+    check_header,
+    check_radicands,
+    coordinate_tree,
+    field_value,
+    is_name,
+    read_toml,
+)
 
 TOP_KEYS = {"name", "dimension", "source", "description", "pinned", "bars", "equations",
             "points", "derived", "expect", "accuracy"}
@@ -127,6 +134,7 @@ def _equation_trees(file: str, eq_raw: Any, dim: int, known: set[str]) -> list[t
         for node in walk(tree):
             if node[0] == "sqrt" and names_in(node[1]):
                 raise _fail(file, where, "sqrt may only be taken of a number")
+        check_radicands(file, where, tree)
         equations.append((text, tree))
     return equations
 

@@ -13,7 +13,7 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from pipeline.algebra.expr import MAX_DIGITS, Node, evaluate, names_in, parse, walk
+from pipeline.algebra.expr import MAX_DIGITS, Node, evaluate, names_in, parse, rational_value, walk
 from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError, ExpressionError
@@ -60,8 +60,23 @@ def coordinate_tree(file: str, where: str, value: Any, approximate: bool = False
             raise _fail(file, where, f"cannot read {value!r}: {e}") from None
         if names_in(tree):
             raise _fail(file, where, f"{value!r} is not a number (names are not allowed here)")
+        check_radicands(file, where, tree)
         return tree
     raise _fail(file, where, f"expected an exact number, got {type(value).__name__}")
+
+
+def check_radicands(file: str, where: str, tree: Node) -> None:
+    """A square root of a negative rational is refused here, where the field is known
+    (coordinates are real numbers)."""
+    for node in walk(tree):
+        if node[0] == "sqrt":
+            try:
+                r = rational_value(node[1])
+            except ExpressionError:
+                continue  # a nested radical: the number field checks it
+            if r < 0:
+                raise _fail(file, where, f"sqrt of a negative number ({r}): coordinates must "
+                                         "be real")
 
 
 def read_toml(path: str | Path) -> dict[str, Any]:
@@ -72,7 +87,7 @@ def read_toml(path: str | Path) -> dict[str, Any]:
     except OSError as e:
         raise _fail(file, "", f"cannot read the file ({e.strerror})") from None
     try:
-        return tomllib.loads(raw.decode("utf-8"))
+        return tomllib.loads(raw.decode("utf-8-sig"))  # a byte-order mark is not content
     except UnicodeDecodeError:
         raise _fail(file, "", "not UTF-8 text") from None
     except tomllib.TOMLDecodeError as e:
@@ -91,6 +106,8 @@ def check_header(file: str, data: dict[str, Any], allowed: set[str]) -> str:
     name = data.get("name")
     if not isinstance(name, str) or not name.strip():
         raise _fail(file, "name", "missing or not a non-empty string")
+    if not all(c.isprintable() for c in name):
+        raise _fail(file, "name", "contains control characters (a newline, a terminal escape)")
     for key in ("source", "description"):
         if key in data and not isinstance(data[key], str):
             raise _fail(file, key, "must be a string")
@@ -137,4 +154,5 @@ def polynomial_tree(file: str, where: str, text: str, allowed: set[str], describ
     for node in walk(tree):
         if node[0] == "sqrt" and names_in(node[1]):
             raise _fail(file, where, "sqrt may only be taken of a number")
+    check_radicands(file, where, tree)
     return tree

@@ -78,7 +78,8 @@ class Linkage:
         """The name shown for the field generator ``a`` (not one of the parameters)."""
         if not self.parameters:
             return "a"
-        return next(n for n in ("alpha", "gen", "gen_") if n not in self.parameters)
+        candidates = ("alpha", "gen") + tuple(f"gen_{i}" for i in range(len(self.parameters) + 1))
+        return next(n for n in candidates if n not in self.parameters)
 
     @property
     def bodies(self) -> list[str]:

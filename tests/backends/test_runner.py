@@ -54,3 +54,71 @@ def test_macaulay2_error_exit_status():
 def test_tags():
     assert parse_tags("noise\n@@mult 6\n@@mult 7\n@@route primdec\n") == {
         "mult": ["6", "7"], "route": ["primdec"]}
+
+
+def _fake_program(folder, name: str, body: str):
+    """An executable shell script ``name`` in ``folder`` (a fake CAS on PATH)."""
+    folder.mkdir(exist_ok=True)
+    path = folder / name
+    path.write_text("#!/bin/sh\n" + body)
+    path.chmod(0o755)
+    return path
+
+
+def test_a_program_that_cannot_be_run(tmp_path):
+    path = tmp_path / "Singular"
+    path.write_text("not a program\n")
+    path.chmod(0o644)  # not executable
+    with pytest.raises(CasNotFound, match="cannot be run"):
+        run_script("Singular", [str(path)], "", ".sing", 5)
+
+
+def test_an_unusable_temporary_folder_is_a_cas_error(tmp_path, monkeypatch):
+    import tempfile
+
+    not_a_folder = tmp_path / "file"
+    not_a_folder.write_text("")
+    monkeypatch.setattr(tempfile, "tempdir", str(not_a_folder))
+    with pytest.raises(CasScriptError, match="cannot create a temporary folder"):
+        run_script("Singular", ["true"], "", ".sing", 5)
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+
+    def full(*args, **kwargs):
+        raise OSError(28, "No space left on device")
+    monkeypatch.setattr("pathlib.Path.write_text", full)
+    with pytest.raises(CasScriptError, match="No space left on device"):
+        run_script("Singular", ["true"], "", ".sing", 5)
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith("flexion-")]
+
+
+def test_the_wait_after_a_kill_is_bounded(tmp_path):
+    # the fake CAS leaves a grandchild in another session holding the output pipe
+    fake = _fake_program(tmp_path, "cas", "setsid sleep 37.25 &\nwhile true; do sleep 1; done\n")
+    start = time.perf_counter()
+    try:
+        with pytest.raises(CasTimeout):
+            run_script("Fake", [str(fake)], "", ".txt", 1)
+        assert time.perf_counter() - start < 10
+    finally:
+        import subprocess
+        subprocess.run(["pkill", "-f", "sleep 37.25"])
+
+
+def test_an_end_marker_without_results_is_a_cas_error(tmp_path, monkeypatch, run_cli):
+    # fake Singular and M2 that print only the end marker: each method says cas-error
+    import json
+
+    from tests.conftest import DATA, REPO
+    _fake_program(tmp_path / "bin", "Singular", "echo @@done\n")
+    _fake_program(tmp_path / "bin", "M2", "echo @@done\n")
+    monkeypatch.setenv("PATH", f"{tmp_path / 'bin'}:{__import__('os').environ['PATH']}")
+    code, out, err = run_cli("order", DATA / "triangle.toml", "--method", "exact",
+                             "--json")
+    methods = json.loads(out)["methods"]
+    assert code == 3 and err == ""
+    assert {m: methods[m]["status"] for m in methods} == {
+        "local": "cas-error", "global": "cas-error", "global-m2": "cas-error",
+        "uresultant": "cas-error"}
+    assert all("\n" not in methods[m]["message"] for m in methods)
+    code, out, err = run_cli("linkage", REPO / "data" / "linkages" / "planar_4bar.toml", "--json")
+    assert code == 3 and json.loads(out)["status"] == "cas-error"

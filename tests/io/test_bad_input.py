@@ -44,7 +44,7 @@ CASES = [
     ("z in the plane", GOOD.replace("equations = []", 'equations = ["z_B"]'), "equations[0]", "unknown symbol 'z_B'"),
     ("dimension", GOOD.replace("dimension = 2", "dimension = 4"), "dimension", "must be 2 or 3"),
     ("derived not affine", GOOD + '[derived]\nN = "A + B"\n', "derived.N", "sum to 2, not 1"),
-    ("negative sqrt", GOOD.replace("B = [0, 0]", 'B = ["sqrt(-1)", 0]'), "points", "must be real"),
+    ("negative sqrt", GOOD.replace("B = [0, 0]", 'B = ["sqrt(-1)", 0]'), "points.B[0]", "must be real"),
     ("pinning leaves rotation", GOOD.replace('pinned = ["A", "C"]', 'pinned = ["A"]'), "pinned", "leave rigid motions"),
     ("expect without source", GOOD + "[expect]\nflexion_order = 1\n", "expect.source", "citation"),
     ("expect inconsistent", GOOD + "[expect]\nflexion_order = 1\nmultiplicity = 3\nsource = 'x'\n",

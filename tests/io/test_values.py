@@ -70,3 +70,30 @@ def test_nan_and_infinity_in_files_are_one_message_and_status_2(run_cli, write_t
                                                                text, message):
     code, out, err = run_cli(command, write_toml(text))
     assert code == 2 and out == "" and message in err and err.count("\n") == 1
+
+
+TRI = 'name = "t"\ndimension = 2\nbars = [["A","B"]]\npinned = ["A","B"]\n[points]\n'
+
+
+@pytest.mark.parametrize("command, text, message", [
+    ("linkage", 'name = "c"\nvariables = ["x","y"]\nequations = ["x^2 - y"]\n'
+                'point = ["sqrt(-1)", 0]\n', "point[0]: sqrt of a negative number (-1)"),
+    ("order", TRI.replace("pinned", 'equations = ["x_A - sqrt(-2)"]\npinned') +
+     "A = [0, 0]\nB = [1, 0]\n", "equations[0]: sqrt of a negative number (-2)"),
+    ("order", TRI.replace('"t"', '"t\\u001b[31m"') + "A = [0, 0]\nB = [1, 0]\n",
+     "name: contains control characters"),
+    ("order", TRI + '"A\\nB" = [0, 0]\nB = [1, 0]\n', "points.A\\nB"),
+    ("order", TRI + 'A = ["\u0661", 0]\nB = [1, 0]\n', "points.A[0]: cannot read"),
+])
+def test_messages_name_the_right_field_in_one_printable_line(run_cli, write_toml, command, text,
+                                                             message):
+    code, out, err = run_cli(command, write_toml(text))
+    assert code == 2 and out == "" and message in err and err.count("\n") == 1, err
+    assert all(c.isprintable() for c in err.strip())
+
+
+def test_a_byte_order_mark_is_not_content(tmp_path, run_cli):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + (TRI + "A = [0, 0]\nB = [1, 0]\n").encode())
+    code, out, err = run_cli("order", path, "--method", "dual")
+    assert code == 0 and err == ""

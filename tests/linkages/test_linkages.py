@@ -487,3 +487,15 @@ def test_second_order_isolation_only_at_order_two():
     assert sph.kinematic_singularity.value is False and sph.underconstrained.value is True
     dw = linkage_analysis(load_linkage(LINKAGES / "double_watt.toml"))
     assert not dw.isolated and dw.c_space_singularity.value is None
+
+
+def test_parameters_may_take_the_names_shown_for_the_field_generator(write_toml):
+    # the generator a of Q(a) is shown under a name that is not a parameter: with parameters
+    # alpha, gen and gen_ it becomes gen_0 (it used to run out of names: StopIteration)
+    body = ('parameters = ["alpha", "gen", "gen_"]\n' + "".join(
+        f'[[joints]]\nscrew = [0,0,1,0,"{v}",0]\nbetween = ["{a}","{b}"]\n'
+        for v, a, b in (("-alpha", "B4", "B1"), ("-gen*sqrt(2)", "B1", "B2"), ("-gen_", "B2", "B3"),
+                        ("0", "B3", "B4"))))
+    lk = load_linkage(write_toml('name = "names"\n' + body))
+    assert lk.generator_display() == "gen_0"
+    assert lk.field_text() == "Q(gen_0)(alpha, gen, gen_), gen_0 = sqrt(2)"
