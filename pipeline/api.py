@@ -185,13 +185,20 @@ def kinematic_analysis(model_or_path: Linkage | ConstraintSpace | str | Path,
     shakiness, rank strata and the singularity statements (``docs/background.md``,
     "Linkages")."""
     order, timeout = checked_order(order), checked_timeout(timeout)
-    model = _model(model_or_path)
+    model = kinematic_model(model_or_path)
     if isinstance(model, ConstraintSpace):
         from pipeline.kinematics.cspace import cspace_analysis
         return cspace_analysis(model, order, timeout)
-    if isinstance(model, Linkage):
-        from pipeline.kinematics.cones import linkage_analysis
-        return linkage_analysis(model, order, timeout)
+    from pipeline.kinematics.cones import linkage_analysis
+    return linkage_analysis(model, order, timeout)
+
+
+def kinematic_model(model_or_path: Model | str | Path) -> Linkage | ConstraintSpace:
+    """The model, if the kinematic analysis applies to it (a linkage or a constraint-equation
+    file); a framework file is a :class:`~pipeline.errors.DefinitionError`."""
+    model = _model(model_or_path)
+    if isinstance(model, (Linkage, ConstraintSpace)):
+        return model
     if isinstance(model, Framework):
         raise DefinitionError(model.file, "", "a framework file: the kinematic analysis needs a "
                                               "linkage file ([[joints]]) or a constraint-equation "

@@ -3,20 +3,30 @@
 Exit status: 0 answered (and, for ``regress``, every file agrees with its published value);
 1 the methods disagree, or a computed value differs from the published one; 2 bad input
 (one message naming the file, the field and the problem); 3 no method could answer;
-128 + N ended by signal N (130 SIGINT, 143 SIGTERM), after stopping the CAS.
+4 ``regress`` could not write its report (the table was printed); 128 + N ended by signal N
+(130 SIGINT, 143 SIGTERM), after stopping the CAS.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 import signal
 import sys
 from pathlib import Path
 from typing import Any, Callable
 
 from pipeline import __version__
-from pipeline.api import checked_order, checked_timeout, flexion_order, kinematic_analysis
+from pipeline.api import (
+    checked_order,
+    checked_timeout,
+    flexion_order,
+    kinematic_analysis,
+    kinematic_model,
+    load,
+    polynomial_system,
+)
 from pipeline.errors import DefinitionError
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER
 from pipeline.methods.registry import METHOD_CHOICES
@@ -113,21 +123,32 @@ def _command(argv: list[str] | None) -> int:
     return _regress(args.root, methods, args.timeout, args.json, args.report)
 
 
-def _each_file(files: list[str], analyse: Callable[[str], Any]) -> list[Any] | None:
-    """``analyse(f)`` for every file, or None after one message on stderr at the first file
-    with bad input (nothing is printed for the files before it)."""
-    results = []
+def _each_file(files: list[str], validate: Callable[[Any], Any],
+               analyse: Callable[[Any], Any]) -> list[Any] | None:
+    """Every file is read and validated (``validate(model)``) before any is analysed, so no
+    CAS runs unless all are valid; at the first bad one: one message on stderr and None.
+    Then ``analyse(model)`` for each."""
+    models = []
     for f in files:
         try:
-            results.append(analyse(f))
+            model = load(f)
+            validate(model)
         except DefinitionError as e:
+            print(f"flexion: {e}", file=sys.stderr)
+            return None
+        models.append(model)
+    results = []
+    for m in models:
+        try:
+            results.append(analyse(m))
+        except DefinitionError as e:  # a problem only the analysis finds
             print(f"flexion: {e}", file=sys.stderr)
             return None
     return results
 
 
 def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: bool) -> int:
-    results = _each_file(files, lambda f: flexion_order(f, methods, timeout))
+    results = _each_file(files, polynomial_system, lambda m: flexion_order(m, methods, timeout))
     if results is None:
         return 2
     for res in results:
@@ -142,7 +163,7 @@ def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: 
 def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int:
     from pipeline.reports.text import linkage_text
 
-    results = _each_file(files, lambda f: kinematic_analysis(f, order, timeout))
+    results = _each_file(files, kinematic_model, lambda m: kinematic_analysis(m, order, timeout))
     if results is None:
         return 2
     for res in results:
@@ -167,12 +188,27 @@ def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool,
     data = {"schema": REGRESS_SCHEMA, "root": root, "methods": list(methods), "rows": [r.to_json() for r in rows],
             "kinematic_rows": [r.to_json() for r in kin],
             "all_ok": all(r.status == "ok" for r in rows) and not any(r.failed for r in kin)}
-    if report:
-        Path(report).parent.mkdir(parents=True, exist_ok=True)
-        Path(report + ".txt").write_text(text + "\n")
-        Path(report + ".json").write_text(json.dumps(data, indent=2) + "\n")
     print(json.dumps(data, indent=2) if as_json else text)
+    if report:
+        try:
+            Path(report).parent.mkdir(parents=True, exist_ok=True)
+            _write_atomically(Path(report + ".txt"), text + "\n")
+            _write_atomically(Path(report + ".json"), json.dumps(data, indent=2) + "\n")
+        except OSError as e:
+            print(f"flexion: --report: cannot write {report}.txt and {report}.json "
+                  f"({e.strerror or e}); the table above is complete", file=sys.stderr)
+            return 4
     return 0 if data["all_ok"] else 1
+
+
+def _write_atomically(path: Path, text: str) -> None:
+    """Write a file so that a reader sees the old or the new content, never a partial one."""
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
 
 
 if __name__ == "__main__":

@@ -118,11 +118,28 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
     screws = [_joint_screw(file, f"joints[{k}]", t, value, fld) for k, t in enumerate(trees)]
     if any(f is not None for f in frames):
         screws = _spatial_from_body_fixed(file, frames, betweens, screws, value, fld)
+    _check_connected(file, betweens)
     expect = _expectation(file, expect_raw, cone_trees)
     inputs, output, ground = _kinematics(file, data.get("kinematics"), names, betweens)
     return Linkage(file, name, tuple(names), tuple(screws), tuple(betweens), fld, values, expect,
                    data.get("source", ""), data.get("description", ""), inputs, output, ground,
                    params)
+
+
+def _check_connected(file: str, betweens: list[tuple[str, str]]) -> None:
+    """The joints must connect all bodies (union-find over the pairs ``between``)."""
+    parent: dict[str, str] = {}
+
+    def root(b: str) -> str:
+        while parent.setdefault(b, b) != b:
+            parent[b] = parent[parent[b]]
+            b = parent[b]
+        return b
+
+    for a, b in betweens:
+        parent[root(a)] = root(b)
+    if len({root(b) for b in list(parent)}) > 1:
+        raise _fail(file, "joints", "the bodies do not form one connected linkage")
 
 
 def _joint_entry(file: str, k: int, jt: Any, params: tuple[str, ...]) -> dict[str, Any]:

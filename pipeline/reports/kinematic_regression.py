@@ -11,7 +11,6 @@ stable").  Files with symbolic parameters are analysed up to their highest publi
 
 from __future__ import annotations
 
-import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable
@@ -22,6 +21,7 @@ from pipeline.cspaces.model import ConstraintSpace
 from pipeline.errors import DefinitionError
 from pipeline.io.cspace_file import is_cspace_data
 from pipeline.io.definition import model_from_dict
+from pipeline.io.values import read_toml
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult, Verdict
 from pipeline.linkages.model import SINGULARITY_FLAGS
 from pipeline.reports.published_cones import same_component_sets
@@ -82,8 +82,8 @@ def kinematic_reference_files(root: str | Path) -> list[Path]:
     out = []
     for path in sorted(Path(root).rglob("*.toml")):
         try:
-            data = tomllib.loads(path.read_text())
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError):
+            data = read_toml(path)
+        except DefinitionError:
             continue  # the framework part reports unreadable files
         if "expect" in data and ("joints" in data or is_cspace_data(data)):
             out.append(path)
@@ -106,7 +106,7 @@ def _value(res: LinkageResult, key: str) -> tuple[Any, str]:
 def check_kinematic_file(path: Path, timeout: float = 300.0) -> KinematicRow:
     """Analyse one file and compare every published value (module docstring)."""
     try:
-        data = tomllib.loads(path.read_text())
+        data = read_toml(path)
         model = model_from_dict(data, str(path))
         if isinstance(model, ConstraintSpace):
             cones, flags = [], ("c_space_singularity", "kinematic_singularity")

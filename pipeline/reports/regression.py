@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import sys
-import tomllib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -12,6 +11,7 @@ from typing import Any, Callable
 from pipeline.api import flexion_order
 from pipeline.errors import DefinitionError
 from pipeline.io.framework_file import load_framework
+from pipeline.io.values import read_toml
 from pipeline.methods.registry import METHODS
 from pipeline.methods.results import FlexionResult
 from pipeline.reports.text import answer_text, table
@@ -58,9 +58,9 @@ def reference_files(root: str | Path) -> list[Path]:
     out = []
     for path in sorted(Path(root).rglob("*.toml")):
         try:
-            data = tomllib.loads(path.read_text())
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError):
-            out.append(path)  # reported as INVALID by run_regression
+            data = read_toml(path)
+        except DefinitionError:
+            out.append(path)  # not readable (or a folder): reported as INVALID by run_regression
             continue
         if "expect" in data and "joints" not in data and "variables" not in data:
             out.append(path)  # linkage and constraint files: pipeline.reports.kinematic_regression
@@ -79,12 +79,12 @@ def run_regression(root: str | Path, methods: tuple[str, ...] = METHODS, timeout
             progress(f"[{i}/{len(files)}] {path}")
         try:
             fw = load_framework(path)
+            result = flexion_order(fw, methods, timeout)
         except DefinitionError as e:
             rows.append(RegressionRow(str(path), path.stem, None, "", None, str(e)))
             continue
         exp = fw.expect
-        rows.append(RegressionRow(str(path), fw.name, exp.flexion_order, exp.source,
-                                  flexion_order(fw, methods, timeout)))
+        rows.append(RegressionRow(str(path), fw.name, exp.flexion_order, exp.source, result))
     return rows
 
 

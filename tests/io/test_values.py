@@ -10,6 +10,7 @@ import pytest
 from pipeline.algebra.expr import rational_value
 from pipeline.errors import DefinitionError
 from pipeline.io.values import check_header, coordinate_tree, is_name, polynomial_tree
+from tests.conftest import REPO
 
 
 @pytest.mark.parametrize("value, expected", [
@@ -97,3 +98,16 @@ def test_a_byte_order_mark_is_not_content(tmp_path, run_cli):
     path.write_bytes(b"\xef\xbb\xbf" + (TRI + "A = [0, 0]\nB = [1, 0]\n").encode())
     code, out, err = run_cli("order", path, "--method", "dual")
     assert code == 0 and err == ""
+
+
+def test_several_files_are_all_checked_before_any_is_computed(run_cli, write_toml, monkeypatch):
+    # the second file is bad: nothing reaches a CAS, one message, status 2
+    def forbidden(*args, **kwargs):
+        raise AssertionError("a CAS ran although a file is bad")
+    monkeypatch.setattr("pipeline.backends.runner.run_script", forbidden)
+    good = write_toml(TRI + "A = [0, 0]\nB = [1, 0]\n", "good.toml")
+    bad = write_toml(TRI + "A = [0, 0]\nB = [nan, 0]\n", "bad.toml")
+    code, out, err = run_cli("order", good, bad, "--method", "local")
+    assert code == 2 and out == "" and "bad.toml: points.B[0]" in err and err.count("\n") == 1
+    code, out, err = run_cli("linkage", REPO / "data" / "linkages" / "planar_4bar.toml", good)
+    assert code == 2 and out == "" and "good.toml: a framework file" in err

@@ -5,6 +5,7 @@ keys of the same things (schema, kind, file, name, status, field, unknowns)."""
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import jsonschema
 import pytest
@@ -111,3 +112,24 @@ def test_order_json_of_approximate_input(run_cli, write_toml):
     obj = json.loads(out)
     _validate(obj, "order")
     assert obj["methods"]["local"]["status"] == "not-applicable"
+
+
+@needs_singular
+def test_regress_reports_bad_files_as_invalid_rows_and_goes_on(run_cli, tmp_path):
+    (tmp_path / "folder.toml").mkdir()
+    (tmp_path / "syntax.toml").write_text("name = \n")
+    (tmp_path / "nan.toml").write_text((DATA / "triangle.toml").read_text().replace(
+        "[points]", "[points]\nZ = [nan, 0]"))
+    (tmp_path / "huge.toml").write_text("x = " + "1" * 5000 + "\n")
+    (tmp_path / "triangle.toml").write_text((DATA / "triangle.toml").read_text())
+    blocked = tmp_path / "a-file"
+    blocked.write_text("")
+    code, out, err = run_cli("regress", tmp_path, "--method", "local", "--json",
+                             "--report", blocked / "report")
+    obj = json.loads(out)
+    status = {Path(r["file"]).name: r["status"] for r in obj["rows"]}
+    assert status == {"folder.toml": "INVALID", "syntax.toml": "INVALID", "nan.toml": "INVALID",
+                      "huge.toml": "INVALID", "triangle.toml": "ok"}
+    assert all(r["error"] for r in obj["rows"] if r["status"] == "INVALID")
+    problems = [line for line in err.splitlines() if not line.startswith("[")]  # not progress
+    assert code == 4 and len(problems) == 1 and "--report: cannot write" in problems[0]
