@@ -105,7 +105,7 @@ from typing import Sequence
 import numpy as np
 
 from pipeline.backends import phc
-from pipeline.backends.runner import CasError
+from pipeline.backends.runner import CasError, CasTimeout
 from pipeline.systems.floatsystem import FloatPoly, FloatSystem
 
 GAP = 10.0
@@ -213,6 +213,14 @@ def _error_status(e: Exception) -> str:
     return e.kind if isinstance(e, CasError) else "bad-input"
 
 
+def _left(deadline: float) -> float:
+    """The seconds left before ``deadline`` for the next solve; none left is a time-out."""
+    left = deadline - time.perf_counter()
+    if left <= 0.05:
+        raise CasTimeout(phc.NAME, "the time limit was used up before this solve")
+    return left
+
+
 # --------------------------------------------------------------------------- (a) counting
 
 @dataclass(frozen=True)
@@ -281,7 +289,7 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
                        method: str = "projective") -> PerturbationCount:
     """Count the endpoints of the perturbed system that converge to X (module docstring).
 
-    ``timeout`` applies to every single solve.  Long on purpose: the decision (a count stable
+    ``timeout`` bounds all the solves together (each gets what is left).  Long on purpose: the decision (a count stable
     over every eps and seed, with its shrink exponent) reads the runs of all the seeds
     together; each solve is :func:`_perturbed_run`.
     """
@@ -325,8 +333,9 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
         seed_runs: list[tuple[float, np.ndarray, PerturbationRun]] = []
         for eps in eps_used:
             try:
-                d, run, result.version = _perturbed_run(fs, eps, seed, scales, u, timeout,
-                                                        gap, mu_max, tasks, method)
+                d, run, result.version = _perturbed_run(fs, eps, seed, scales, u,
+                                                        start + timeout, gap, mu_max, tasks,
+                                                        method)
             except (CasError, ValueError) as e:
                 return done(_error_status(e), f"eps={eps:.0e} seed={seed}: {e}")
             seed_runs.append((eps, d, run))
@@ -389,7 +398,7 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
 
 
 def _perturbed_run(fs: FloatSystem, eps: float, seed: int, scales: np.ndarray, u: np.ndarray,
-                   timeout: float, gap: float, mu_max: int, tasks: int, method: str
+                   deadline: float, gap: float, mu_max: int, tasks: int, method: str
                    ) -> tuple[np.ndarray, PerturbationRun, str]:
     """Solve ``f_j + eps * s_j * u_j = 0`` (the perturbable equations only) and return the
     sorted distances |z - X| / rx of the finite endpoints, the run (cluster candidates within
@@ -402,7 +411,7 @@ def _perturbed_run(fs: FloatSystem, eps: float, seed: int, scales: np.ndarray, u
             key = (0,) * m
             q[key] = q.get(key, 0j) + eps * scales[j] * u[j]
         polys.append(q)
-    r = phc.solve(polys, m, timeout=timeout, seed=seed, tasks=tasks, method=method)
+    r = phc.solve(polys, m, timeout=_left(deadline), seed=seed, tasks=tasks, method=method)
     cap = min(0.5, 2 * eps ** (1 / mu_max))
     kinds = r.kinds(rx)
     d = np.sort([np.linalg.norm(e.z - fs.point) / rx for e in r.finite(rx)])
@@ -570,7 +579,9 @@ def _hyperplane(vec: np.ndarray, x: np.ndarray) -> FloatPoly:
 def _run_slices(fs: FloatSystem, ts: Sequence[float], c: np.ndarray, seed: int,
                 timeout: float, tasks: int, near_factor: float, eta_tol: float,
                 result: SliceResult, real: bool) -> bool:
-    """Solve the sliced system for every t; append rows to ``result``; False on error."""
+    """Solve the sliced system for every t (``timeout`` bounds them together); append rows
+    to ``result``; False on error."""
+    deadline = time.perf_counter() + timeout
     rng = np.random.default_rng(seed)
     rx = point_scale(fs)
     slicer = _Slicer(fs, c, rng)
@@ -578,7 +589,7 @@ def _run_slices(fs: FloatSystem, ts: Sequence[float], c: np.ndarray, seed: int,
                            "Newton in z - X")
     for t in ts:
         try:
-            r = phc.solve(slicer.system(t), fs.m, timeout=timeout, seed=seed, tasks=tasks)
+            r = phc.solve(slicer.system(t), fs.m, timeout=_left(deadline), seed=seed, tasks=tasks)
         except (CasError, ValueError) as e:
             result.status, result.message = _error_status(e), f"t={t:+.0e}: {e}"
             result.evidence.append(result.message)

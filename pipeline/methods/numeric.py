@@ -22,7 +22,7 @@ import time
 from pipeline.methods.dual_space import local_multiplicity
 from pipeline.methods.homotopy import local_dimension_test, perturbation_count, real_branch_check
 from pipeline.methods.results import MethodResult
-from pipeline.systems.floatsystem import float_system
+from pipeline.systems.floatsystem import OutOfDoubleRange, float_system
 from pipeline.systems.polysystem import PolySystem
 
 REAL_BRANCH_WORDS = {"real-flex": "real flex", "complex-only": "complex only",
@@ -32,14 +32,21 @@ REAL_BRANCH_WORDS = {"real-flex": "real flex", "complex-only": "complex only",
 def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
     """Perturbation count; local dimension test and real-branch check for a curve through X."""
     start = time.perf_counter()
-    fs = float_system(system)
+    try:
+        fs = float_system(system)
+    except OutOfDoubleRange as e:
+        return MethodResult("numeric", "PHCpack", status="not-applicable", message=str(e))
     evidence: list[str] = []
     # at most 15 solves: 6 for the perturbation count (3 eps x 2 seeds), 3 for the local
-    # dimension test, 6 for the real-branch check (3 deltas x 2 signs); the limit is per solve
-    per_solve = max(2.0, timeout / 15)
+    # dimension test, 6 for the real-branch check (3 deltas x 2 signs).  The limit is the
+    # method's, not a share per solve: each step gets all the time that is left, so the
+    # answer does not depend on the machine's load unless the whole limit is used up (and
+    # then the evidence says which solve it stopped)
+    deadline = start + timeout
+    left = lambda: max(0.0, deadline - time.perf_counter())  # noqa: E731
     count = None
     if len(fs.polys) == fs.m:
-        count = perturbation_count(fs, timeout=per_solve)
+        count = perturbation_count(fs, timeout=left())
         evidence += [f"perturbation count: {e}" for e in count.evidence]
         backend = count.version
         if count.status == "ok" and count.count:
@@ -54,18 +61,18 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
         evidence.append(f"perturbation count: not run ({len(fs.polys)} equations for {fs.m} "
                         "unknowns: the system is not square, so X cannot be isolated in a "
                         "square perturbation; a count could not decide infinity anyway)")
-    dim = local_dimension_test(fs, timeout=per_solve)
+    dim = local_dimension_test(fs, timeout=left())
     evidence += [f"local dimension: {e}" for e in dim.evidence]
     backend = f"PHCpack {dim.version}".strip()
     seconds = time.perf_counter() - start
     if dim.status == "positive-dimensional":
-        real = real_branch_check(fs, timeout=per_solve)
+        real = real_branch_check(fs, timeout=left())
         evidence += [f"real branch: {e}" for e in real.evidence]
         result = MethodResult("numeric", backend, infinite=True, local_dimension=None,
                               seconds=time.perf_counter() - start, evidence=evidence,
                               real_branch=REAL_BRANCH_WORDS.get(real.status, "not decided"))
         return result
-    status = "not-decided"
+    status = "timeout" if dim.status == "timeout" else "not-decided"
     why = (f"the perturbation count gave {count.status}" if count else "no perturbation count")
     return MethodResult("numeric", backend, status=status, seconds=seconds, evidence=evidence,
                         message=f"{why}, and the local dimension test says {dim.status}"
@@ -74,7 +81,10 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
 
 def dual_method(system: PolySystem, timeout: float) -> MethodResult:
     """Numerical local multiplicity by the dual space, with the Hilbert function."""
-    fs = float_system(system)
+    try:
+        fs = float_system(system)
+    except OutOfDoubleRange as e:
+        return MethodResult("dual", "numpy", status="not-applicable", message=str(e))
     res = local_multiplicity(fs.polys, fs.point, fs.accuracy, timeout=min(timeout, 60.0))
     evidence = [f"tolerance {res.tolerance:.3g} (from the data accuracy {fs.accuracy:.2g}), "
                 f"smallest gap {res.gap:.3g}"] + list(res.evidence)

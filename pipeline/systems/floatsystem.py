@@ -17,6 +17,7 @@ the file's stated accuracy for approximate coordinates.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -48,20 +49,40 @@ class FloatSystem:
         return len(self.point)
 
 
+class OutOfDoubleRange(ValueError):
+    """A coefficient or a coordinate of the system is beyond double precision (its absolute
+    value above about 1.8e308, or its float image not finite): the numerical methods cannot
+    run on it."""
+
+
+def _double(field_element: Poly, system: PolySystem, what: str) -> complex:
+    try:
+        v = system.field.approx_value(field_element)
+    except OverflowError:
+        v = math.inf
+    if not math.isfinite(v):
+        raise OutOfDoubleRange(f"{what} is beyond the range of double precision (|x| > 1e308): "
+                               "the numerical methods cannot represent the system")
+    return complex(v)
+
+
 def _float_poly(p: Poly, system: PolySystem) -> FloatPoly:
-    """Coefficients of ``p`` in ``z_1..z_m`` with ``a`` evaluated (see :class:`FloatSystem`)."""
-    out: FloatPoly = {}
-    a = system.field.approx
+    """Coefficients of ``p`` in ``z_1..z_m`` with ``a`` evaluated (see :class:`FloatSystem`):
+    the coefficient of each monomial in z is a field element, evaluated as one
+    (:meth:`~pipeline.algebra.field.NumberField.approx_value`, exact up to the final
+    rounding)."""
+    parts: dict[tuple[int, ...], dict[tuple[int, ...], object]] = {}
     for e, c in p.terms.items():
-        key = e[1:]
-        out[key] = out.get(key, 0j) + complex(float(c) * a ** e[0])
+        parts.setdefault(e[1:], {})[(e[0],)] = c
+    out = {key: _double(Poly(1, terms), system, "a coefficient") for key, terms in parts.items()}
     return {k: v for k, v in out.items() if v != 0}
 
 
 def float_system(system: PolySystem) -> FloatSystem:
-    """The floating-point image of ``system`` (see :class:`FloatSystem`)."""
+    """The floating-point image of ``system`` (see :class:`FloatSystem`); raises
+    :class:`OutOfDoubleRange` when it does not exist."""
     polys = tuple(_float_poly(f, system) for f in system.equations)
-    point = np.array([complex(system.field.approx_value(_field_part(x))) for x in system.point])
+    point = np.array([_double(_field_part(x), system, "a coordinate of X") for x in system.point])
     perturbable = tuple(j < system.constraint_count for j in range(len(polys)))
     accuracy = ROUNDING if system.accuracy is None else max(ROUNDING, float(system.accuracy))
     return FloatSystem(polys, point, perturbable, accuracy)

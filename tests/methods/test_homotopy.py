@@ -215,3 +215,32 @@ def test_double_watt_free_moves_in_the_real_plane():
     assert expect.flexion_order == "inf"
     assert local_dimension_test(fs, timeout=120).status == "positive-dimensional"
     assert real_branch_check(fs, (1e-2, 1e-3), timeout=120).status == "real-flex"
+
+
+@pytest.mark.parametrize("limit", [1.0, 3.0])
+def test_the_numeric_method_keeps_its_time_limit(run_cli, limit):
+    # the double Watt needs about 5 s: the whole method stays within its limit (plus the
+    # start of one worker), and the evidence says where the limit stopped it
+    import json
+    import time
+
+    start = time.perf_counter()
+    code, out, _ = run_cli("order", DATA / "double_watt_guided.toml", "--method", "numeric",
+                           "--timeout", str(limit), "--json")
+    assert time.perf_counter() - start < limit + 2.0
+    m = json.loads(out)["methods"]["numeric"]
+    assert m["status"] == "timeout" and "time limit" in m["message"]
+
+
+def test_a_system_beyond_double_precision_is_not_applicable(run_cli, write_toml):
+    # C is 1e300 from A: the bar A-C has the constant term -1e600, not a double
+    path = write_toml('name = "far"\ndimension = 2\naccuracy = "1e-9"\n'
+                      'bars = [["A", "B"], ["B", "C"], ["A", "C"]]\npinned = ["A", "B"]\n'
+                      "[points]\nA = [0.0, 0.0]\nB = [1.0, 0.0]\nC = [1e300, 1.0]\n")
+    import json
+    code, out, _ = run_cli("order", path, "--method", "all", "--json")
+    methods = json.loads(out)["methods"]
+    assert code == 3
+    for name in ("numeric", "dual"):
+        assert methods[name]["status"] == "not-applicable"
+        assert "beyond the range of double precision" in methods[name]["message"]
