@@ -111,6 +111,8 @@ def check_header(file: str, data: dict[str, Any], allowed: set[str]) -> str:
     for key in ("source", "description"):
         if key in data and not isinstance(data[key], str):
             raise _fail(file, key, "must be a string")
+        if key in data and not all(c.isprintable() or c in "\n\t" for c in data[key]):
+            raise _fail(file, key, "contains control characters (a terminal escape)")
     return name
 
 

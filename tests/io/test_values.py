@@ -111,3 +111,9 @@ def test_several_files_are_all_checked_before_any_is_computed(run_cli, write_tom
     assert code == 2 and out == "" and "bad.toml: points.B[0]" in err and err.count("\n") == 1
     code, out, err = run_cli("linkage", REPO / "data" / "linkages" / "planar_4bar.toml", good)
     assert code == 2 and out == "" and "good.toml: a framework file" in err
+
+
+def test_terminal_escapes_in_source_are_refused(run_cli, write_toml):
+    code, out, err = run_cli("order", write_toml(TRI.replace('name = "t"', 'name = "t"\nsource = "x\\u001b[2J"')
+                                                 + "A = [0, 0]\nB = [1, 0]\n"))
+    assert code == 2 and "source: contains control characters" in err
