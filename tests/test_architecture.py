@@ -15,7 +15,7 @@ LAYERS = [
     {"errors"},
     {"algebra"},
     {"systems"},
-    {"frameworks", "linkages", "cspaces"},
+    {"frameworks", "linkages", "cspaces", "manipulators"},
     {"io"},
     {"backends"},
     {"methods", "kinematics"},

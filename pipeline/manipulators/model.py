@@ -1,0 +1,24 @@
+"""The model of a planar 3-RPR manipulator: three base points ``M_i = (A_i, B_i)`` in the fixed
+frame, three platform points ``m_i = (a_i, b_i)`` in the moving frame, exact coordinates in Q
+or a number field (``docs/background.md``, "3-RPR manipulators").  Leg i joins M_i and m_i;
+its length r_i is the prismatic joint's value."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from pipeline.algebra.field import Field
+from pipeline.algebra.poly import Poly
+
+Point = tuple[Poly, Poly]  # two field elements
+
+
+@dataclass(frozen=True)
+class Manipulator:
+    """``base[i] = M_i``, ``platform[i] = m_i`` (i = 0, 1, 2), field elements in ``field``."""
+
+    file: str
+    name: str
+    base: tuple[Point, Point, Point]
+    platform: tuple[Point, Point, Point]
+    field: Field

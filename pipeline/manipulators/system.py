@@ -1,0 +1,82 @@
+"""The bar-plate constraint system of a 3-RPR manipulator in Blaschke–Grünwald parameters
+``(q0 : q1 : q2 : q3)`` and its shakiness polynomial.
+
+Seed 001 ("3-RPR manipulator as bar-plate framework", after Husty and Gosselin 2008; the
+seed is a talk transcript, see docs/sources.md): the platform point m_i = (a_i, b_i) lies
+on the circle of radius r_i about the base point M_i = (A_i, B_i) iff
+
+    c_i = 2 A_i a_i q1^2 - 2 A_i a_i q0^2 + 4 A_i b_i q0 q1 - 4 B_i a_i q0 q1 - 2 B_i b_i q0^2
+          + 2 B_i b_i q1^2 + (a_i^2 + b_i^2)(q0^2 + q1^2) - 4 A_i q0 q3 - 4 A_i q1 q2
+          + 4 B_i q0 q2 - 4 B_i q1 q3 + 4 a_i q0 q3 - 4 a_i q1 q2 - 4 b_i q0 q2 - 4 b_i q1 q3
+          + A_i^2 + B_i^2 + 4 q2^2 + 4 q3^2 - r_i^2 = 0,
+
+and the realizations are the solutions of c_1 = c_2 = c_3 = c_4 = 0 with
+c_4 = q0^2 + q1^2 - 1.  The first shakiness variety V_1 is the zero set of
+s = det(grad c_1, ..., grad c_4) (gradients in q0..q3), which does not depend on the r_i.
+"""
+
+from __future__ import annotations
+
+from itertools import permutations
+from typing import Sequence
+
+from pipeline.algebra.poly import Poly
+from pipeline.algebra.ring import PolyRing
+from pipeline.manipulators.model import Manipulator
+
+UNKNOWNS = ("q0", "q1", "q2", "q3")
+
+
+def bar_plate_ring(man: Manipulator) -> PolyRing:
+    """``field[q0, q1, q2, q3]``."""
+    return PolyRing(man.field, UNKNOWNS)
+
+
+def circle_constraint(ring: PolyRing, base: Sequence[Poly], platform: Sequence[Poly],
+                      radius2: Poly) -> Poly:
+    """``c_i`` of the module docstring for ``M_i = base``, ``m_i = platform`` and
+    ``r_i^2 = radius2`` (field elements)."""
+    q0, q1, q2, q3 = ring.gens
+    A, B = (ring.from_field(x) for x in base)
+    a, b = (ring.from_field(x) for x in platform)
+    c = (2 * A * a * q1 ** 2 - 2 * A * a * q0 ** 2 + 4 * A * b * q0 * q1 - 4 * B * a * q0 * q1
+         - 2 * B * b * q0 ** 2 + 2 * B * b * q1 ** 2 + (a * a + b * b) * (q0 ** 2 + q1 ** 2)
+         - 4 * A * q0 * q3 - 4 * A * q1 * q2 + 4 * B * q0 * q2 - 4 * B * q1 * q3
+         + 4 * a * q0 * q3 - 4 * a * q1 * q2 - 4 * b * q0 * q2 - 4 * b * q1 * q3
+         + A * A + B * B + 4 * q2 ** 2 + 4 * q3 ** 2 - ring.from_field(radius2))
+    return ring.reduce(c)
+
+
+def bar_plate_equations(man: Manipulator, legs2: Sequence[Poly]) -> list[Poly]:
+    """``c_1, c_2, c_3, c_4`` for the squared leg lengths ``legs2`` (field elements)."""
+    ring = bar_plate_ring(man)
+    q0, q1, _, _ = ring.gens
+    cs = [circle_constraint(ring, man.base[i], man.platform[i], legs2[i]) for i in range(3)]
+    return cs + [q0 ** 2 + q1 ** 2 - 1]
+
+
+def determinant(rows: Sequence[Sequence[Poly]], ring: PolyRing) -> Poly:
+    """The determinant of a small square matrix of ring elements (Leibniz's formula: 24
+    products for the 4 x 4 matrices used here)."""
+    n = len(rows)
+    total = ring.zero()
+    for perm in permutations(range(n)):
+        sign = 1
+        for i in range(n):
+            for j in range(i + 1, n):
+                if perm[i] > perm[j]:
+                    sign = -sign
+        term = ring.const(sign)
+        for i, j in enumerate(perm):
+            term = term * rows[i][j]
+        total = total + term
+    return ring.reduce(total)
+
+
+def shakiness_polynomial(man: Manipulator) -> Poly:
+    """``s = det(grad c_1, ..., grad c_4)`` (module docstring): a quartic form in q0..q3,
+    independent of the leg lengths (computed with r_i = 0)."""
+    ring = bar_plate_ring(man)
+    zero = ring.to_field(ring.zero())
+    cs = bar_plate_equations(man, [zero] * 3)
+    return determinant([[ring.derivative(c, j) for j in range(4)] for c in cs], ring)
