@@ -17,9 +17,11 @@ s = det(grad c_1, ..., grad c_4) (gradients in q0..q3), which does not depend on
 
 from __future__ import annotations
 
+from fractions import Fraction
 from itertools import permutations
 from typing import Sequence
 
+from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
 from pipeline.algebra.ring import PolyRing
 from pipeline.manipulators.model import Manipulator
@@ -80,3 +82,19 @@ def shakiness_polynomial(man: Manipulator) -> Poly:
     zero = ring.to_field(ring.zero())
     cs = bar_plate_equations(man, [zero] * 3)
     return determinant([[ring.derivative(c, j) for j in range(4)] for c in cs], ring)
+
+
+def pose_parameters(cos_half: Poly, sin_half: Poly, tx: Poly, ty: Poly,
+                    field: Field | None = None) -> tuple[Poly, Poly, Poly, Poly]:
+    """The Blaschke–Grünwald parameters (q0, q1, q2, q3) with q0^2 + q1^2 = 1 of the pose that
+    turns the moving frame by the angle phi (cos(phi/2) = ``cos_half``, sin(phi/2) =
+    ``sin_half``) and then translates it by t = (tx, ty): q0 = cos(phi/2), q1 = sin(phi/2),
+    q2 = (q1 tx - q0 ty)/2, q3 = (q0 tx + q1 ty)/2.  This is the parametrisation under which
+    c_i = |R(phi) m_i + t - M_i|^2 - r_i^2 on c_4 = 0 (cos phi = q0^2 - q1^2,
+    sin phi = 2 q0 q1, t = (2(q0 q3 + q1 q2), 2(q1 q3 - q0 q2))); field elements in, field
+    elements out (reduced in ``field`` if given)."""
+    q0, q1 = cos_half, sin_half
+    q2 = (q1 * tx - q0 * ty).scale(Fraction(1, 2))
+    q3 = (q0 * tx + q1 * ty).scale(Fraction(1, 2))
+    out = (q0, q1, q2, q3)
+    return tuple(field.reduce(x) for x in out) if field is not None else out
