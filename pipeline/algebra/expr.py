@@ -97,7 +97,10 @@ class _Frame:
 
 def _parse_tokens(toks: list[tuple[str, str]]) -> Node:
     """Operator precedence without recursion: an explicit stack of :class:`_Frame`, so the
-    length of a sum, a product or a chain of signs is not limited by Python's stack."""
+    length of a sum, a product or a chain of signs is not limited by Python's stack.  One
+    loop over the tokens on purpose (a little over 60 lines): its two states (expecting an
+    operand or an operator) share the frame stack and the position, which helper functions
+    would have to pass back and forth."""
     stack = [_Frame("top")]
     i, operand = 0, True     # operand: the next token must start a factor
     while i < len(toks):
