@@ -28,6 +28,8 @@ from pipeline.io.values import is_name
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult
 from pipeline.linkages.model import Linkage
 from pipeline.linkages.system import NotAlgebraic, linkage_system
+from pipeline.manipulators.model import Manipulator
+from pipeline.manipulators.system import manipulator_system
 from pipeline.methods.registry import flexion_order_of_system, methods_named
 from pipeline.methods.results import FlexionResult
 from pipeline.systems.polysystem import PolySystem
@@ -146,9 +148,12 @@ def framework(graph: Any, positions: Mapping[Any, Sequence[Number]], *,
 def polynomial_system(model: Model) -> PolySystem:
     """The exact polynomial system of a model at its point X: distance equations and guidance
     for a framework, the loop closures in the polynomial form for a linkage, the equations of a
-    constraint-equation file."""
+    constraint-equation file, the bar-plate equations c_1..c_4 of a 3-RPR manipulator at its
+    pose."""
     if isinstance(model, Framework):
         return framework_system(model)
+    if isinstance(model, Manipulator):
+        return manipulator_system(model)
     if isinstance(model, ConstraintSpace):
         return cspace_system(model)
     if isinstance(model, Linkage):
@@ -157,8 +162,8 @@ def polynomial_system(model: Model) -> PolySystem:
         except NotAlgebraic as e:
             raise DefinitionError(model.file, "joints",
                                   f"flexion order needs a polynomial form: {e}") from None
-    raise TypeError(f"model: expected a Framework, Linkage or ConstraintSpace, got "
-                    f"{type(model).__name__}")
+    raise TypeError(f"model: expected a Framework, Linkage, ConstraintSpace or Manipulator, "
+                    f"got {type(model).__name__}")
 
 
 def _model(model_or_path: Model | str | Path) -> Model:
@@ -173,7 +178,8 @@ def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str
     timeout = checked_timeout(timeout)
     model = _model(model_or_path)
     kind = ("constraints" if isinstance(model, ConstraintSpace) else
-            "linkage" if isinstance(model, Linkage) else "framework")
+            "linkage" if isinstance(model, Linkage) else
+            "manipulator" if isinstance(model, Manipulator) else "framework")
     return flexion_order_of_system(model.file, model.name, polynomial_system(model),
                                    methods_named(methods), timeout, kind)
 

@@ -15,10 +15,16 @@ Point = tuple[Poly, Poly]  # two field elements
 
 @dataclass(frozen=True)
 class Manipulator:
-    """``base[i] = M_i``, ``platform[i] = m_i`` (i = 0, 1, 2), field elements in ``field``."""
+    """``base[i] = M_i``, ``platform[i] = m_i`` (i = 0, 1, 2), field elements in ``field``;
+    ``pose`` the Blaschke–Grünwald parameters (q0, q1, q2, q3) of a configuration with
+    q0^2 + q1^2 = 1 (or None), ``legs2`` the squared leg lengths r_i^2 there."""
 
     file: str
     name: str
     base: tuple[Point, Point, Point]
     platform: tuple[Point, Point, Point]
     field: Field
+    pose: tuple[Poly, Poly, Poly, Poly] | None = None
+    legs2: tuple[Poly, Poly, Poly] | None = None
+    source: str = ""
+    description: str = ""

@@ -25,6 +25,7 @@ from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
 from pipeline.algebra.ring import PolyRing
 from pipeline.manipulators.model import Manipulator
+from pipeline.systems.polysystem import PolySystem
 
 UNKNOWNS = ("q0", "q1", "q2", "q3")
 
@@ -98,3 +99,17 @@ def pose_parameters(cos_half: Poly, sin_half: Poly, tx: Poly, ty: Poly,
     q3 = (q0 * tx + q1 * ty).scale(Fraction(1, 2))
     out = (q0, q1, q2, q3)
     return tuple(field.reduce(x) for x in out) if field is not None else out
+
+
+def manipulator_system(man: Manipulator) -> PolySystem:
+    """c_1 = c_2 = c_3 = c_4 = 0 (module docstring) in the unknowns q0..q3 at the pose, the
+    leg lengths those of the pose: the flexion order of the pose among the realizations
+    (the direct kinematics solutions, at most 6)."""
+    if man.pose is None or man.legs2 is None:
+        raise ValueError("manipulator: a pose is needed for the constraint system")
+    ring = bar_plate_ring(man)
+    equations = tuple(bar_plate_equations(man, list(man.legs2)))
+    point = tuple(ring.from_field(x) for x in man.pose)
+    return PolySystem(equations, point, man.field, UNKNOWNS,
+                      ("leg 1 (c_1)", "leg 2 (c_2)", "leg 3 (c_3)", "q0^2 + q1^2 = 1 (c_4)"),
+                      "none: Blaschke-Grünwald parameters of the platform, normalised by c_4")

@@ -4,10 +4,13 @@ from __future__ import annotations
 
 from fractions import Fraction
 
+import pytest
+
 from pipeline.algebra.field import QQ
 from pipeline.algebra.poly import Poly
 from pipeline.manipulators.model import Manipulator
 from pipeline.manipulators.system import bar_plate_ring, shakiness_polynomial
+from tests.conftest import needs_singular
 
 
 def _point(x, y):
@@ -52,3 +55,50 @@ def test_a_pose_built_from_geometry_satisfies_the_bar_plate_equations():
     # a different translation violates them
     q_wrong = pose_parameters(*(Poly.const(1, v) for v in (Fraction(3, 5), Fraction(4, 5), 1, 2)))
     assert not all(ring.evaluate(f, list(q_wrong)).is_zero() for f in bar_plate_equations(man, legs2))
+
+
+SEED = ('name = "seed 001 design"\nsource = "seed 001, 3-RPR manipulator as bar-plate framework"\n'
+        "base = [[0, 0], [3, 0], [1, 3]]\nplatform = [[0, 0], [1, 0], [2, 1]]\n")
+
+
+@needs_singular
+def test_a_generic_pose_is_a_simple_realization(run_cli, write_toml):
+    # s(pose) != 0 means the Jacobian (grad c_1..grad c_4) is invertible there, so the pose
+    # is a simple solution (inverse function theorem): multiplicity 1, flexion order 0
+    import json
+
+    from pipeline.api import load
+    from pipeline.manipulators.system import shakiness_polynomial
+
+    path = write_toml(SEED + 'pose = ["3/5", "4/5", "-1/2", "7/5"]\n')
+    man = load(path)
+    ring = bar_plate_ring(man)
+    assert not ring.evaluate(shakiness_polynomial(man), list(man.pose)).is_zero()
+    code, out, _ = run_cli("order", path, "--method", "exact", "--json")
+    obj = json.loads(out)
+    assert code == 0 and obj["kind"] == "manipulator" and obj["flexion_order"] == 0
+    assert obj["unknowns"] == ["q0", "q1", "q2", "q3"]
+
+
+@needs_singular
+def test_a_pose_on_the_shakiness_variety_is_multiple(run_cli, write_toml):
+    # (1 : 0 : -1 : 0): with q0 = 1, q1 = 0 the seed's s is 5 q2 (1 + q2), zero at q2 = -1:
+    # the Jacobian is singular, so the multiplicity is at least 2; the exact methods agree
+    import json
+
+    path = write_toml(SEED + "pose = [1, 0, -1, 0]\n")
+    code, out, _ = run_cli("order", path, "--method", "exact", "--json")
+    obj = json.loads(out)
+    answers = {m: r["multiplicity"] for m, r in obj["methods"].items() if r["status"] == "ok"}
+    assert code == 0 and obj["agree"] and answers and min(answers.values()) >= 2
+
+
+@pytest.mark.parametrize("extra, problem", [
+    ("pose = [1, 1, 0, 0]\n", "pose: q0^2 + q1^2 must be 1"),
+    ("pose = [1, 0, 0, 0]\nlegs = [0, 2, 1]\n", "legs[2]: is not the length of leg 3"),
+    ("pose = [1, 0, 0]\n", "pose: expected a list of 4 entries"),
+    ("", "pose: missing"),
+])
+def test_bad_manipulator_files(run_cli, write_toml, extra, problem):
+    code, out, err = run_cli("order", write_toml(SEED + extra))
+    assert code == 2 and out == "" and problem in err and err.count("\n") == 1

@@ -1,0 +1,88 @@
+"""Reading and validating 3-RPR manipulator files (TOML).
+
+Keys: ``name``, ``source``, ``description``; ``base`` (three points M_i = [A_i, B_i] in the
+fixed frame), ``platform`` (three points m_i = [a_i, b_i] in the moving frame), ``pose``
+(Blaschke–Grünwald parameters [q0, q1, q2, q3] with q0^2 + q1^2 = 1 exactly), optional
+``legs`` (the leg lengths [r1, r2, r3], which must be those of the pose).  Numbers are exact
+as in framework files (integers, fractions, decimals, ``sqrt``).  See the README,
+"3-RPR manipulator files", and ``docs/background.md``, "3-RPR manipulators".
+
+>>> man = manipulator_from_dict({"name": "seed 001", "base": [[0, 0], [3, 0], [1, 3]],
+...                              "platform": [[0, 0], [1, 0], [2, 1]], "pose": [1, 0, 0, 0]})
+>>> [x.format(["a"]) for x in man.legs2]  # |m_i - M_i|^2 at the identity pose
+['0', '4', '5']
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from pipeline.algebra.expr import sqrt_nodes
+from pipeline.algebra.numberfield import radical_field
+from pipeline.errors import DefinitionError, ExpressionError
+from pipeline.io.values import check_header, coordinate_tree, field_value, read_toml
+from pipeline.manipulators.model import Manipulator
+from pipeline.manipulators.system import bar_plate_equations, bar_plate_ring
+
+TOP_KEYS = {"name", "source", "description", "base", "platform", "pose", "legs"}
+
+
+def is_manipulator_data(data: dict[str, Any]) -> bool:
+    """A manipulator file has ``base`` and ``platform``."""
+    return "base" in data or "platform" in data
+
+
+def load_manipulator(path: str | Path) -> Manipulator:
+    """Read and validate a 3-RPR manipulator file."""
+    return manipulator_from_dict(read_toml(path), str(path))
+
+
+def _list(file: str, where: str, value: Any, n: int) -> list:
+    if not isinstance(value, list) or len(value) != n:
+        raise DefinitionError(file, where, f"expected a list of {n} entries")
+    return value
+
+
+def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipulator:
+    """The model of a manipulator file's data (module docstring)."""
+    name = check_header(file, data, TOP_KEYS)
+    trees: dict[str, Any] = {}
+    for key in ("base", "platform"):
+        for i, p in enumerate(_list(file, key, data.get(key), 3)):
+            for k, v in enumerate(_list(file, f"{key}[{i}]", p, 2)):
+                trees[f"{key}[{i}][{k}]"] = coordinate_tree(file, f"{key}[{i}][{k}]", v)
+    if "pose" not in data:
+        raise DefinitionError(file, "pose", "missing: the Blaschke-Grünwald parameters "
+                                            "[q0, q1, q2, q3] of the configuration")
+    for i, v in enumerate(_list(file, "pose", data["pose"], 4)):
+        trees[f"pose[{i}]"] = coordinate_tree(file, f"pose[{i}]", v)
+    if "legs" in data:
+        for i, v in enumerate(_list(file, "legs", data["legs"], 3)):
+            trees[f"legs[{i}]"] = coordinate_tree(file, f"legs[{i}]", v)
+    try:
+        fld, radicals = radical_field([n for t in trees.values() for n in sqrt_nodes(t)], 1)
+    except ExpressionError as e:
+        raise DefinitionError(file, "base", str(e)) from None
+    value = {where: field_value(file, where, t, radicals, fld) for where, t in trees.items()}
+    point = lambda key, i: (value[f"{key}[{i}][0]"], value[f"{key}[{i}][1]"])  # noqa: E731
+    pose = tuple(value[f"pose[{i}]"] for i in range(4))
+    if not fld.is_zero(pose[0] * pose[0] + pose[1] * pose[1] - 1):
+        raise DefinitionError(file, "pose", "q0^2 + q1^2 must be 1 (c_4 = 0): write the "
+                                            "parameters normalised")
+    man = Manipulator(file, name, tuple(point("base", i) for i in range(3)),
+                      tuple(point("platform", i) for i in range(3)), fld, pose, None,
+                      data.get("source", ""), data.get("description", ""))
+    ring = bar_plate_ring(man)
+    zero = ring.to_field(ring.zero())
+    measured = tuple(ring.evaluate(c, list(pose))
+                     for c in bar_plate_equations(man, [zero] * 3)[:3])  # r_i^2 at the pose
+    if "legs" in data:
+        for i in range(3):
+            r = value[f"legs[{i}]"]
+            if fld.approx_value(r) < 0 or not fld.is_zero(r * r - measured[i]):
+                raise DefinitionError(file, f"legs[{i}]", "is not the length of leg "
+                                      f"{i + 1} at the pose (its square there is "
+                                      f"{measured[i].format(['a'])})")
+    return Manipulator(man.file, man.name, man.base, man.platform, fld, pose, measured,
+                       man.source, man.description)
