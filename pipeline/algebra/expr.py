@@ -178,15 +178,21 @@ def parse(text: str) -> Node:
     return tree
 
 
+_SIZE_CAP = 1 << 64
+
+
 class _Size:
     """Upper bounds of what expanding an expression produces: total degree, number of terms,
     bits of the coefficients, and the work (term multiplications) spent on the way.  Computed
-    from the tree alone, before anything is expanded."""
+    from the tree alone, before anything is expanded.  Every bound saturates at
+    :data:`_SIZE_CAP` (far above every limit), so that computing the bounds of nested powers
+    stays cheap: unsaturated, ``((((((x + y)^64)^64)^64)^64)^64)^64`` took minutes."""
 
     __slots__ = ("degree", "terms", "bits", "work")
 
     def __init__(self, degree: int, terms: int, bits: int, work: int = 0) -> None:
-        self.degree, self.terms, self.bits, self.work = degree, terms, bits, work
+        self.degree, self.terms = min(degree, _SIZE_CAP), min(terms, _SIZE_CAP)
+        self.bits, self.work = min(bits, _SIZE_CAP), min(work, _SIZE_CAP)
 
     def __add__(self, o: "_Size") -> "_Size":
         return _Size(max(self.degree, o.degree), self.terms + o.terms, max(self.bits, o.bits) + 1,
@@ -230,8 +236,8 @@ def check_size(tree: Node) -> None:
 
 
 def _short(n: int) -> str:
-    return str(n) if n < 10 ** 12 else f"about 10^{len(str(n)) - 1}" if n.bit_length() < 40000 \
-        else f"about 2^{n.bit_length()}"
+    return "more than 10^19" if n >= _SIZE_CAP else str(n) if n < 10 ** 12 else \
+        f"about 10^{len(str(n)) - 1}"
 
 
 def walk(node: Node) -> Iterator[Node]:

@@ -27,6 +27,7 @@ def test_long_sums_deep_parentheses_and_many_signs_are_valid():
 @pytest.mark.parametrize("text, problem", [
     ("((((2^64)^64)^64)^64)^64", "the bits of a coefficient could reach"),
     ("((x_A + y_A + x_B - 4)^64)^64", "the degree could reach 4096"),
+    ("((((((x + y)^64)^64)^64)^64)^64)^64", "the degree could reach 68719476736"),
     ("(" * 600 + "1" + ")" * 600, "parentheses nested deeper than 500"),
     ("1" * 1001, "a number of 1001 digits (the limit is 1000)"),
     ("x" * 100_001, "longer than 100000 characters"),
