@@ -250,10 +250,8 @@ def ideal(gens: list[str], zero: str = "0") -> str:
 def global_ring(system: PolySystem) -> tuple[list[str], list[str], list[str]]:
     """Variables, generators of I and of mX in the ring of the global methods: over a
     number field, ``a`` is a variable and its minimal polynomial is in I and in mX."""
-    names, gens, mx = system.unknown_names(), system.equation_texts(), system.maximal_ideal_texts()
-    if system.field is not None:
-        names, gens, mx = ["a"] + names, gens + [system.minpoly_text()], [system.minpoly_text()] + mx
-    return names, gens, mx
+    q = system.over_q()
+    return q.names, q.equations, q.maximal_ideal
 
 
 def singular_global_header(system: PolySystem) -> str:
@@ -267,7 +265,7 @@ def raw_local_script(system: PolySystem) -> str:
     """Singular: X to the origin, local ordering ds, vdim of the standard basis."""
     names = ",".join(system.unknown_names())
     coeffs, minpoly = "0", ""
-    if system.field is not None:
+    if not system.field.is_rational:
         coeffs, minpoly = "(0,a)", f"minpoly = {system.minpoly_text()};\n"
     shift = ", ".join(f"{z} + ({x})" for z, x in zip(system.unknown_names(), system.point_texts()))
     return (f"ring R = {coeffs},({names}),dp;\n{minpoly}"

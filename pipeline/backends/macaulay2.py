@@ -24,18 +24,12 @@ def _load_package() -> str:
 
 
 def global_multiplicity_script(system: PolySystem) -> str:
-    names = system.unknown_names()
-    gens = system.equation_texts()
-    mX = system.maximal_ideal_texts()
-    if not system.field.is_rational:
-        names = ["a"] + names
-        gens = gens + [system.minpoly_text()]
-        mX = [system.minpoly_text()] + mX
+    q = system.over_q()
     return ('<< "@@version " << version#"VERSION" << endl << flush;\n'
             + _load_package() +
-            f"R = QQ[{','.join(names)}];\n"
-            f"I = ideal({', '.join(gens) if gens else '0_R'});\n"
-            f"mX = ideal({', '.join(mX)});\n"
+            f"R = QQ[{','.join(q.names)}];\n"
+            f"I = ideal({', '.join(q.equations) if q.equations else '0_R'});\n"
+            f"mX = ideal({', '.join(q.maximal_ideal)});\n"
             "printTagged globalMultiplicity(I, mX);\n"
             '<< "@@done" << endl << flush;\n')
 

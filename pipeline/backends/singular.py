@@ -95,20 +95,11 @@ def _header(library: str = "flexion.lib") -> str:
 
 def _global_ring(system: PolySystem) -> str:
     """Ring over Q with the field generator ``a`` as a variable; ideal I includes minpoly(a)."""
-    names = system.unknown_names()
-    if not system.field.is_rational:
-        names = ["a"] + names
-    gens = system.equation_texts()
-    mX = system.maximal_ideal_texts()
-    ev = system.point_texts()
-    if not system.field.is_rational:
-        gens = gens + [system.minpoly_text()]
-        mX = [system.minpoly_text()] + mX
-        ev = ["a"] + ev
-    return (f"ring R = 0,({','.join(names)}),dp;\n"
-            f"ideal I = {_ideal(gens)};\n"
-            f"ideal mX = {_ideal(mX)};\n"
-            f"ideal ev = {_ideal(ev)};\n")
+    q = system.over_q()
+    return (f"ring R = 0,({','.join(q.names)}),dp;\n"
+            f"ideal I = {_ideal(q.equations)};\n"
+            f"ideal mX = {_ideal(q.maximal_ideal)};\n"
+            f"ideal ev = {_ideal(q.point)};\n")
 
 
 def _local_ring(system: PolySystem) -> str:

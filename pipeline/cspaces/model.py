@@ -45,7 +45,8 @@ class ConstraintSpace:
         return PolyRing(self.field, tuple(f"q({i})" for i in range(1, self.n + 1)))
 
     def equation_texts(self) -> list[str]:
-        return [self.ring.format(h) for h in self.equations]
+        ring = self.ring
+        return [ring.format(h) for h in self.equations]
 
     def point_texts(self) -> list[str]:
         return [p.format(["a"]) for p in self.point]

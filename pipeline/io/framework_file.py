@@ -18,17 +18,17 @@ from fractions import Fraction
 from pathlib import Path
 from typing import Any
 
-from pipeline.algebra.expr import Node, names_in, parse, sqrt_nodes, walk
+from pipeline.algebra.expr import Node, parse, sqrt_nodes
 from pipeline.algebra.numberfield import radical_field
 from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError, ExpressionError
 from pipeline.frameworks.model import Expectation, Framework
 from pipeline.io.values import (
     check_header,
-    check_radicands,
     coordinate_tree,
     field_value,
     is_name,
+    polynomial_tree,
     read_toml,
 )
 
@@ -116,26 +116,15 @@ def _equation_trees(file: str, eq_raw: Any, dim: int, known: set[str]) -> list[t
     known."""
     if not isinstance(eq_raw, list):
         raise _fail(file, "equations", "must be a list of strings (each meaning '= 0')")
+    coordinates = {prefix + p for prefix in COORDINATE_PREFIXES[:dim] for p in known}
+    names = "/".join(p + "P" for p in COORDINATE_PREFIXES[:dim])
+    describe = f"use {names} for a point or derived point P"
     equations = []
     for k, text in enumerate(eq_raw):
         where = f"equations[{k}]"
         if not isinstance(text, str):
             raise _fail(file, where, "must be a string (a polynomial meaning '= 0')")
-        try:
-            tree = parse(text)
-        except ExpressionError as e:
-            raise _fail(file, where, f"cannot read {text!r}: {e}") from None
-        for n in sorted(names_in(tree)):
-            prefix, _, point = n.partition("_")
-            if n[:2] not in COORDINATE_PREFIXES[:dim] or point not in known:
-                allowed = "/".join(p + "P" for p in COORDINATE_PREFIXES[:dim])
-                raise _fail(file, where, f"unknown symbol {n!r} (use {allowed} for a point or "
-                                         "derived point P)")
-        for node in walk(tree):
-            if node[0] == "sqrt" and names_in(node[1]):
-                raise _fail(file, where, "sqrt may only be taken of a number")
-        check_radicands(file, where, tree)
-        equations.append((text, tree))
+        equations.append((text, polynomial_tree(file, where, text, coordinates, describe)))
     return equations
 
 

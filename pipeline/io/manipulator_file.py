@@ -15,6 +15,7 @@ as in framework files (integers, fractions, decimals, ``sqrt``).  See the README
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -84,5 +85,4 @@ def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipu
                 raise DefinitionError(file, f"legs[{i}]", "is not the length of leg "
                                       f"{i + 1} at the pose (its square there is "
                                       f"{measured[i].format(['a'])})")
-    return Manipulator(man.file, man.name, man.base, man.platform, fld, pose, measured,
-                       man.source, man.description)
+    return replace(man, legs2=measured)

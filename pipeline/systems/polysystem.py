@@ -22,6 +22,18 @@ def unknown_names(m: int) -> tuple[str, ...]:
 
 
 @dataclass(frozen=True)
+class PresentationOverQ:
+    """Texts of a system in a polynomial ring over Q (:meth:`PolySystem.over_q`): the
+    variable names, the generators of I, of the maximal ideal m_X, and the coordinates of X
+    (one per variable)."""
+
+    names: list[str]
+    equations: list[str]
+    maximal_ideal: list[str]
+    point: list[str]
+
+
+@dataclass(frozen=True)
 class PolySystem:
     """Equations ``f_1 = ... = f_l = 0`` in unknowns ``z_1..z_m`` over ``Q`` or ``Q(a)``.
 
@@ -79,15 +91,29 @@ class PolySystem:
         return self.field.minpoly_text()
 
     def equation_texts(self) -> list[str]:
-        return [self.ring.format(f) for f in self.equations]
+        ring = self.ring
+        return [ring.format(f) for f in self.equations]
 
     def point_texts(self) -> list[str]:
-        return [self.ring.format(x) for x in self.point]
+        ring = self.ring
+        return [ring.format(x) for x in self.point]
 
     def maximal_ideal_texts(self) -> list[str]:
         """Generators ``z_i - X_i`` of the maximal ideal of ``X`` (over ``Q(a)``)."""
         ring = self.ring
         return [ring.format(z - x) for z, x in zip(ring.gens, self.point)]
+
+    def over_q(self) -> "PresentationOverQ":
+        """The system for a ring over Q: over Q(a) the generator ``a`` becomes the first
+        variable and its minimal polynomial joins the equations and the maximal ideal of X
+        (``Q[a, z]/(minpoly) = Q(a)[z]``; ``docs/background.md``, "Number fields")."""
+        names, gens = self.unknown_names(), self.equation_texts()
+        m_x, point = self.maximal_ideal_texts(), self.point_texts()
+        if not self.field.is_rational:
+            minpoly = self.minpoly_text()
+            names, gens = ["a"] + names, gens + [minpoly]
+            m_x, point = [minpoly] + m_x, ["a"] + point
+        return PresentationOverQ(names, gens, m_x, point)
 
     def residuals(self) -> list[Poly]:
         """``f_j(X)`` for every equation, as field elements."""
