@@ -35,7 +35,7 @@ from pipeline.methods.results import FlexionResult
 from pipeline.systems.polysystem import PolySystem
 
 __all__ = ["load", "from_dict", "framework", "polynomial_system", "flexion_order",
-           "kinematic_analysis"]
+           "kinematic_analysis", "shakiness_hierarchy"]
 
 Number = int | Fraction | str
 MAX_TIMEOUT = 7 * 24 * 3600.0  # seconds: a longer time limit is no limit
@@ -153,6 +153,9 @@ def polynomial_system(model: Model) -> PolySystem:
     if isinstance(model, Framework):
         return framework_system(model)
     if isinstance(model, Manipulator):
+        if model.pose is None:
+            raise DefinitionError(model.file, "pose", "missing: the flexion order is that of a "
+                                                      "pose [q0, q1, q2, q3] of the platform")
         return manipulator_system(model)
     if isinstance(model, ConstraintSpace):
         return cspace_system(model)
@@ -211,3 +214,34 @@ def kinematic_model(model_or_path: Model | str | Path) -> Linkage | ConstraintSp
                                               "file (variables, equations, point)")
     raise TypeError(f"model: expected a Linkage or a ConstraintSpace, got "
                     f"{type(model).__name__}")
+
+
+MAX_LEVELS = 12  # each level multiplies the number of determinants by up to 4
+
+
+def checked_levels(levels: int) -> int:
+    """``levels`` if it is an integer from 1 to :data:`MAX_LEVELS`."""
+    if isinstance(levels, bool) or not isinstance(levels, int) or not 1 <= levels <= MAX_LEVELS:
+        raise ValueError(f"levels: must be an integer from 1 to {MAX_LEVELS}, got {levels!r}")
+    return levels
+
+
+def shakiness_hierarchy(model_or_path: Manipulator | str | Path, levels: int = 6,
+                        timeout: float = 600.0, methods: str | Sequence[str] = ("dual", "numeric"),
+                        check_poses: bool = True):
+    """The shakiness hierarchy V_1 ⊃ V_2 ⊃ ... of a 3-RPR design (bar-plate model), at most
+    ``levels`` levels: per level its dimension and degree in P^3, the line q0 = q1 = 0 with
+    its multiplicity apart from the rest, singular points by the rank criterion, and for a
+    finite level the points per chart, the eliminant, the real points counted exactly and
+    located, each real pose checked by the flexion-order ``methods`` (which must find
+    multiplicity level + 1).  Returns a
+    :class:`~pipeline.shakiness.hierarchy.HierarchyResult` (``docs/background.md``, "The
+    shakiness hierarchy").  The pose of the file, if any, is not used."""
+    from pipeline.shakiness.hierarchy import shakiness_hierarchy as run
+
+    levels, timeout = checked_levels(levels), checked_timeout(timeout)
+    model = _model(model_or_path)
+    if not isinstance(model, Manipulator):
+        raise DefinitionError(model.file, "", "not a 3-RPR manipulator file: the shakiness "
+                                              "hierarchy needs base and platform points")
+    return run(model, levels, timeout, methods_named(methods), check_poses)

@@ -22,7 +22,8 @@ from pipeline.algebra.expr import Node, parse, sqrt_nodes
 from pipeline.algebra.numberfield import radical_field
 from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError, ExpressionError
-from pipeline.frameworks.model import Expectation, Framework
+from pipeline.frameworks.model import Framework
+from pipeline.io.expectation import read_expectation
 from pipeline.io.values import (
     check_header,
     coordinate_tree,
@@ -34,7 +35,6 @@ from pipeline.io.values import (
 
 TOP_KEYS = {"name", "dimension", "source", "description", "pinned", "bars", "equations",
             "points", "derived", "expect", "accuracy"}
-EXPECT_KEYS = {"flexion_order", "multiplicity", "source", "note"}
 COORDINATE_PREFIXES = ("x_", "y_", "z_")
 
 
@@ -69,7 +69,7 @@ def framework_from_dict(data: dict[str, Any], file: str = "<input>") -> Framewor
     without_bars = Framework(file, name, dim, points, fld, derived, (), (), values, None, None)
     bars = _bars(file, data.get("bars", []), without_bars)
     pinned = _pinned(file, data.get("pinned"), points, derived)
-    expect = _expectation(file, data.get("expect"))
+    expect = read_expectation(file, data.get("expect"))
     return Framework(file, name, dim, points, fld, derived, bars, tuple(equations),
                      values, pinned, expect, data.get("source", ""), data.get("description", ""),
                      accuracy)
@@ -221,29 +221,3 @@ def _affine_combination(file: str, where: str, text: str, index: dict[str, int])
         raise _fail(file, where, f"weights of {text!r} sum to {sum(weights.values())}, not 1 "
                                  "(an affine combination is needed)")
     return weights
-
-
-def _expectation(file: str, raw: Any) -> Expectation | None:
-    if raw is None:
-        return None
-    if not isinstance(raw, dict):
-        raise _fail(file, "expect", "must be a table")
-    unknown = sorted(set(raw) - EXPECT_KEYS)
-    if unknown:
-        raise _fail(file, f"expect.{unknown[0]}", f"unknown key (allowed: {', '.join(sorted(EXPECT_KEYS))})")
-    order = raw.get("flexion_order")
-    if order is not None and not (order == "inf" or (isinstance(order, int) and not isinstance(order, bool) and order >= 0)):
-        raise _fail(file, "expect.flexion_order", f'must be a non-negative integer or "inf", got {order!r}')
-    mult = raw.get("multiplicity")
-    if mult is not None and not (isinstance(mult, int) and not isinstance(mult, bool) and mult >= 1):
-        raise _fail(file, "expect.multiplicity", f"must be a positive integer, got {mult!r}")
-    if isinstance(order, int) and mult is not None and order != mult - 1:
-        raise _fail(file, "expect", f"flexion_order {order} is not multiplicity {mult} minus 1")
-    if order == "inf" and mult is not None:
-        raise _fail(file, "expect", 'a multiplicity cannot go with flexion_order "inf"')
-    if order is None and mult is not None:
-        order = mult - 1
-    source = raw.get("source")
-    if not isinstance(source, str) or not source.strip():
-        raise _fail(file, "expect.source", "published values need a citation")
-    return Expectation(order, mult, source)

@@ -1,8 +1,9 @@
 """Reading and validating 3-RPR manipulator files (TOML).
 
 Keys: ``name``, ``source``, ``description``; ``base`` (three points M_i = [A_i, B_i] in the
-fixed frame), ``platform`` (three points m_i = [a_i, b_i] in the moving frame), ``pose``
-(Blaschke–Grünwald parameters [q0, q1, q2, q3] with q0^2 + q1^2 = 1 exactly), optional
+fixed frame), ``platform`` (three points m_i = [a_i, b_i] in the moving frame), optional ``pose``
+(Blaschke–Grünwald parameters [q0, q1, q2, q3], a projective point with q0, q1 not both
+0; with q0^2 + q1^2 = 1 the system is the seed's c_1..c_4, else the chart system), optional
 ``legs`` (the leg lengths [r1, r2, r3], which must be those of the pose).  Numbers are exact
 as in framework files (integers, fractions, decimals, ``sqrt``).  See the README,
 "3-RPR manipulator files", and ``docs/background.md``, "3-RPR manipulators".
@@ -22,11 +23,13 @@ from typing import Any
 from pipeline.algebra.expr import sqrt_nodes
 from pipeline.algebra.numberfield import radical_field
 from pipeline.errors import DefinitionError, ExpressionError
+from pipeline.io.expectation import read_expectation
 from pipeline.io.values import check_header, coordinate_tree, field_value, read_toml
 from pipeline.manipulators.model import Manipulator
-from pipeline.manipulators.system import bar_plate_equations, bar_plate_ring
+from pipeline.manipulators.system import squared_leg_lengths
 
-TOP_KEYS = {"name", "source", "description", "base", "platform", "pose", "legs"}
+TOP_KEYS = {"name", "source", "description", "base", "platform", "pose", "legs", "expect",
+            "expect_hierarchy"}
 
 
 def is_manipulator_data(data: dict[str, Any]) -> bool:
@@ -53,11 +56,12 @@ def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipu
         for i, p in enumerate(_list(file, key, data.get(key), 3)):
             for k, v in enumerate(_list(file, f"{key}[{i}]", p, 2)):
                 trees[f"{key}[{i}][{k}]"] = coordinate_tree(file, f"{key}[{i}][{k}]", v)
-    if "pose" not in data:
-        raise DefinitionError(file, "pose", "missing: the Blaschke-Grünwald parameters "
-                                            "[q0, q1, q2, q3] of the configuration")
-    for i, v in enumerate(_list(file, "pose", data["pose"], 4)):
-        trees[f"pose[{i}]"] = coordinate_tree(file, f"pose[{i}]", v)
+    if "legs" in data and "pose" not in data:
+        raise DefinitionError(file, "legs", "leg lengths are checked against a pose: give the "
+                                            "pose [q0, q1, q2, q3] too")
+    if "pose" in data:
+        for i, v in enumerate(_list(file, "pose", data["pose"], 4)):
+            trees[f"pose[{i}]"] = coordinate_tree(file, f"pose[{i}]", v)
     if "legs" in data:
         for i, v in enumerate(_list(file, "legs", data["legs"], 3)):
             trees[f"legs[{i}]"] = coordinate_tree(file, f"legs[{i}]", v)
@@ -67,17 +71,19 @@ def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipu
         raise DefinitionError(file, "base", str(e)) from None
     value = {where: field_value(file, where, t, radicals, fld) for where, t in trees.items()}
     point = lambda key, i: (value[f"{key}[{i}][0]"], value[f"{key}[{i}][1]"])  # noqa: E731
-    pose = tuple(value[f"pose[{i}]"] for i in range(4))
-    if not fld.is_zero(pose[0] * pose[0] + pose[1] * pose[1] - 1):
-        raise DefinitionError(file, "pose", "q0^2 + q1^2 must be 1 (c_4 = 0): write the "
-                                            "parameters normalised")
     man = Manipulator(file, name, tuple(point("base", i) for i in range(3)),
-                      tuple(point("platform", i) for i in range(3)), fld, pose, None,
-                      data.get("source", ""), data.get("description", ""))
-    ring = bar_plate_ring(man)
-    zero = ring.to_field(ring.zero())
-    measured = tuple(ring.evaluate(c, list(pose))
-                     for c in bar_plate_equations(man, [zero] * 3)[:3])  # r_i^2 at the pose
+                      tuple(point("platform", i) for i in range(3)), fld, None, None,
+                      data.get("source", ""), data.get("description", ""),
+                      read_expectation(file, data.get("expect")))
+    if man.expect is not None and "pose" not in data:
+        raise DefinitionError(file, "expect", "a published flexion order needs the pose")
+    if "pose" not in data:
+        return man
+    pose = tuple(value[f"pose[{i}]"] for i in range(4))
+    if fld.is_zero(pose[0] * pose[0] + pose[1] * pose[1]):
+        raise DefinitionError(file, "pose", "q0 and q1 are both 0: the line q0 = q1 = 0 of "
+                                            "P^3 is no pose of the platform")
+    measured = squared_leg_lengths(man, pose)
     if "legs" in data:
         for i in range(3):
             r = value[f"legs[{i}]"]
@@ -85,4 +91,4 @@ def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipu
                 raise DefinitionError(file, f"legs[{i}]", "is not the length of leg "
                                       f"{i + 1} at the pose (its square there is "
                                       f"{measured[i].format(['a'])})")
-    return replace(man, legs2=measured)
+    return replace(man, pose=pose, legs2=measured)

@@ -9,6 +9,7 @@ from dataclasses import dataclass
 
 from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
+from pipeline.frameworks.model import Expectation
 
 Point = tuple[Poly, Poly]  # two field elements
 
@@ -17,7 +18,8 @@ Point = tuple[Poly, Poly]  # two field elements
 class Manipulator:
     """``base[i] = M_i``, ``platform[i] = m_i`` (i = 0, 1, 2), field elements in ``field``;
     ``pose`` the Blaschke–Grünwald parameters (q0, q1, q2, q3) of a configuration with
-    q0^2 + q1^2 = 1 (or None), ``legs2`` the squared leg lengths r_i^2 there."""
+    q0^2 + q1^2 != 0 (or None), ``legs2`` the squared leg lengths r_i^2 there; ``expect`` the
+    published flexion order of the pose (``[expect]``), for the regression suite."""
 
     file: str
     name: str
@@ -28,3 +30,4 @@ class Manipulator:
     legs2: tuple[Poly, Poly, Poly] | None = None
     source: str = ""
     description: str = ""
+    expect: Expectation | None = None

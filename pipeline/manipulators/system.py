@@ -58,6 +58,35 @@ def bar_plate_equations(man: Manipulator, legs2: Sequence[Poly]) -> list[Poly]:
     return cs + [q0 ** 2 + q1 ** 2 - 1]
 
 
+def homogeneous_constraints(man: Manipulator, legs2: Sequence[Poly]) -> list[Poly]:
+    """The quadratic forms ``C_i = c_i + (A_i^2 + B_i^2 - r_i^2)(q0^2 + q1^2 - 1)``: c_i with
+    its constant term multiplied by q0^2 + q1^2, so that C_i = c_i on c_4 = 0 and
+    C_i(lambda q) = lambda^2 C_i(q).  A projective pose (q0 : q1 : q2 : q3) satisfies C_i = 0
+    for every representative; r_i^2 = C_i(q)|_{r=0} / (q0^2 + q1^2)."""
+    ring = bar_plate_ring(man)
+    q0, q1, _, _ = ring.gens
+    out = []
+    for i in range(3):
+        c = circle_constraint(ring, man.base[i], man.platform[i], legs2[i])
+        A, B = man.base[i]
+        const = ring.from_field(A * A + B * B - legs2[i])
+        out.append(ring.reduce(c + const * (q0 ** 2 + q1 ** 2 - 1)))
+    return out
+
+
+def squared_leg_lengths(man: Manipulator, pose: Sequence[Poly]) -> tuple[Poly, Poly, Poly]:
+    """r_i^2 = |R m_i + t - M_i|^2 at the projective pose ``pose`` (q0^2 + q1^2 != 0):
+    C_i(q) with r_i = 0, divided by q0^2 + q1^2 (:func:`homogeneous_constraints`)."""
+    ring = bar_plate_ring(man)
+    zero = ring.to_field(ring.zero())
+    norm = man.field.reduce(pose[0] * pose[0] + pose[1] * pose[1])
+    if man.field.is_zero(norm):
+        raise ValueError("pose: q0^2 + q1^2 = 0 is not a pose (the line q0 = q1 = 0)")
+    inv = man.field.inverse(norm)
+    forms = homogeneous_constraints(man, [zero] * 3)
+    return tuple(man.field.reduce(ring.evaluate(f, list(pose)) * inv) for f in forms)
+
+
 def determinant(rows: Sequence[Sequence[Poly]], ring: PolyRing) -> Poly:
     """The determinant of a small square matrix of ring elements (Leibniz's formula: 24
     products for the 4 x 4 matrices used here)."""
@@ -102,14 +131,52 @@ def pose_parameters(cos_half: Poly, sin_half: Poly, tx: Poly, ty: Poly,
 
 
 def manipulator_system(man: Manipulator) -> PolySystem:
-    """c_1 = c_2 = c_3 = c_4 = 0 (module docstring) in the unknowns q0..q3 at the pose, the
-    leg lengths those of the pose: the flexion order of the pose among the realizations
-    (the direct kinematics solutions, at most 6)."""
-    if man.pose is None or man.legs2 is None:
+    """The realizations near the pose (the direct kinematics solutions, at most 6), the leg
+    lengths those of the pose.
+
+    A pose with q0^2 + q1^2 = 1 gets the seed's system c_1 = c_2 = c_3 = c_4 = 0 in q0..q3,
+    with r_i^2 = C_i(X)|_{r=0}.  Any other representative X of a projective pose
+    (q0 : q1 : q2 : q3) gets the chart system n(X) C_i(q) - C_i(X) n(q) = 0 (i = 1, 2, 3;
+    C_i with r_i = 0, :func:`homogeneous_constraints`; n = q0^2 + q1^2), which is
+    n(X) (C_i - r_i^2 n) with r_i^2 = C_i(X)/n(X) and needs no division, with q1 = 1 (or
+    q0 = 1 when q1 = 0) in the other three unknowns.  Both give the same multiplicity: near
+    a pose with q0^2 + q1^2 != 0 the solutions of the C_i are lines through the origin,
+    c_4 = 0 meets each such line transversally in two points q, -q (the same pose), and the
+    chart meets it transversally in one, so the two local rings are isomorphic
+    (``docs/background.md``, "3-RPR manipulators")."""
+    if man.pose is None:
         raise ValueError("manipulator: a pose is needed for the constraint system")
+    fld = man.field
     ring = bar_plate_ring(man)
-    equations = tuple(bar_plate_equations(man, list(man.legs2)))
-    point = tuple(ring.from_field(x) for x in man.pose)
-    return PolySystem(equations, point, man.field, UNKNOWNS,
-                      ("leg 1 (c_1)", "leg 2 (c_2)", "leg 3 (c_3)", "q0^2 + q1^2 = 1 (c_4)"),
-                      "none: Blaschke-Grünwald parameters of the platform, normalised by c_4")
+    zero = ring.to_field(ring.zero())
+    forms = homogeneous_constraints(man, [zero] * 3)
+    at_pose = [ring.evaluate(f, list(man.pose)) for f in forms]
+    if fld.is_zero(man.pose[0] * man.pose[0] + man.pose[1] * man.pose[1] - 1):
+        equations = tuple(bar_plate_equations(man, at_pose))
+        point = tuple(ring.from_field(x) for x in man.pose)
+        return PolySystem(equations, point, fld, UNKNOWNS,
+                          ("leg 1 (c_1)", "leg 2 (c_2)", "leg 3 (c_3)", "q0^2 + q1^2 = 1 (c_4)"),
+                          "none: Blaschke-Grünwald parameters of the platform, normalised by c_4")
+    j = 0 if fld.is_zero(man.pose[1]) else 1
+    q0, q1, _, _ = ring.gens
+    norm = q0 ** 2 + q1 ** 2
+    norm_at_pose = ring.from_field(ring.evaluate(norm, list(man.pose)))
+    free = [k for k in range(4) if k != j]
+    chart = PolyRing(fld, tuple(UNKNOWNS[k] for k in free))
+    equations = tuple(chart.reduce(dehomogenised(ring.reduce(
+        norm_at_pose * f - ring.from_field(fx) * norm), j)) for f, fx in zip(forms, at_pose))
+    inv = fld.inverse(man.pose[j])
+    point = tuple(chart.from_field(fld.reduce(man.pose[k] * inv)) for k in free)
+    return PolySystem(equations, point, fld, chart.names,
+                      tuple(f"leg {i} (C_{i}, chart {UNKNOWNS[j]} = 1)" for i in (1, 2, 3)),
+                      f"none: Blaschke-Grünwald parameters in the chart {UNKNOWNS[j]} = 1")
+
+
+def dehomogenised(f: Poly, j: int) -> Poly:
+    """``f`` in ``field[q0..q3]`` with ``q_j = 1``, as a polynomial in the other three
+    unknowns (variable 0 stays the field generator)."""
+    terms: dict[tuple[int, ...], Fraction] = {}
+    for e, c in f.terms.items():
+        key = e[:j + 1] + e[j + 2:]
+        terms[key] = terms.get(key, Fraction(0)) + c
+    return Poly(f.nvars - 1, terms)

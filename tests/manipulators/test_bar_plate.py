@@ -94,11 +94,31 @@ def test_a_pose_on_the_shakiness_variety_is_multiple(run_cli, write_toml):
 
 
 @pytest.mark.parametrize("extra, problem", [
-    ("pose = [1, 1, 0, 0]\n", "pose: q0^2 + q1^2 must be 1"),
+    ("pose = [0, 0, 1, 0]\n", "pose: q0 and q1 are both 0"),
+    ("legs = [0, 2, 1]\n", "legs: leg lengths are checked against a pose"),
     ("pose = [1, 0, 0, 0]\nlegs = [0, 2, 1]\n", "legs[2]: is not the length of leg 3"),
     ("pose = [1, 0, 0]\n", "pose: expected a list of 4 entries"),
-    ("", "pose: missing"),
+    ("", "pose: missing: the flexion order is that of a pose"),
 ])
 def test_bad_manipulator_files(run_cli, write_toml, extra, problem):
     code, out, err = run_cli("order", write_toml(SEED + extra))
     assert code == 2 and out == "" and problem in err and err.count("\n") == 1
+
+
+@needs_singular
+@pytest.mark.parametrize("scaled", ["[2, 0, -2, 0]", "[-3, 0, 3, 0]"])
+def test_a_projective_pose_has_the_multiplicity_of_its_normalised_representative(
+        run_cli, write_toml, scaled):
+    # (2 : 0 : -2 : 0) is the pose (1 : 0 : -1 : 0) of the test above: the chart system
+    # (C_i with q0 = 1, three unknowns) and the seed's system c_1..c_4 (four unknowns) are
+    # different polynomial systems whose local rings at the pose must agree
+    import json
+
+    answers = []
+    for pose in ("[1, 0, -1, 0]", scaled):
+        code, out, _ = run_cli("order", write_toml(SEED + f"pose = {pose}\n"), "--json")
+        obj = json.loads(out)
+        assert code == 0
+        answers.append((obj["multiplicity"], len(obj["unknowns"])))
+    assert answers[0][0] == answers[1][0] >= 2
+    assert (answers[0][1], answers[1][1]) == (4, 3)

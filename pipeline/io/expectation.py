@@ -1,0 +1,39 @@
+"""The ``[expect]`` table of framework and manipulator files: the published flexion order or
+multiplicity of the configuration, with its citation."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from pipeline.errors import DefinitionError
+from pipeline.frameworks.model import Expectation
+
+EXPECT_KEYS = {"flexion_order", "multiplicity", "source", "note"}
+
+
+def read_expectation(file: str, raw: Any) -> Expectation | None:
+    """The ``[expect]`` table of a definition file: published values for the regression
+    suite, with their citation (``source``, required)."""
+    if raw is None:
+        return None
+    if not isinstance(raw, dict):
+        raise DefinitionError(file, "expect", "must be a table")
+    unknown = sorted(set(raw) - EXPECT_KEYS)
+    if unknown:
+        raise DefinitionError(file, f"expect.{unknown[0]}", f"unknown key (allowed: {', '.join(sorted(EXPECT_KEYS))})")
+    order = raw.get("flexion_order")
+    if order is not None and not (order == "inf" or (isinstance(order, int) and not isinstance(order, bool) and order >= 0)):
+        raise DefinitionError(file, "expect.flexion_order", f'must be a non-negative integer or "inf", got {order!r}')
+    mult = raw.get("multiplicity")
+    if mult is not None and not (isinstance(mult, int) and not isinstance(mult, bool) and mult >= 1):
+        raise DefinitionError(file, "expect.multiplicity", f"must be a positive integer, got {mult!r}")
+    if isinstance(order, int) and mult is not None and order != mult - 1:
+        raise DefinitionError(file, "expect", f"flexion_order {order} is not multiplicity {mult} minus 1")
+    if order == "inf" and mult is not None:
+        raise DefinitionError(file, "expect", 'a multiplicity cannot go with flexion_order "inf"')
+    if order is None and mult is not None:
+        order = mult - 1
+    source = raw.get("source")
+    if not isinstance(source, str) or not source.strip():
+        raise DefinitionError(file, "expect.source", "published values need a citation")
+    return Expectation(order, mult, source)
