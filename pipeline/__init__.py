@@ -8,6 +8,8 @@ The public API (``docs/architecture.md``; the README has a worked example):
   infinity), method by method, with the evidence and whether the methods agree;
 - :func:`kinematic_analysis`: the local kinematic analysis of a linkage or of a
   configuration space given by its equations (cones K^k, δ_diff, δ_loc, shakiness);
+- :func:`shakiness_hierarchy`: the levels V_1 > V_2 > ... of a 3-RPR design, their real
+  poses, each checked against the flexion-order methods;
 - :func:`polynomial_system`: the exact polynomial system the methods receive.
 
 The names are loaded on first use, so ``import pipeline`` costs next to nothing.  The
@@ -25,12 +27,13 @@ __version__ = "0.1.0"
 _API = {
     "load": "pipeline.api", "from_dict": "pipeline.api", "framework": "pipeline.api",
     "polynomial_system": "pipeline.api", "flexion_order": "pipeline.api",
-    "kinematic_analysis": "pipeline.api",
+    "kinematic_analysis": "pipeline.api", "shakiness_hierarchy": "pipeline.api",
     "DefinitionError": "pipeline.errors",
     "FlexionResult": "pipeline.methods.results", "MethodResult": "pipeline.methods.results",
     "LinkageResult": "pipeline.kinematics.results",
     "Framework": "pipeline.frameworks.model", "Linkage": "pipeline.linkages.model",
-    "ConstraintSpace": "pipeline.cspaces.model", "PolySystem": "pipeline.systems.polysystem",
+    "ConstraintSpace": "pipeline.cspaces.model", "Manipulator": "pipeline.manipulators.model",
+    "HierarchyResult": "pipeline.shakiness.hierarchy", "PolySystem": "pipeline.systems.polysystem",
     "METHODS": "pipeline.methods.registry",
 }
 __all__ = sorted(_API) + ["__version__"]

@@ -1,7 +1,8 @@
 """The ``flexion`` command line.
 
 Exit status: 0 answered (and, for ``regress``, every file agrees with its published value);
-1 the methods disagree, or a computed value differs from the published one; 2 bad input
+1 the methods disagree, or a computed value differs from the published one (for ``rpr
+hierarchy``: a real pose whose multiplicity is not level + 1, or two real-root counts differ); 2 bad input
 (one message naming the file, the field and the problem); 3 no method could answer;
 4 ``regress`` could not write its report (the table was printed); 128 + N ended by signal N
 (130 SIGINT, 143 SIGTERM), after stopping the CAS.
@@ -19,6 +20,7 @@ from typing import Any, Callable
 
 from pipeline import __version__
 from pipeline.api import (
+    checked_levels,
     checked_order,
     checked_timeout,
     flexion_order,
@@ -26,10 +28,12 @@ from pipeline.api import (
     kinematic_model,
     load,
     polynomial_system,
+    shakiness_hierarchy,
 )
 from pipeline.errors import DefinitionError
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER
-from pipeline.methods.registry import METHOD_CHOICES
+from pipeline.manipulators.model import Manipulator
+from pipeline.methods.registry import METHOD_CHOICES, methods_named
 from pipeline.reports.regression import (
     REGRESS_SCHEMA,
     progress_to_stderr,
@@ -67,6 +71,24 @@ def _parser() -> argparse.ArgumentParser:
     lk.add_argument("--json", action="store_true", help="print one JSON object per file")
     lk.add_argument("--timeout", type=float, default=120.0, metavar="S",
                     help="wall-clock limit per file in seconds (default 120)")
+
+    rpr = sub.add_parser("rpr", help="3-RPR manipulators (bar-plate model)")
+    rsub = rpr.add_subparsers(dest="rpr_command", required=True)
+    h = rsub.add_parser("hierarchy", help="the shakiness hierarchy V1 > V2 > V3 > ... of the "
+                                          "design in FILE: each level's dimension, degree, the "
+                                          "line q0 = q1 = 0, singular points, and for a finite "
+                                          "level its points, real poses and their multiplicity")
+    h.add_argument("file", metavar="FILE", help="3-RPR manipulator file (TOML; a pose is not needed)")
+    h.add_argument("--levels", type=int, default=6, metavar="N",
+                   help="compute at most V_1 .. V_N (default 6)")
+    h.add_argument("--methods", default="dual,numeric", metavar="M[,M...]",
+                   help="flexion-order methods that check each real pose of a finite level "
+                        "(default dual,numeric; 'local' is exact but slow in fields of degree 32)")
+    h.add_argument("--no-check", action="store_true",
+                   help="do not run the flexion-order methods on the real poses")
+    h.add_argument("--json", action="store_true", help="print one JSON object")
+    h.add_argument("--timeout", type=float, default=600.0, metavar="S",
+                   help="wall-clock limit for the hierarchy and its checks (default 600)")
 
     r = sub.add_parser("regress", help="every file under DIR with published values: "
                                        "published versus computed flexion order, and for "
@@ -112,9 +134,14 @@ def _command(argv: list[str] | None) -> int:
         checked_timeout(args.timeout)
         if args.command == "linkage":
             checked_order(args.order)
+        if args.command == "rpr":
+            checked_levels(args.levels)
+            methods_named(args.methods.split(","))
     except ValueError as e:
         print(f"flexion: --{e}", file=sys.stderr)
         return 2
+    if args.command == "rpr":
+        return _hierarchy(args)
     if args.command == "linkage":
         return _linkage(args.files, args.order, args.timeout, args.json)
     methods = METHOD_CHOICES[args.method]
@@ -171,10 +198,36 @@ def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int
     return 0 if all(r.status == "ok" for r in results) else 3
 
 
+def _hierarchy(args: argparse.Namespace) -> int:
+    from pipeline.reports.hierarchy_text import hierarchy_text
+
+    def validate(model: Any) -> None:
+        from pipeline.shakiness.hierarchy import rational_design
+
+        if not isinstance(model, Manipulator):
+            raise DefinitionError(model.file, "", "not a 3-RPR manipulator file: the shakiness "
+                                                  "hierarchy needs base and platform points")
+        rational_design(model)
+
+    results = _each_file([args.file], validate, lambda m: shakiness_hierarchy(
+        m, args.levels, args.timeout, args.methods.split(","), not args.no_check))
+    if results is None:
+        return 2
+    res = results[0]
+    print(json.dumps(res.to_json()) if args.json else hierarchy_text(res))
+    if res.disagreements:
+        return 1
+    return 0 if res.status == "ok" else 3
+
+
 def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool, report: str) -> int:
     if not Path(root).is_dir():
         print(f"flexion: {root}: not a folder", file=sys.stderr)
         return 2
+    from pipeline.reports.hierarchy_regression import (
+        hierarchy_regression_text,
+        run_hierarchy_regression,
+    )
     from pipeline.reports.kinematic_regression import (
         kinematic_regression_text,
         run_kinematic_regression,
@@ -182,12 +235,17 @@ def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool,
 
     rows = run_regression(root, methods, timeout, progress_to_stderr)
     kin = run_kinematic_regression(root, timeout, progress_to_stderr)
+    hier = run_hierarchy_regression(root, timeout, progress_to_stderr)
     text = regression_text(rows, methods)
     if kin:
         text += "\n\n" + kinematic_regression_text(kin)
+    if hier:
+        text += "\n\n" + hierarchy_regression_text(hier)
     data = {"schema": REGRESS_SCHEMA, "root": root, "methods": list(methods), "rows": [r.to_json() for r in rows],
             "kinematic_rows": [r.to_json() for r in kin],
-            "all_ok": all(r.status == "ok" for r in rows) and not any(r.failed for r in kin)}
+            "hierarchy_rows": [r.to_json() for r in hier],
+            "all_ok": all(r.status == "ok" for r in rows) and not any(r.failed for r in kin)
+            and not any(r.failed for r in hier)}
     print(json.dumps(data, indent=2) if as_json else text)
     if report:
         try:

@@ -8,9 +8,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
-from pipeline.api import flexion_order
+from pipeline.api import flexion_order, load
 from pipeline.errors import DefinitionError
-from pipeline.io.framework_file import load_framework
 from pipeline.io.values import read_toml
 from pipeline.methods.registry import METHODS
 from pipeline.methods.results import FlexionResult
@@ -52,8 +51,8 @@ class RegressionRow:
 
 
 def reference_files(root: str | Path) -> list[Path]:
-    """Framework definition files under ``root`` (recursively) that have an ``[expect]``
-    table (linkage files, with ``[[joints]]``, and constraint-equation files, with
+    """Framework and 3-RPR manipulator files under ``root`` (recursively) that have an
+    ``[expect]`` table (linkage files, with ``[[joints]]``, and constraint-equation files, with
     ``variables``, are the job of :mod:`pipeline.reports.kinematic_regression`)."""
     out = []
     for path in sorted(Path(root).rglob("*.toml")):
@@ -78,13 +77,13 @@ def run_regression(root: str | Path, methods: tuple[str, ...] = METHODS, timeout
         if progress:
             progress(f"[{i}/{len(files)}] {path}")
         try:
-            fw = load_framework(path)
-            result = flexion_order(fw, methods, timeout)
+            model = load(path)
+            result = flexion_order(model, methods, timeout)
         except DefinitionError as e:
             rows.append(RegressionRow(str(path), path.stem, None, "", None, str(e)))
             continue
-        exp = fw.expect
-        rows.append(RegressionRow(str(path), fw.name, exp.flexion_order, exp.source, result))
+        exp = model.expect
+        rows.append(RegressionRow(str(path), model.name, exp.flexion_order, exp.source, result))
     return rows
 
 

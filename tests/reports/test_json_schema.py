@@ -48,7 +48,7 @@ def test_the_schema_catches_a_wrong_key():
 @needs_singular
 @pytest.mark.parametrize("path", sorted(DATA.glob("*.toml")), ids=lambda p: p.name)
 def test_order_json_of_every_framework_file(run_cli, path):
-    code, out, _ = run_cli("order", path, "--json", "--method", "local")
+    code, out, _ = run_cli("order", path, "--json", "--method", "local", "--timeout", "30")
     assert code in (0, 3)
     obj = json.loads(out)
     _validate(obj, "order")

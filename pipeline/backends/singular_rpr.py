@@ -1,0 +1,189 @@
+"""Singular script for the shakiness hierarchy of a 3-RPR design (``m2scripts/flexion_rpr.lib``).
+
+The script is one fixed text (:data:`_HIERARCHY_LOOP`) after the design matrix, which is the
+only data: twelve rationals printed from parsed numbers.  For each level k it prints tagged
+lines ``@@k:key value`` (``parse_hierarchy`` reads them back):
+
+- ``generators``, ``dimension`` (projective, in P^3), ``degree`` of V_k;
+- ``line d m``: the line q0 = q1 = 0 in V_k (``lineMultiplicity``);
+- ``rest d e``: V_k off the line, dimension and degree;
+- ``singular d n``: the rank criterion for singular points off the line (surface and curve
+  levels);
+- for a finite rest, per chart c (1: q1 != 0, 0: q1 = 0 and q0 != 0) ``chartc d len n k nr``
+  and the coefficient strings ``chartc_g``, ``chartc_f0`` .. ``chartc_f3``, ``chartc_factor``
+  (``finitePart``).
+
+The loop stops after ``max_level`` levels, at a level without new conditions (``@@stable k``)
+or at a level with nothing off the line (``@@k:rest -1 0``).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+from pipeline.backends.runner import CasOutput, reads_cas_output
+from pipeline.backends.singular import NAME, library_line, run, singular_version
+
+_HIERARCHY_LOOP = """
+ideal C = rprConstraints(D);
+poly s = det(jacob(C));
+print("@@shakiness " + string(s));
+ideal I = s;
+ideal F = s;
+ideal SI = std(I);
+list r, fp;
+int lv, ch, i, restDim;
+string tag;
+for (lv = 1; lv <= maxLevel; lv++)
+{
+  if (lv > 1)
+  {
+    F = shakinessConditions(C, F, SI);
+    if (size(F) == 0) { print("@@stable " + string(lv)); break; }
+    I = I + F;
+  }
+  tag = "@@" + string(lv) + ":";
+  print(tag + "generators " + string(size(I)));
+  SI = std(I);
+  print(tag + "dimension " + string(dim(SI) - 1));
+  print(tag + "degree " + string(mult(SI)));
+  r = lineMultiplicity(I);
+  print(tag + "line " + string(r[1]) + " " + string(r[2]));
+  list parts = finitePart(I, 1), finitePart(I, 0);
+  restDim = parts[1][1];
+  if (parts[2][1] > restDim) { restDim = parts[2][1]; }
+  if (restDim >= 1)
+  {
+    r = restOfLevel(I);
+    print(tag + "rest " + string(r[1]) + " " + string(r[2]));
+    if (r[1] <= 2)
+    {
+      r = singularPointsOff(I, 3 - r[1]);
+      print(tag + "singular " + string(r[1]) + " " + string(r[2]));
+    }
+  }
+  else
+  {
+    print(tag + "rest " + string(restDim) + " " + string(parts[1][2] + parts[2][2]));
+  }
+  if (restDim == 0)
+  {
+    for (ch = 1; ch <= 2; ch++)
+    {
+      fp = parts[ch];
+      tag = "@@" + string(lv) + ":chart" + string(2 - ch);
+      if (fp[1] >= 0)
+      {
+        print(tag + " " + string(fp[1]) + " " + string(fp[2]) + " " + string(fp[3]) + " "
+              + string(fp[4]) + " " + string(fp[10]));
+      }
+      if (fp[1] >= 0 && fp[4] >= 0)
+      {
+        print(tag + "_g " + fp[5]);
+        for (i = 0; i <= 3; i++) { print(tag + "_f" + string(i) + " " + fp[6 + i]); }
+        for (i = 1; i <= size(fp[11]); i++) { print(tag + "_factor " + fp[11][i]); }
+      }
+    }
+  }
+  kill parts;
+  if (restDim < 0) { break; }
+}
+"""
+
+
+def hierarchy_script(design: list[list[Fraction]], max_level: int) -> str:
+    """The script for :func:`shakiness_hierarchy_data`: ``design[i] = [A_i, B_i, a_i, b_i]``."""
+    numbers = ", ".join(_number(x) for row in design for x in row)
+    return (library_line("flexion_rpr.lib")
+            + 'print("@@version " + string(system("version")));\n'
+            + "ring R = 0,(q0,q1,q2,q3),dp;\n"
+            + f"matrix D[3][4] = {numbers};\n"
+            + f"int maxLevel = {int(max_level)};\n"
+            + _HIERARCHY_LOOP)
+
+
+def _number(x: Fraction) -> str:
+    x = Fraction(x)
+    return str(x.numerator) if x.denominator == 1 else f"({x.numerator})/({x.denominator})"
+
+
+@dataclass(frozen=True)
+class ChartData:
+    """``finitePart`` of one chart (see its header in ``m2scripts/flexion_rpr.lib``)."""
+
+    chart: int              # 1: q1 != 0 (q1 = 1); 0: q1 = 0, q0 != 0 (q0 = 1)
+    dimension: int
+    length: int
+    distinct: int
+    separating: int         # u = q2 + k q0 + k^2 q3; -1 if no k up to 30 separates
+    real_roots: int         # Singular nrroots of the eliminant
+    eliminant: tuple[Fraction, ...] = ()        # degree 0 first
+    shape: tuple[tuple[Fraction, ...], ...] = ()  # q_j = f_j(u), j = 0..3
+    factors: tuple[tuple[Fraction, ...], ...] = ()
+
+
+@dataclass(frozen=True)
+class LevelData:
+    """What the script printed for one level V_k."""
+
+    level: int
+    generators: int
+    dimension: int
+    degree: int
+    line: tuple[int, int]
+    rest: tuple[int, int]
+    singular: tuple[int, int] | None
+    charts: tuple[ChartData, ...] = field(default_factory=tuple)
+
+
+@dataclass(frozen=True)
+class HierarchyData:
+    shakiness: str
+    levels: tuple[LevelData, ...]
+    stable_at: int | None
+    seconds: float
+    version: str
+
+
+def _coefficients(text: str) -> tuple[Fraction, ...]:
+    return tuple(Fraction(c) for c in text.split(",")) if text else ()
+
+
+def _ints(text: str) -> list[int]:
+    return [int(x) for x in text.split()]
+
+
+def parse_hierarchy(out: CasOutput) -> HierarchyData:
+    """The levels printed by the script (module docstring)."""
+    levels = []
+    k = 1
+    while f"{k}:generators" in out.tags:
+        t = lambda key: out.one(f"{k}:{key}")  # noqa: E731
+        singular = tuple(_ints(t("singular"))) if f"{k}:singular" in out.tags else None
+        charts = []
+        for c in (1, 0):
+            key = f"{k}:chart{c}"
+            if key not in out.tags:
+                continue
+            d, length, n, sep, nr = _ints(out.one(key))
+            data = ChartData(c, d, length, n, sep, nr)
+            if sep >= 0:
+                data = ChartData(c, d, length, n, sep, nr, _coefficients(out.one(key + "_g")),
+                                 tuple(_coefficients(out.one(f"{key}_f{j}")) for j in range(4)),
+                                 tuple(_coefficients(f) for f in out.tags.get(key + "_factor", [])))
+            charts.append(data)
+        line, rest = _ints(t("line")), _ints(t("rest"))
+        levels.append(LevelData(k, int(t("generators")), int(t("dimension")), int(t("degree")),
+                                (line[0], line[1]), (rest[0], rest[1]), singular, tuple(charts)))
+        k += 1
+    stable = int(out.one("stable")) if "stable" in out.tags else None
+    return HierarchyData(out.one("shakiness"), tuple(levels), stable, out.seconds,
+                         singular_version(out))
+
+
+@reads_cas_output(NAME)
+def shakiness_hierarchy_data(design: list[list[Fraction]], max_level: int,
+                             timeout: float) -> HierarchyData:
+    """Run the hierarchy script for a design over Q (module docstring)."""
+    return parse_hierarchy(run(hierarchy_script(design, max_level), timeout))

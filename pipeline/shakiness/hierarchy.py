@@ -1,0 +1,388 @@
+"""The shakiness hierarchy V_1 ⊃ V_2 ⊃ V_3 ⊃ ... of a 3-RPR design (bar-plate model), its real
+poses, and the check of every real pose against the engine.
+
+Seed 001 ("3-RPR manipulator as bar-plate framework"; a talk transcript, see
+docs/sources.md): V_1 = V(s) with s = det(grad c_1, ..., grad c_4); V_2 = V(s, s_1..s_4),
+s_j the determinant with grad c_j replaced by grad s; V_{k+1} from V_k by the same step
+applied to the generators added at level k.  The seed's theorem: a pose on V_n and not on
+V_{n+1} that is a regular point of V_1..V_n is a realization of multiplicity n + 1 (n + 1
+coinciding direct kinematics solutions).  The levels are computed exactly by
+``m2scripts/flexion_rpr.lib`` (:mod:`pipeline.backends.singular_rpr`); this module counts
+and locates the real points of the finite levels and asks the flexion-order methods for the
+multiplicity of each real pose (``docs/background.md``, "The shakiness hierarchy").
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field, replace
+from fractions import Fraction
+from typing import Any, Sequence
+
+from pipeline.algebra.field import QQ, Field, NumberField
+from pipeline.algebra.poly import Poly
+from pipeline.backends.runner import CasError
+from pipeline.backends.singular_rpr import ChartData, HierarchyData, shakiness_hierarchy_data
+from pipeline.errors import DefinitionError
+from pipeline.manipulators.model import Manipulator
+from pipeline.manipulators.system import bar_plate_ring, homogeneous_constraints, manipulator_system
+from pipeline.methods.registry import flexion_order_of_system
+from pipeline.methods.results import FlexionResult
+from pipeline.systems.polysystem import PolySystem
+
+DEFAULT_LEVELS = 6          # the bar-plate model has at most 6 realizations: V_5 is the deepest
+                            # level with finite multiplicity, V_6 decides whether it is the end
+POSE_DIGITS = 15            # real poses are printed with this many correct decimals
+MATCH_TOLERANCE = Fraction(1, 10 ** 30)  # two isolated real points closer than this in every
+                                          # coordinate are the same point (both isolated to 1e-40)
+CHART_NAMES = {1: "q1 != 0 (chart q1 = 1)", 0: "q1 = 0, q0 != 0 (chart q0 = 1)"}
+
+
+@dataclass
+class RealPose:
+    """A real point of a finite level: the exact data (the eliminant's root in ``interval``,
+    a root of the irreducible factor ``minimal_polynomial`` of the separating form u) and the
+    pose for people (``q`` normalised to q0^2 + q1^2 = 1 and q0 >= 0, the rotation angle,
+    the translation, the leg lengths), each to ``POSE_DIGITS`` decimals."""
+
+    chart: int
+    interval: tuple[Fraction, Fraction]
+    minimal_polynomial: tuple[Fraction, ...]
+    coordinates: tuple[Fraction, Fraction, Fraction, Fraction]  # the chart's representative
+    q: tuple[float, float, float, float]
+    angle_degrees: float
+    translation: tuple[float, float]
+    legs: tuple[float, float, float]
+    on_next_level: bool = False
+    expected_multiplicity: int | None = None
+    engine: FlexionResult | None = None
+
+    @property
+    def engine_multiplicity(self) -> int | None:
+        return self.engine.multiplicity if self.engine is not None else None
+
+    def to_json(self) -> dict[str, Any]:
+        return {"chart": CHART_NAMES[self.chart],
+                "q": list(self.q), "angle_degrees": self.angle_degrees,
+                "translation": list(self.translation), "legs": list(self.legs),
+                "field_degree": len(self.minimal_polynomial) - 1,
+                "on_next_level": self.on_next_level,
+                "expected_multiplicity": self.expected_multiplicity,
+                "engine_multiplicity": self.engine_multiplicity,
+                "engine": self.engine.to_json() if self.engine is not None else None}
+
+
+@dataclass
+class FinitePart:
+    """The points of a finite level in one chart (``finitePart`` of flexion_rpr.lib) with
+    the real ones located."""
+
+    data: ChartData
+    real_roots_sympy: int
+    poses: list[RealPose] = field(default_factory=list)
+
+    def to_json(self) -> dict[str, Any]:
+        d = self.data
+        return {"chart": CHART_NAMES[d.chart], "points_with_multiplicity": d.length,
+                "distinct_points": d.distinct, "separating_form": _form_text(d.separating),
+                "eliminant": [str(c) for c in d.eliminant],
+                "eliminant_factor_degrees": [len(f) - 1 for f in d.factors],
+                "real_points": d.real_roots, "real_points_sympy": self.real_roots_sympy,
+                "real_poses": [p.to_json() for p in self.poses]}
+
+
+@dataclass
+class HierarchyLevel:
+    level: int
+    generators: int
+    dimension: int
+    degree: int
+    line: tuple[int, int]          # (dimension of the local ring along the line, multiplicity)
+    rest: tuple[int, int]          # (dimension, degree) off the line
+    singular: tuple[int, int] | None
+    parts: list[FinitePart] = field(default_factory=list)
+
+    @property
+    def points(self) -> int | None:
+        """The number of distinct points off the line, for a finite level."""
+        return sum(p.data.distinct for p in self.parts) if self.rest[0] == 0 else None
+
+    def to_json(self) -> dict[str, Any]:
+        return {"level": self.level, "generators": self.generators,
+                "dimension": self.dimension, "degree": self.degree,
+                "line": {"local_dimension": self.line[0], "multiplicity": self.line[1]},
+                "rest": {"dimension": self.rest[0], "degree": self.rest[1]},
+                "singular_points": (None if self.singular is None else
+                                    {"dimension": self.singular[0], "count": self.singular[1]}),
+                "distinct_points": self.points,
+                "charts": [p.to_json() for p in self.parts]}
+
+
+@dataclass
+class HierarchyResult:
+    file: str
+    name: str
+    shakiness: str
+    levels: list[HierarchyLevel]
+    stopped: str
+    seconds: float
+    version: str
+    methods: tuple[str, ...]
+    status: str = "ok"
+    error: str = ""
+    disagreements: list[str] = field(default_factory=list)
+
+    def to_json(self) -> dict[str, Any]:
+        return {"schema": "flexion-rpr-hierarchy/1", "file": self.file, "name": self.name,
+                "status": self.status, "error": self.error,
+                "shakiness_polynomial": self.shakiness,
+                "levels": [lv.to_json() for lv in self.levels], "stopped": self.stopped,
+                "methods": list(self.methods), "disagreements": self.disagreements,
+                "seconds": round(self.seconds, 3), "cas": self.version}
+
+
+def _form_text(k: int) -> str | None:
+    if k < 0:
+        return None
+    return "q2" if k == 0 else f"q2 + {k}*q0 + {k * k}*q3"
+
+
+def rational_design(man: Manipulator) -> list[list[Fraction]]:
+    """``[A_i, B_i, a_i, b_i]`` for i = 1..3, if every coordinate is rational."""
+    rows = []
+    for (A, B), (a, b) in zip(man.base, man.platform):
+        row = []
+        for x in (A, B, a, b):
+            if not x.is_constant():
+                raise DefinitionError(man.file, "base", "the shakiness hierarchy needs rational "
+                                                        "coordinates (this design has radicals)")
+            row.append(x.constant_value())
+        rows.append(row)
+    return rows
+
+
+def shakiness_hierarchy(man: Manipulator, max_level: int = DEFAULT_LEVELS,
+                        timeout: float = 600.0, methods: Sequence[str] = ("local", "dual"),
+                        check_poses: bool = True) -> HierarchyResult:
+    """The levels V_1 .. V_max_level of the design's hierarchy (module docstring); for each
+    finite level its points per chart, the real ones counted twice (Singular's Sturm-Habicht
+    ``nrroots`` and sympy's exact real root isolation) and located, and (``check_poses``)
+    each real pose not on the next level run through the flexion-order ``methods``, which
+    must find multiplicity level + 1.  Every disagreement is listed."""
+    start = time.monotonic()
+    design = rational_design(man)
+    result = HierarchyResult(man.file, man.name, "", [], "", 0.0, "", tuple(methods))
+    try:
+        data = shakiness_hierarchy_data(design, max_level, timeout)
+    except CasError as e:
+        result.status, result.error = e.kind, str(e)
+        result.seconds = time.monotonic() - start
+        return result
+    result.shakiness, result.version = data.shakiness, data.version
+    result.levels = [_level(lv) for lv in data.levels]
+    result.stopped = _stop_reason(data, max_level)
+    _mark_next_level(result.levels)
+    for lv in result.levels:
+        for part in lv.parts:
+            if part.real_roots_sympy != part.data.real_roots:
+                result.disagreements.append(
+                    f"level {lv.level}, {CHART_NAMES[part.data.chart]}: Singular's nrroots "
+                    f"counts {part.data.real_roots} real points, sympy's isolation "
+                    f"{part.real_roots_sympy}")
+    if check_poses:
+        _check_poses(man, result, start + timeout)
+    result.seconds = time.monotonic() - start
+    return result
+
+
+def _stop_reason(data: HierarchyData, max_level: int) -> str:
+    if data.stable_at is not None:
+        return (f"level {data.stable_at} gives no new condition: V_{data.stable_at} = "
+                f"V_{data.stable_at - 1}")
+    last = data.levels[-1] if data.levels else None
+    if last is not None and last.rest[0] < 0:
+        return f"V_{last.level} has no point off the line q0 = q1 = 0"
+    return f"the level limit {max_level} was reached"
+
+
+def _level(lv) -> HierarchyLevel:
+    parts = [FinitePart(c, _count_real(c.eliminant)) for c in lv.charts if c.separating >= 0
+             and c.dimension == 0]
+    out = HierarchyLevel(lv.level, lv.generators, lv.dimension, lv.degree, lv.line, lv.rest,
+                         lv.singular, parts)
+    for part in parts:
+        part.poses = _real_poses(part.data)
+    return out
+
+
+def _sympy_poly(coeffs: Sequence[Fraction]):
+    import sympy
+
+    x = sympy.Symbol("u")
+    return sympy.Poly([sympy.Rational(c.numerator, c.denominator) for c in reversed(coeffs)], x)
+
+
+def _count_real(coeffs: Sequence[Fraction]) -> int:
+    return int(_sympy_poly(coeffs).count_roots()) if len(coeffs) > 1 else 0
+
+
+def _horner(coeffs: Sequence[Fraction], x: Fraction) -> Fraction:
+    v = Fraction(0)
+    for c in reversed(coeffs):
+        v = v * x + c
+    return v
+
+
+def _bound(coeffs: Sequence[Fraction], lo: Fraction, hi: Fraction) -> Fraction:
+    """An upper bound of |f(x) - f(y)| / |x - y| for x, y in [lo, hi] (sum of |k c_k| R^(k-1))."""
+    r = max(abs(lo), abs(hi))
+    return sum((abs(c) * k * r ** (k - 1) for k, c in enumerate(coeffs) if k), Fraction(0))
+
+
+def _real_poses(data: ChartData) -> list[RealPose]:
+    """Every real root of the eliminant, isolated exactly (sympy) in an interval so narrow that
+    the shape-basis coordinates q_j = f_j(u) are known to better than 10^-(POSE_DIGITS + 5)
+    (a Lipschitz bound of f_j on the interval; the lex shape basis has large coefficients,
+    hence intervals far narrower than the digits wanted)."""
+    import sympy
+
+    g = _sympy_poly(data.eliminant)
+    goal = Fraction(1, 10 ** (POSE_DIGITS + 5))
+    coarse = [(Fraction(int(lo.p), int(lo.q)), Fraction(int(hi.p), int(hi.q)))
+              for (lo, hi), _ in g.intervals()]
+    radius = max((max(abs(lo), abs(hi)) for lo, hi in coarse), default=Fraction(0)) + 1
+    lipschitz = max((_bound(f, -radius, radius) for f in data.shape), default=Fraction(1))
+    eps = min(goal / max(lipschitz, Fraction(1)), goal)
+    intervals = [(Fraction(int(lo.p), int(lo.q)), Fraction(int(hi.p), int(hi.q)))
+                 for (lo, hi), _ in g.intervals(eps=sympy.Rational(eps.numerator,
+                                                                   eps.denominator))]
+    poses = []
+    for lo, hi in intervals:
+        mid = (lo + hi) / 2
+        q = tuple(_horner(f, mid) for f in data.shape)
+        poses.append(_pose(data, (lo, hi), q))
+    return poses
+
+
+def _pose(data: ChartData, interval: tuple[Fraction, Fraction],
+          q: tuple[Fraction, ...]) -> RealPose:
+    lo, hi = interval
+    minimal = next((f for f in data.factors if _changes_sign(f, lo, hi)), data.eliminant)
+    norm = math.sqrt(float(q[0] * q[0] + q[1] * q[1]))
+    sign = -1.0 if (q[0] < 0 or (q[0] == 0 and q[1] < 0)) else 1.0
+    qn = tuple(sign * float(x) / norm for x in q)
+    angle = math.degrees(2 * math.atan2(qn[1], qn[0]))
+    tx = 2 * (qn[0] * qn[3] + qn[1] * qn[2])
+    ty = 2 * (qn[1] * qn[3] - qn[0] * qn[2])
+    return RealPose(data.chart, interval, tuple(minimal), tuple(q), qn, angle, (tx, ty),
+                    (0.0, 0.0, 0.0))
+
+
+def _changes_sign(f: Sequence[Fraction], lo: Fraction, hi: Fraction) -> bool:
+    if lo == hi:
+        return _horner(f, lo) == 0
+    return _horner(f, lo) * _horner(f, hi) <= 0
+
+
+def _mark_next_level(levels: list[HierarchyLevel]) -> None:
+    """Each real pose of a finite level that is also a real point of the next level (equal
+    coordinates to :data:`MATCH_TOLERANCE`) is marked; the others must have multiplicity
+    level + 1 (seed 001's theorem)."""
+    for lv, nxt in zip(levels, levels[1:] + [None]):
+        later = [p for part in (nxt.parts if nxt is not None else []) for p in part.poses]
+        for part in lv.parts:
+            for pose in part.poses:
+                pose.on_next_level = any(_same_point(pose, other) for other in later)
+                pose.expected_multiplicity = None if pose.on_next_level else lv.level + 1
+
+
+def _same_point(p: RealPose, r: RealPose) -> bool:
+    a, b = _normalised(p.coordinates), _normalised(r.coordinates)
+    return all(abs(x - y) <= MATCH_TOLERANCE for x, y in zip(a, b))
+
+
+def _normalised(q: Sequence[Fraction]) -> tuple[Fraction, ...]:
+    j = 1 if q[1] != 0 else 0
+    return tuple(x / q[j] for x in q)
+
+
+def _field_and_pose(pose: RealPose, shape: Sequence[Sequence[Fraction]]
+                    ) -> tuple[Field, tuple[Poly, ...]]:
+    """The number field Q(a) of a real pose (a = the separating form's value there, a root of
+    the irreducible factor of the eliminant) and the pose's coordinates q_j = f_j(a) in it;
+    Q for a rational root."""
+    lo, hi = pose.interval
+    minimal = list(pose.minimal_polynomial)
+    lead = minimal[-1]
+    minimal = [c / lead for c in minimal]
+    if len(minimal) == 2:  # a rational root
+        root = -minimal[0]
+        return QQ, tuple(Poly.const(1, _horner(f, root)) for f in shape)
+    mid = (lo + hi) / 2
+    fld = NumberField(tuple(minimal), float(mid),
+                      f"the real root in [{float(lo):.12g}, {float(hi):.12g}] of a polynomial "
+                      f"of degree {len(minimal) - 1} (the eliminant's factor)", mid)
+    a = Poly.var(1, 0)
+    coords = []
+    for f in shape:
+        v = Poly(1)
+        for k, c in enumerate(f):
+            if c:
+                v = v + (a ** k).scale(c)
+        coords.append(fld.reduce(v))
+    return fld, tuple(coords)
+
+
+def _pose_legs(man: Manipulator, q: Sequence[Fraction]) -> tuple[float, float, float]:
+    """r_i = sqrt(C_i(q) / (q0^2 + q1^2)) at the rational approximation ``q`` of a pose."""
+    ring = bar_plate_ring(man)
+    point = [Poly.const(1, x) for x in q]
+    zero = ring.to_field(ring.zero())
+    norm = q[0] * q[0] + q[1] * q[1]
+    values = [ring.evaluate(f, point).constant_value() / norm
+              for f in homogeneous_constraints(man, [zero] * 3)]
+    return tuple(math.sqrt(max(float(v), 0.0)) for v in values)
+
+
+def _check_poses(man: Manipulator, result: HierarchyResult, deadline: float) -> None:
+    """Run the flexion-order methods on every real pose not on the next level.  The real
+    poses whose separating value is a root of the same irreducible factor are the real
+    embeddings of one number field: their chart systems are the same polynomials in a, so
+    the system is built once per factor and only the field (which real root a is) changes."""
+    systems: dict[tuple, PolySystem] = {}
+    for lv in result.levels:
+        for part in lv.parts:
+            for pose in part.poses:
+                pose.legs = _pose_legs(man, pose.coordinates)
+                if pose.expected_multiplicity is None:
+                    continue
+                left = deadline - time.monotonic()
+                if left <= 1:
+                    result.disagreements.append(
+                        f"level {lv.level}: no time left to check a real pose by the engine")
+                    continue
+                fld, coords = _field_and_pose(pose, part.data.shape)
+                key = (lv.level, part.data.chart, pose.minimal_polynomial)
+                if key not in systems:
+                    model = Manipulator(man.file, man.name, _in_field(man.base),
+                                        _in_field(man.platform), fld, coords)
+                    systems[key] = manipulator_system(model)
+                system = replace(systems[key], field=fld)
+                pose.engine = flexion_order_of_system(man.file,
+                                                      f"{man.name}, V_{lv.level} real pose",
+                                                      system, result.methods, left,
+                                                      "manipulator")
+                if pose.engine_multiplicity != pose.expected_multiplicity or not pose.engine.agree:
+                    result.disagreements.append(
+                        f"level {lv.level}, pose q = ({', '.join(f'{x:.6f}' for x in pose.q)}): "
+                        f"the hierarchy predicts multiplicity {pose.expected_multiplicity} "
+                        f"(a pose on V_{lv.level}, not on V_{lv.level + 1}), the engine "
+                        f"found {pose.engine_multiplicity}"
+                        + ("" if pose.engine.agree else " (its methods disagree)"))
+
+
+def _in_field(points):
+    """Rational points as elements of any field (constants of variable 0)."""
+    return tuple((Poly.const(1, x.constant_value()), Poly.const(1, y.constant_value()))
+                 for x, y in points)

@@ -1,0 +1,121 @@
+"""The shakiness hierarchy of a 3-RPR design against the values published in seed 001
+(data/manipulators/seed001_design.toml, [expect_hierarchy], with its citation), and the
+real poses of its finite level against the flexion-order methods."""
+
+from __future__ import annotations
+
+import json
+from fractions import Fraction
+
+import pytest
+
+from pipeline.io.values import read_toml
+from pipeline.reports.json_schema import json_schema
+from tests.conftest import REPO, needs_singular
+
+SEED = REPO / "data" / "manipulators" / "seed001_design.toml"
+PUBLISHED = read_toml(SEED)["expect_hierarchy"]
+
+
+@pytest.fixture(scope="module")
+def seed_hierarchy():
+    from pipeline.cli import main
+    import contextlib
+    import io
+
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        code = main(["rpr", "hierarchy", str(SEED), "--json", "--levels", "4"])
+    return code, json.loads(out.getvalue())
+
+
+@needs_singular
+def test_the_json_follows_its_schema(seed_hierarchy):
+    import jsonschema
+
+    code, obj = seed_hierarchy
+    jsonschema.validate(obj, json_schema("rpr-hierarchy"), cls=jsonschema.Draft202012Validator)
+    assert code == 0 and obj["status"] == "ok" and obj["disagreements"] == []
+
+
+@needs_singular
+def test_every_published_value_of_the_seed_example(seed_hierarchy):
+    from pipeline.reports.hierarchy_regression import hierarchy_checks
+    from pipeline.shakiness.hierarchy import shakiness_hierarchy
+    from pipeline.api import load
+
+    # the published values, compared one by one (the regression's own comparison)
+    result = shakiness_hierarchy(load(SEED), 4, 600, check_poses=False)
+    checks = {c.what: c for c in hierarchy_checks(result, PUBLISHED)}
+    unchecked = {"v3_real_pose_multiplicity"}  # needs the engine (the test below)
+    assert all(c.ok for c in checks.values() if c.what not in unchecked), checks
+    # and the raw numbers: V2 = curve of degree 18 = 14 + the line with multiplicity 4
+    _, obj = seed_hierarchy
+    v = {lv["level"]: lv for lv in obj["levels"]}
+    assert (v[2]["dimension"], v[2]["degree"]) == (1, PUBLISHED["v2_degree"])
+    assert v[2]["line"] == {"local_dimension": 0, "multiplicity": PUBLISHED["v2_line_multiplicity"]}
+    assert v[2]["rest"] == {"dimension": 1, "degree": PUBLISHED["v2_rest_degree"]}
+    assert v[2]["singular_points"]["dimension"] == -1          # "g does not contain any singular points"
+    assert v[3]["line"]["multiplicity"] == PUBLISHED["v3_line_multiplicity"]
+    assert v[3]["distinct_points"] == PUBLISHED["v3_points"]
+    chart = v[3]["charts"][0]
+    assert chart["real_points"] == chart["real_points_sympy"] == PUBLISHED["v3_real_points"]
+    # the five printed coefficients, up to one common factor
+    coeffs = [Fraction(c) for c in chart["eliminant"]]
+    pub = {int(k): Fraction(x) for k, x in PUBLISHED["eliminant_coefficients"].items()}
+    assert len(coeffs) == 33
+    assert all(coeffs[k] * pub[0] == coeffs[0] * x for k, x in pub.items())
+
+
+@needs_singular
+def test_each_real_pose_of_v3_has_four_coinciding_realizations(seed_hierarchy):
+    # seed 001's theorem: a pose on V_3 and not on V_4 has multiplicity 4; V_4 is empty off
+    # the line, so all 10 real poses; the numerical methods of the engine decide it
+    _, obj = seed_hierarchy
+    v4 = obj["levels"][3]
+    assert v4["rest"]["dimension"] == -1
+    poses = obj["levels"][2]["charts"][0]["real_poses"]
+    assert len(poses) == 10
+    for p in poses:
+        assert abs(p["q"][0] ** 2 + p["q"][1] ** 2 - 1) < 1e-12
+        assert p["expected_multiplicity"] == p["engine_multiplicity"] == PUBLISHED["v3_real_pose_multiplicity"]
+        assert {m["multiplicity"] for m in p["engine"]["methods"].values()} == {4}
+
+
+@needs_singular
+def test_a_real_pose_from_the_hierarchy_realizes_its_leg_lengths():
+    # independent of the CAS: place the platform by the printed pose (angle, translation) and
+    # measure the legs directly; they must be those reported
+    import math
+
+    from pipeline.api import load
+    from pipeline.shakiness.hierarchy import shakiness_hierarchy
+
+    result = shakiness_hierarchy(load(SEED), 3, 600, check_poses=True, methods=("dual",))
+    pose = result.levels[2].parts[0].poses[0]
+    phi = math.radians(pose.angle_degrees)
+    tx, ty = pose.translation
+    base, platform = [(0, 0), (3, 0), (1, 3)], [(0, 0), (1, 0), (2, 1)]
+    for (A, B), (a, b), r in zip(base, platform, pose.legs):
+        x, y = math.cos(phi) * a - math.sin(phi) * b + tx, math.sin(phi) * a + math.cos(phi) * b + ty
+        assert math.hypot(x - A, y - B) == pytest.approx(r, rel=1e-9)
+
+
+def test_a_design_with_radicals_is_refused(run_cli, write_toml):
+    path = write_toml('name = "d"\nbase = [[0, 0], ["sqrt(2)", 0], [1, 3]]\n'
+                      'platform = [[0, 0], [1, 0], [2, 1]]\n')
+    code, out, err = run_cli("rpr", "hierarchy", path)
+    assert code == 2 and out == "" and "rational coordinates" in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("args, problem", [(["--levels", "0"], "--levels: must be"),
+                                           (["--methods", "local,nope"], "--methods: unknown")])
+def test_bad_options(run_cli, write_toml, args, problem):
+    path = write_toml('name = "d"\nbase = [[0, 0], [3, 0], [1, 3]]\nplatform = [[0, 0], [1, 0], [2, 1]]\n')
+    code, _, err = run_cli("rpr", "hierarchy", path, *args)
+    assert code == 2 and problem in err
+
+
+def test_a_framework_file_is_not_a_design(run_cli):
+    code, _, err = run_cli("rpr", "hierarchy", REPO / "data" / "frameworks" / "triangle.toml")
+    assert code == 2 and "not a 3-RPR manipulator file" in err
