@@ -18,6 +18,7 @@ class Expectation:
     flexion_order: int | str | None  # integer or "inf"
     multiplicity: int | None
     source: str
+    timeout: float | None = None      # seconds per method in the regression (a known slow case)
 
 
 @dataclass(frozen=True)

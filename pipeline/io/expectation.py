@@ -8,7 +8,7 @@ from typing import Any
 from pipeline.errors import DefinitionError
 from pipeline.frameworks.model import Expectation
 
-EXPECT_KEYS = {"flexion_order", "multiplicity", "source", "note"}
+EXPECT_KEYS = {"flexion_order", "multiplicity", "source", "note", "timeout"}
 
 
 def read_expectation(file: str, raw: Any) -> Expectation | None:
@@ -36,4 +36,9 @@ def read_expectation(file: str, raw: Any) -> Expectation | None:
     source = raw.get("source")
     if not isinstance(source, str) or not source.strip():
         raise DefinitionError(file, "expect.source", "published values need a citation")
-    return Expectation(order, mult, source)
+    limit = raw.get("timeout")
+    if limit is not None and (isinstance(limit, bool) or not isinstance(limit, (int, float))
+                              or not 0 < limit <= 3600):
+        raise DefinitionError(file, "expect.timeout", f"must be a number of seconds in (0, 3600], "
+                                                      f"got {limit!r}")
+    return Expectation(order, mult, source, None if limit is None else float(limit))

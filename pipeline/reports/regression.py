@@ -78,7 +78,8 @@ def run_regression(root: str | Path, methods: tuple[str, ...] = METHODS, timeout
             progress(f"[{i}/{len(files)}] {path}")
         try:
             model = load(path)
-            result = flexion_order(model, methods, timeout)
+            limit = model.expect.timeout if model.expect and model.expect.timeout else timeout
+            result = flexion_order(model, methods, min(timeout, limit))
         except DefinitionError as e:
             rows.append(RegressionRow(str(path), path.stem, None, "", None, str(e)))
             continue
