@@ -19,9 +19,10 @@ PUBLISHED = read_toml(SEED)["expect_hierarchy"]
 
 @pytest.fixture(scope="module")
 def seed_hierarchy():
-    from pipeline.cli import main
     import contextlib
     import io
+
+    from pipeline.cli import main
 
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
@@ -40,9 +41,9 @@ def test_the_json_follows_its_schema(seed_hierarchy):
 
 @needs_singular
 def test_every_published_value_of_the_seed_example(seed_hierarchy):
+    from pipeline.api import load
     from pipeline.reports.hierarchy_regression import hierarchy_checks
     from pipeline.shakiness.hierarchy import shakiness_hierarchy
-    from pipeline.api import load
 
     # the published values, compared one by one (the regression's own comparison)
     result = shakiness_hierarchy(load(SEED), 4, 600, check_poses=False)
