@@ -9,6 +9,8 @@ lines ``@@k:key value`` (``parse_hierarchy`` reads them back):
 - ``rest d e``: V_k off the line, dimension and degree;
 - ``singular d n``: the rank criterion for singular points off the line (surface and curve
   levels);
+- ``ms``: milliseconds since the start of the script when the level was done (for the
+  benchmark);
 - for a finite rest, per chart c (1: q1 != 0, 0: q1 = 0 and q0 != 0) ``chartc d len n k nr``
   and the coefficient strings ``chartc_g``, ``chartc_f0`` .. ``chartc_f3``, ``chartc_factor``
   (``finitePart``).
@@ -26,6 +28,8 @@ from pipeline.backends.runner import CasOutput, reads_cas_output
 from pipeline.backends.singular import NAME, library_line, run, singular_version
 
 _HIERARCHY_LOOP = """
+system("--ticks-per-sec", 1000);
+int started = rtimer;
 ideal C = rprConstraints(D);
 poly s = det(jacob(C));
 print("@@shakiness " + string(s));
@@ -87,6 +91,7 @@ for (lv = 1; lv <= maxLevel; lv++)
     }
   }
   kill parts;
+  print("@@" + string(lv) + ":ms " + string(rtimer - started));
   if (restDim < 0) { break; }
 }
 """
@@ -94,7 +99,7 @@ for (lv = 1; lv <= maxLevel; lv++)
 
 def hierarchy_script(design: list[list[Fraction]], max_level: int) -> str:
     """The script for :func:`shakiness_hierarchy_data`: ``design[i] = [A_i, B_i, a_i, b_i]``."""
-    numbers = ", ".join(_number(x) for row in design for x in row)
+    numbers = ", ".join(number_text(x) for row in design for x in row)
     return (library_line("flexion_rpr.lib")
             + 'print("@@version " + string(system("version")));\n'
             + "ring R = 0,(q0,q1,q2,q3),dp;\n"
@@ -103,7 +108,8 @@ def hierarchy_script(design: list[list[Fraction]], max_level: int) -> str:
             + _HIERARCHY_LOOP)
 
 
-def _number(x: Fraction) -> str:
+def number_text(x: Fraction) -> str:
+    """A rational as Singular text, e.g. ``(-3)/(7)``."""
     x = Fraction(x)
     return str(x.numerator) if x.denominator == 1 else f"({x.numerator})/({x.denominator})"
 

@@ -13,12 +13,16 @@ from pipeline.api import flexion_order
 from pipeline.backends import macaulay2
 from pipeline.frameworks.families import nested_flat_triangles
 from pipeline.io.framework_file import framework_from_dict, load_framework
+from pipeline.io.values import read_toml
 from pipeline.methods.registry import METHODS
 from pipeline.methods.results import INF
 from pipeline.reports.regression import reference_files
 from tests.conftest import DATA, needs_m2, needs_singular
 
-FILES = sorted(p.name for p in reference_files(DATA))
+# every reference file except the known slow cases ([expect] timeout: some methods need
+# minutes there; tests/methods/test_flexion23.py covers them)
+FILES = sorted(p.name for p in reference_files(DATA) if "timeout" not in
+               read_toml(p).get("expect", {}))
 
 
 def _check_against_published(m, expect):
