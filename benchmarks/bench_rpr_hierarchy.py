@@ -10,7 +10,11 @@ Run by hand::
 
 Default FILE: ``data/manipulators/seed001_design.toml`` (levels 1..4).  The hand-written
 script does less: no singular points, no line multiplicity over Q(t), no radical or factors;
-the table shows what each costs.
+the table shows what each costs.  Measured on the seed's design (2 cores, Singular 4.3.1):
+V_1 0.003 s; V_2 5.8 s against 0.04 s raw (the rank criterion for singular points, 60 minors,
+is the cost); V_3 2.2 s against 0.75 s (radical, separating form, shape basis, factors);
+V_4 6.3 s (the raw script stops at V_3); the whole Singular run 14 s against 0.8 s, the
+command 15 s without checks, 30 s with the 10 engine checks.
 """
 
 from __future__ import annotations
@@ -48,10 +52,11 @@ matrix G = jacob(C);
 proc swapped(matrix G, int j, poly f) { matrix H = G; ideal g = jacob(f);
   for (int k = 1; k <= 4; k++) { H[j,k] = g[k]; } return(det(H)); }
 poly s = det(G);
+int d1 = mult(std(s));
+print("@@1:ms " + string(rtimer - t0));
 ideal I2 = s;
 for (j = 1; j <= 4; j++) { I2 = I2, swapped(G, j, s); }
 int d2 = mult(std(I2)); int r2 = mult(std(sat(I2, ideal(q0, q1))[1]));
-print("@@1:ms " + string(rtimer - t0));
 print("@@2:ms " + string(rtimer - t0));
 ideal I3 = I2;
 for (i = 2; i <= 5; i++) { for (j = 1; j <= 4; j++) { I3 = I3, swapped(G, j, I2[i]); } }
