@@ -3,7 +3,8 @@
 Keys: ``name``, ``source``, ``description``; ``base`` (three points M_i = [A_i, B_i] in the
 fixed frame), ``platform`` (three points m_i = [a_i, b_i] in the moving frame), optional ``pose``
 (Blaschke–Grünwald parameters [q0, q1, q2, q3], a projective point with q0, q1 not both
-0; with q0^2 + q1^2 = 1 the system is the seed's c_1..c_4, else the chart system), optional
+0; with q0^2 + q1^2 = 1 the system is the seed's c_1..c_4, else the chart system) or instead
+``rotation`` [cos phi, sin phi] and ``position`` [t_x, t_y] of the motion m -> R(phi) m + t, optional
 ``legs`` (the leg lengths [r1, r2, r3], which must be those of the pose).  Numbers are exact
 as in framework files (integers, fractions, decimals, ``sqrt``).  See the README,
 "3-RPR manipulator files", and ``docs/background.md``, "3-RPR manipulators".
@@ -26,10 +27,10 @@ from pipeline.errors import DefinitionError, ExpressionError
 from pipeline.io.expectation import read_expectation
 from pipeline.io.values import check_header, coordinate_tree, field_value, read_toml
 from pipeline.manipulators.model import Manipulator
-from pipeline.manipulators.system import squared_leg_lengths
+from pipeline.manipulators.system import pose_parameters, squared_leg_lengths
 
 TOP_KEYS = {"name", "source", "description", "base", "platform", "pose", "legs", "expect",
-            "expect_hierarchy"}
+            "expect_hierarchy", "rotation", "position"}
 
 
 def is_manipulator_data(data: dict[str, Any]) -> bool:
@@ -48,6 +49,20 @@ def _list(file: str, where: str, value: Any, n: int) -> list:
     return value
 
 
+def _pose_from_motion(file: str, fld, value: dict[str, Any]) -> tuple:
+    """(q0 : q1 : q2 : q3) of the motion m -> R(phi) m + t: (q0 : q1) = (1 + cos phi : sin phi)
+    = (cos(phi/2) : sin(phi/2)), or (0 : 1) for phi = pi, and q2 = (q1 t_x - q0 t_y)/2,
+    q3 = (q0 t_x + q1 t_y)/2, which hold for every multiple of (q0, q1)
+    (:func:`pipeline.manipulators.system.pose_parameters`)."""
+    c, s = value["rotation[0]"], value["rotation[1]"]
+    if not fld.is_zero(c * c + s * s - 1):
+        raise DefinitionError(file, "rotation", "[cos phi, sin phi] must satisfy "
+                                                "cos^2 + sin^2 = 1 exactly")
+    one = c - c + 1
+    q0, q1 = (c + 1, s) if not fld.is_zero(c + 1) else (c - c, one)
+    return pose_parameters(q0, q1, value["position[0]"], value["position[1]"], fld)
+
+
 def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipulator:
     """The model of a manipulator file's data (module docstring)."""
     name = check_header(file, data, TOP_KEYS)
@@ -56,9 +71,21 @@ def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipu
         for i, p in enumerate(_list(file, key, data.get(key), 3)):
             for k, v in enumerate(_list(file, f"{key}[{i}]", p, 2)):
                 trees[f"{key}[{i}][{k}]"] = coordinate_tree(file, f"{key}[{i}][{k}]", v)
-    if "legs" in data and "pose" not in data:
+    if ("rotation" in data) != ("position" in data):
+        where = "position" if "rotation" in data else "rotation"
+        raise DefinitionError(file, where, "missing: rotation [cos phi, sin phi] and position "
+                                           "[t_x, t_y] go together")
+    if "rotation" in data and "pose" in data:
+        raise DefinitionError(file, "rotation", "give the pose either as pose [q0, q1, q2, q3] "
+                                                "or as rotation and position, not both")
+    has_pose = "pose" in data or "rotation" in data
+    if "legs" in data and not has_pose:
         raise DefinitionError(file, "legs", "leg lengths are checked against a pose: give the "
                                             "pose [q0, q1, q2, q3] too")
+    for key in ("rotation", "position"):
+        if key in data:
+            for i, v in enumerate(_list(file, key, data[key], 2)):
+                trees[f"{key}[{i}]"] = coordinate_tree(file, f"{key}[{i}]", v)
     if "pose" in data:
         for i, v in enumerate(_list(file, "pose", data["pose"], 4)):
             trees[f"pose[{i}]"] = coordinate_tree(file, f"pose[{i}]", v)
@@ -75,11 +102,14 @@ def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipu
                       tuple(point("platform", i) for i in range(3)), fld, None, None,
                       data.get("source", ""), data.get("description", ""),
                       read_expectation(file, data.get("expect")))
-    if man.expect is not None and "pose" not in data:
+    if man.expect is not None and not has_pose:
         raise DefinitionError(file, "expect", "a published flexion order needs the pose")
-    if "pose" not in data:
+    if not has_pose:
         return man
-    pose = tuple(value[f"pose[{i}]"] for i in range(4))
+    if "pose" in data:
+        pose = tuple(value[f"pose[{i}]"] for i in range(4))
+    else:
+        pose = _pose_from_motion(file, fld, value)
     if fld.is_zero(pose[0] * pose[0] + pose[1] * pose[1]):
         raise DefinitionError(file, "pose", "q0 and q1 are both 0: the line q0 = q1 = 0 of "
                                             "P^3 is no pose of the platform")

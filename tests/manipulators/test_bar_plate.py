@@ -122,3 +122,29 @@ def test_a_projective_pose_has_the_multiplicity_of_its_normalised_representative
         answers.append((obj["multiplicity"], len(obj["unknowns"])))
     assert answers[0][0] == answers[1][0] >= 2
     assert (answers[0][1], answers[1][1]) == (4, 3)
+
+
+def test_a_pose_given_as_rotation_and_position_is_the_same_projective_point(write_toml):
+    # cos phi = -7/25, sin phi = 24/25 (phi/2 has cosine 3/5 and sine 4/5), t = (1/2, 2):
+    # the reader's pose must be a multiple of pose_parameters(3/5, 4/5, 1/2, 2), the
+    # parameters of the first test, and give the same leg lengths
+    from pipeline.api import load
+    from pipeline.manipulators.system import pose_parameters
+
+    man = load(write_toml(SEED + 'rotation = ["-7/25", "24/25"]\nposition = ["1/2", 2]\n'))
+    ref = pose_parameters(*(Poly.const(1, v) for v in (Fraction(3, 5), Fraction(4, 5),
+                                                          Fraction(1, 2), Fraction(2))))
+    ratios = {x.constant_value() / y.constant_value() for x, y in zip(man.pose, ref)}
+    assert len(ratios) == 1
+    other = load(write_toml(SEED + 'pose = ["3/5", "4/5", "-2/5", "19/20"]\n'))
+    assert [x.constant_value() for x in man.legs2] == [x.constant_value() for x in other.legs2]
+
+
+@pytest.mark.parametrize("extra, problem", [
+    ('rotation = [1, 0]\n', "position: missing"),
+    ('rotation = [1, 1]\nposition = [0, 0]\n', "rotation: [cos phi, sin phi] must satisfy"),
+    ('rotation = [1, 0]\nposition = [0, 0]\npose = [1, 0, 0, 0]\n', "rotation: give the pose either"),
+])
+def test_bad_rotation_and_position(run_cli, write_toml, extra, problem):
+    code, out, err = run_cli("order", write_toml(SEED + extra))
+    assert code == 2 and problem in err and err.count("\n") == 1
