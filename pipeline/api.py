@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
 
 from pipeline.cspaces.model import ConstraintSpace
 from pipeline.cspaces.system import cspace_system
@@ -33,6 +33,9 @@ from pipeline.manipulators.system import manipulator_system
 from pipeline.methods.registry import flexion_order_of_system, methods_named
 from pipeline.methods.results import FlexionResult
 from pipeline.systems.polysystem import PolySystem
+
+if TYPE_CHECKING:
+    from pipeline.shakiness.hierarchy import HierarchyResult
 
 __all__ = ["load", "from_dict", "framework", "polynomial_system", "flexion_order",
            "kinematic_analysis", "shakiness_hierarchy"]
@@ -228,7 +231,7 @@ def checked_levels(levels: int) -> int:
 
 def shakiness_hierarchy(model_or_path: Manipulator | str | Path, levels: int = 6,
                         timeout: float = 600.0, methods: str | Sequence[str] = ("dual", "numeric"),
-                        check_poses: bool = True):
+                        check_poses: bool = True) -> HierarchyResult:
     """The shakiness hierarchy V_1 ⊃ V_2 ⊃ ... of a 3-RPR design (bar-plate model), at most
     ``levels`` levels: per level its dimension and degree in P^3, the line q0 = q1 = 0 with
     its multiplicity apart from the rest, singular points by the rank criterion, and for a

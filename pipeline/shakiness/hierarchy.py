@@ -20,7 +20,7 @@ from dataclasses import dataclass, field, replace
 from fractions import Fraction
 from typing import Any, Sequence
 
-from pipeline.algebra.field import QQ, Field, NumberField
+from pipeline.algebra.field import QQ, Field, NumberField, from_coeffs
 from pipeline.algebra.poly import Poly
 from pipeline.backends.runner import CasError
 from pipeline.backends.singular_rpr import ChartData, HierarchyData, shakiness_hierarchy_data
@@ -31,6 +31,8 @@ from pipeline.methods.registry import flexion_order_of_system
 from pipeline.methods.results import FlexionResult
 from pipeline.systems.polysystem import PolySystem
 
+CHECK_METHODS = ("dual", "numeric")  # local is exact but takes minutes per pose in fields of
+                                     # degree 32 (the seed example)
 DEFAULT_LEVELS = 6          # the bar-plate model has at most 6 realizations: V_5 is the deepest
                             # level with finite multiplicity, V_6 decides whether it is the end
 POSE_DIGITS = 15            # real poses are printed with this many correct decimals
@@ -163,7 +165,7 @@ def rational_design(man: Manipulator) -> list[list[Fraction]]:
 
 
 def shakiness_hierarchy(man: Manipulator, max_level: int = DEFAULT_LEVELS,
-                        timeout: float = 600.0, methods: Sequence[str] = ("local", "dual"),
+                        timeout: float = 600.0, methods: Sequence[str] = CHECK_METHODS,
                         check_poses: bool = True) -> HierarchyResult:
     """The levels V_1 .. V_max_level of the design's hierarchy (module docstring); for each
     finite level its points per chart, the real ones counted twice (Singular's Sturm-Habicht
@@ -185,6 +187,8 @@ def shakiness_hierarchy(man: Manipulator, max_level: int = DEFAULT_LEVELS,
     _mark_next_level(result.levels)
     for lv in result.levels:
         for part in lv.parts:
+            for pose in part.poses:
+                pose.legs = _pose_legs(man, pose.coordinates)
             if part.real_roots_sympy != part.data.real_roots:
                 result.disagreements.append(
                     f"level {lv.level}, {CHART_NAMES[part.data.chart]}: Singular's nrroots "
@@ -207,13 +211,16 @@ def _stop_reason(data: HierarchyData, max_level: int) -> str:
 
 
 def _level(lv) -> HierarchyLevel:
-    parts = [FinitePart(c, _count_real(c.eliminant)) for c in lv.charts if c.separating >= 0
-             and c.dimension == 0]
-    out = HierarchyLevel(lv.level, lv.generators, lv.dimension, lv.degree, lv.line, lv.rest,
-                         lv.singular, parts)
-    for part in parts:
-        part.poses = _real_poses(part.data)
-    return out
+    """A level of the script's output with the real points of its finite charts located; the
+    number of isolating intervals is sympy's real-root count (the second count, beside
+    Singular's nrroots)."""
+    parts = []
+    for c in lv.charts:
+        if c.separating >= 0 and c.dimension == 0:
+            poses = _real_poses(c)
+            parts.append(FinitePart(c, len(poses), poses))
+    return HierarchyLevel(lv.level, lv.generators, lv.dimension, lv.degree, lv.line, lv.rest,
+                          lv.singular, parts)
 
 
 def _sympy_poly(coeffs: Sequence[Fraction]):
@@ -221,10 +228,6 @@ def _sympy_poly(coeffs: Sequence[Fraction]):
 
     x = sympy.Symbol("u")
     return sympy.Poly([sympy.Rational(c.numerator, c.denominator) for c in reversed(coeffs)], x)
-
-
-def _count_real(coeffs: Sequence[Fraction]) -> int:
-    return int(_sympy_poly(coeffs).count_roots()) if len(coeffs) > 1 else 0
 
 
 def _horner(coeffs: Sequence[Fraction], x: Fraction) -> Fraction:
@@ -323,15 +326,7 @@ def _field_and_pose(pose: RealPose, shape: Sequence[Sequence[Fraction]]
     fld = NumberField(tuple(minimal), float(mid),
                       f"the real root in [{float(lo):.12g}, {float(hi):.12g}] of a polynomial "
                       f"of degree {len(minimal) - 1} (the eliminant's factor)", mid)
-    a = Poly.var(1, 0)
-    coords = []
-    for f in shape:
-        v = Poly(1)
-        for k, c in enumerate(f):
-            if c:
-                v = v + (a ** k).scale(c)
-        coords.append(fld.reduce(v))
-    return fld, tuple(coords)
+    return fld, tuple(fld.reduce(from_coeffs(f, 1)) for f in shape)
 
 
 def _pose_legs(man: Manipulator, q: Sequence[Fraction]) -> tuple[float, float, float]:
@@ -354,7 +349,6 @@ def _check_poses(man: Manipulator, result: HierarchyResult, deadline: float) -> 
     for lv in result.levels:
         for part in lv.parts:
             for pose in part.poses:
-                pose.legs = _pose_legs(man, pose.coordinates)
                 if pose.expected_multiplicity is None:
                     continue
                 left = deadline - time.monotonic()

@@ -48,6 +48,8 @@ def test_every_published_value_of_the_seed_example(seed_hierarchy):
     # the published values, compared one by one (the regression's own comparison)
     result = shakiness_hierarchy(load(SEED), 4, 600, check_poses=False)
     checks = {c.what: c for c in hierarchy_checks(result, PUBLISHED)}
+    # without the engine check the leg lengths are still given: |R m_i + t - M_i| > 0 here
+    assert all(min(p.legs) > 0 for p in result.levels[2].parts[0].poses)
     unchecked = {"v3_real_pose_multiplicity"}  # needs the engine (the test below)
     assert all(c.ok for c in checks.values() if c.what not in unchecked), checks
     # and the raw numbers: V2 = curve of degree 18 = 14 + the line with multiplicity 4
