@@ -243,8 +243,18 @@ def shakiness_hierarchy(model_or_path: Manipulator | str | Path, levels: int = 6
     from pipeline.shakiness.hierarchy import shakiness_hierarchy as run
 
     levels, timeout = checked_levels(levels), checked_timeout(timeout)
+    return run(hierarchy_model(model_or_path), levels, timeout, methods_named(methods),
+               check_poses)
+
+
+def hierarchy_model(model_or_path: Model | str | Path) -> Manipulator:
+    """The model, if the shakiness hierarchy applies to it (a 3-RPR file with rational
+    coordinates); anything else is a :class:`~pipeline.errors.DefinitionError`."""
+    from pipeline.shakiness.hierarchy import rational_design
+
     model = _model(model_or_path)
     if not isinstance(model, Manipulator):
         raise DefinitionError(model.file, "", "not a 3-RPR manipulator file: the shakiness "
                                               "hierarchy needs base and platform points")
-    return run(model, levels, timeout, methods_named(methods), check_poses)
+    rational_design(model)
+    return model

@@ -24,6 +24,7 @@ from pipeline.api import (
     checked_order,
     checked_timeout,
     flexion_order,
+    hierarchy_model,
     kinematic_analysis,
     kinematic_model,
     load,
@@ -32,7 +33,6 @@ from pipeline.api import (
 )
 from pipeline.errors import DefinitionError
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER
-from pipeline.manipulators.model import Manipulator
 from pipeline.methods.registry import METHOD_CHOICES, methods_named
 from pipeline.reports.regression import (
     REGRESS_SCHEMA,
@@ -201,15 +201,7 @@ def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int
 def _hierarchy(args: argparse.Namespace) -> int:
     from pipeline.reports.hierarchy_text import hierarchy_text
 
-    def validate(model: Any) -> None:
-        from pipeline.shakiness.hierarchy import rational_design
-
-        if not isinstance(model, Manipulator):
-            raise DefinitionError(model.file, "", "not a 3-RPR manipulator file: the shakiness "
-                                                  "hierarchy needs base and platform points")
-        rational_design(model)
-
-    results = _each_file([args.file], validate, lambda m: shakiness_hierarchy(
+    results = _each_file([args.file], hierarchy_model, lambda m: shakiness_hierarchy(
         m, args.levels, args.timeout, args.methods.split(","), not args.no_check))
     if results is None:
         return 2

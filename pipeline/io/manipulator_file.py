@@ -23,6 +23,7 @@ from typing import Any
 
 from pipeline.algebra.expr import sqrt_nodes
 from pipeline.algebra.numberfield import radical_field
+from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError, ExpressionError
 from pipeline.io.expectation import read_expectation
 from pipeline.io.values import check_header, coordinate_tree, field_value, read_toml
@@ -58,8 +59,7 @@ def _pose_from_motion(file: str, fld, value: dict[str, Any]) -> tuple:
     if not fld.is_zero(c * c + s * s - 1):
         raise DefinitionError(file, "rotation", "[cos phi, sin phi] must satisfy "
                                                 "cos^2 + sin^2 = 1 exactly")
-    one = c - c + 1
-    q0, q1 = (c + 1, s) if not fld.is_zero(c + 1) else (c - c, one)
+    q0, q1 = (c + 1, s) if not fld.is_zero(c + 1) else (Poly(1), Poly.const(1, 1))
     return pose_parameters(q0, q1, value["position[0]"], value["position[1]"], fld)
 
 
@@ -82,16 +82,10 @@ def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipu
     if "legs" in data and not has_pose:
         raise DefinitionError(file, "legs", "leg lengths are checked against a pose: give the "
                                             "pose [q0, q1, q2, q3] too")
-    for key in ("rotation", "position"):
+    for key, n in (("rotation", 2), ("position", 2), ("pose", 4), ("legs", 3)):
         if key in data:
-            for i, v in enumerate(_list(file, key, data[key], 2)):
+            for i, v in enumerate(_list(file, key, data[key], n)):
                 trees[f"{key}[{i}]"] = coordinate_tree(file, f"{key}[{i}]", v)
-    if "pose" in data:
-        for i, v in enumerate(_list(file, "pose", data["pose"], 4)):
-            trees[f"pose[{i}]"] = coordinate_tree(file, f"pose[{i}]", v)
-    if "legs" in data:
-        for i, v in enumerate(_list(file, "legs", data["legs"], 3)):
-            trees[f"legs[{i}]"] = coordinate_tree(file, f"legs[{i}]", v)
     try:
         fld, radicals = radical_field([n for t in trees.values() for n in sqrt_nodes(t)], 1)
     except ExpressionError as e:
