@@ -11,34 +11,35 @@ from pipeline.frameworks.model import Expectation
 EXPECT_KEYS = {"flexion_order", "multiplicity", "source", "note", "timeout"}
 
 
-def read_expectation(file: str, raw: Any) -> Expectation | None:
-    """The ``[expect]`` table of a definition file: published values for the regression
-    suite, with their citation (``source``, required)."""
+def read_expectation(file: str, raw: Any, key: str = "expect") -> Expectation | None:
+    """The ``[expect]`` table (or the table named ``key``, e.g. ``expect_bar_joint``) of a
+    definition file: published values for the regression suite, with their citation
+    (``source``, required)."""
     if raw is None:
         return None
     if not isinstance(raw, dict):
-        raise DefinitionError(file, "expect", "must be a table")
+        raise DefinitionError(file, key, "must be a table")
     unknown = sorted(set(raw) - EXPECT_KEYS)
     if unknown:
-        raise DefinitionError(file, f"expect.{unknown[0]}", f"unknown key (allowed: {', '.join(sorted(EXPECT_KEYS))})")
+        raise DefinitionError(file, f"{key}.{unknown[0]}", f"unknown key (allowed: {', '.join(sorted(EXPECT_KEYS))})")
     order = raw.get("flexion_order")
     if order is not None and not (order == "inf" or (isinstance(order, int) and not isinstance(order, bool) and order >= 0)):
-        raise DefinitionError(file, "expect.flexion_order", f'must be a non-negative integer or "inf", got {order!r}')
+        raise DefinitionError(file, f"{key}.flexion_order", f'must be a non-negative integer or "inf", got {order!r}')
     mult = raw.get("multiplicity")
     if mult is not None and not (isinstance(mult, int) and not isinstance(mult, bool) and mult >= 1):
-        raise DefinitionError(file, "expect.multiplicity", f"must be a positive integer, got {mult!r}")
+        raise DefinitionError(file, f"{key}.multiplicity", f"must be a positive integer, got {mult!r}")
     if isinstance(order, int) and mult is not None and order != mult - 1:
-        raise DefinitionError(file, "expect", f"flexion_order {order} is not multiplicity {mult} minus 1")
+        raise DefinitionError(file, key, f"flexion_order {order} is not multiplicity {mult} minus 1")
     if order == "inf" and mult is not None:
-        raise DefinitionError(file, "expect", 'a multiplicity cannot go with flexion_order "inf"')
+        raise DefinitionError(file, key, 'a multiplicity cannot go with flexion_order "inf"')
     if order is None and mult is not None:
         order = mult - 1
     source = raw.get("source")
     if not isinstance(source, str) or not source.strip():
-        raise DefinitionError(file, "expect.source", "published values need a citation")
+        raise DefinitionError(file, f"{key}.source", "published values need a citation")
     limit = raw.get("timeout")
     if limit is not None and (isinstance(limit, bool) or not isinstance(limit, (int, float))
                               or not 0 < limit <= 3600):
-        raise DefinitionError(file, "expect.timeout", f"must be a number of seconds in (0, 3600], "
+        raise DefinitionError(file, f"{key}.timeout", f"must be a number of seconds in (0, 3600], "
                                                       f"got {limit!r}")
     return Expectation(order, mult, source, None if limit is None else float(limit))

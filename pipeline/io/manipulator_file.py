@@ -31,7 +31,7 @@ from pipeline.manipulators.model import Manipulator
 from pipeline.manipulators.system import pose_parameters, squared_leg_lengths
 
 TOP_KEYS = {"name", "source", "description", "base", "platform", "pose", "legs", "expect",
-            "expect_hierarchy", "rotation", "position"}
+            "expect_bar_joint", "expect_hierarchy", "rotation", "position"}
 
 
 def is_manipulator_data(data: dict[str, Any]) -> bool:
@@ -95,9 +95,11 @@ def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipu
     man = Manipulator(file, name, tuple(point("base", i) for i in range(3)),
                       tuple(point("platform", i) for i in range(3)), fld, None, None,
                       data.get("source", ""), data.get("description", ""),
-                      read_expectation(file, data.get("expect")))
-    if man.expect is not None and not has_pose:
-        raise DefinitionError(file, "expect", "a published flexion order needs the pose")
+                      read_expectation(file, data.get("expect")),
+                      read_expectation(file, data.get("expect_bar_joint"), "expect_bar_joint"))
+    for key, expected in (("expect", man.expect), ("expect_bar_joint", man.expect_bar_joint)):
+        if expected is not None and not has_pose:
+            raise DefinitionError(file, key, "a published flexion order needs the pose")
     if not has_pose:
         return man
     if "pose" in data:

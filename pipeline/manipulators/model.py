@@ -19,7 +19,9 @@ class Manipulator:
     """``base[i] = M_i``, ``platform[i] = m_i`` (i = 0, 1, 2), field elements in ``field``;
     ``pose`` the Blaschke–Grünwald parameters (q0, q1, q2, q3) of a configuration with
     q0^2 + q1^2 != 0 (or None), ``legs2`` the squared leg lengths r_i^2 there; ``expect`` the
-    published flexion order of the pose (``[expect]``), for the regression suite."""
+    published flexion order of the pose in the bar-plate model (``[expect]``) and
+    ``expect_bar_joint`` in the bar-joint model (``[expect_bar_joint]``), for the regression
+    suite."""
 
     file: str
     name: str
@@ -31,3 +33,4 @@ class Manipulator:
     source: str = ""
     description: str = ""
     expect: Expectation | None = None
+    expect_bar_joint: Expectation | None = None

@@ -1,5 +1,7 @@
 """The main job: every definition file under a folder that carries published values
-(``[expect]``), analysed by every method and compared with the published flexion order."""
+(``[expect]``), analysed by every method and compared with the published flexion order.  A 3-RPR
+manipulator file is checked in the bar-plate model against ``[expect]`` and in the bar-joint
+model against ``[expect_bar_joint]``."""
 
 from __future__ import annotations
 
@@ -11,6 +13,7 @@ from typing import Any, Callable
 from pipeline.api import flexion_order, load
 from pipeline.errors import DefinitionError
 from pipeline.io.values import read_toml
+from pipeline.manipulators.model import Manipulator
 from pipeline.methods.registry import METHODS
 from pipeline.methods.results import FlexionResult
 from pipeline.reports.text import answer_text, table
@@ -26,6 +29,7 @@ class RegressionRow:
     source: str
     result: FlexionResult | None
     error: str = ""
+    model: str = ""       # "bar-joint" for the bar-joint model of a 3-RPR file
 
     @property
     def mismatches(self) -> list[str]:
@@ -44,7 +48,8 @@ class RegressionRow:
         return "ok"
 
     def to_json(self) -> dict[str, Any]:
-        return {"file": self.file, "name": self.name, "published_flexion_order": self.published,
+        return {"file": self.file, "name": self.name, "model": self.model or None,
+                "published_flexion_order": self.published,
                 "source": self.source, "status": self.status, "error": self.error,
                 "mismatching_methods": self.mismatches,
                 "result": self.result.to_json() if self.result else None}
@@ -61,7 +66,8 @@ def reference_files(root: str | Path) -> list[Path]:
         except DefinitionError:
             out.append(path)  # not readable (or a folder): reported as INVALID by run_regression
             continue
-        if "expect" in data and "joints" not in data and "variables" not in data:
+        expects = "expect" in data or "expect_bar_joint" in data
+        if expects and "joints" not in data and "variables" not in data:
             out.append(path)  # linkage and constraint files: pipeline.reports.kinematic_regression
     return out
 
@@ -78,13 +84,19 @@ def run_regression(root: str | Path, methods: tuple[str, ...] = METHODS, timeout
             progress(f"[{i}/{len(files)}] {path}")
         try:
             model = load(path)
-            limit = model.expect.timeout if model.expect and model.expect.timeout else timeout
-            result = flexion_order(model, methods, min(timeout, limit))
         except DefinitionError as e:
             rows.append(RegressionRow(str(path), path.stem, None, "", None, str(e)))
             continue
-        exp = model.expect
-        rows.append(RegressionRow(str(path), model.name, exp.flexion_order, exp.source, result))
+        cases = [("bar-plate" if isinstance(model, Manipulator) else "", model.expect)]
+        if isinstance(model, Manipulator):
+            cases.append(("bar-joint", model.expect_bar_joint))
+        for kind, exp in cases:
+            if exp is None:
+                continue
+            limit = min(timeout, exp.timeout) if exp.timeout else timeout
+            result = flexion_order(model, methods, limit, kind or "bar-plate")
+            rows.append(RegressionRow(str(path), model.name, exp.flexion_order, exp.source,
+                                      result, model="" if kind == "bar-plate" else kind))
     return rows
 
 
@@ -92,7 +104,8 @@ def regression_text(rows: list[RegressionRow], methods: tuple[str, ...] = METHOD
     header = ["file", "published"] + [f"{m} (s)" for m in methods] + ["verdict"]
     body = []
     for r in rows:
-        cells = [Path(r.file).name, "-" if r.published is None else str(r.published)]
+        label = Path(r.file).name + (f" [{r.model}]" if r.model else "")
+        cells = [label, "-" if r.published is None else str(r.published)]
         by_method = {m.method: m for m in (r.result.methods if r.result else [])}
         for m in methods:
             mr = by_method.get(m)
