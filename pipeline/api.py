@@ -28,21 +28,25 @@ from pipeline.io.values import is_name
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult
 from pipeline.linkages.model import Linkage
 from pipeline.linkages.system import NotAlgebraic, linkage_system
+from pipeline.manipulators.bar_joint import bar_joint_framework
 from pipeline.manipulators.model import Manipulator
+from pipeline.manipulators.regions import bar_joint_region
 from pipeline.manipulators.system import manipulator_system
 from pipeline.methods.registry import flexion_order_of_system, methods_named
 from pipeline.methods.results import FlexionResult
 from pipeline.systems.polysystem import PolySystem
 
 if TYPE_CHECKING:
+    from pipeline.shakiness.bar_joint import BarJointResult
     from pipeline.shakiness.hierarchy import HierarchyResult
 
 __all__ = ["load", "from_dict", "framework", "polynomial_system", "flexion_order",
-           "kinematic_analysis", "shakiness_hierarchy"]
+           "kinematic_analysis", "shakiness_hierarchy", "bar_joint_model", "bar_joint_rigidity"]
 
 Number = int | Fraction | str
 MAX_TIMEOUT = 7 * 24 * 3600.0  # seconds: a longer time limit is no limit
 MAX_ORDER = 20                 # the cones of order k have k n jet variables
+MANIPULATOR_MODELS = ("bar-plate", "bar-joint")  # how flexion_order reads a 3-RPR file
 
 
 def checked_timeout(timeout: float) -> float:
@@ -177,17 +181,35 @@ def _model(model_or_path: Model | str | Path) -> Model:
 
 
 def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str] = "local",
-                  timeout: float = 120.0) -> FlexionResult:
+                  timeout: float = 120.0, manipulator_model: str = "bar-plate") -> FlexionResult:
     """Run the flexion-order ``methods`` (a name of ``flexion order --method``, or a list of
     method names) independently on the model's system at X, each within ``timeout`` seconds;
-    the result says what each answered, with its evidence, and whether they agree."""
+    the result says what each answered, with its evidence, and whether they agree.  A 3-RPR
+    manipulator is read in the bar-plate model (at most 6 realizations) or, with
+    ``manipulator_model="bar-joint"``, as the framework of :func:`bar_joint_model` (at most
+    24)."""
     timeout = checked_timeout(timeout)
+    if manipulator_model not in MANIPULATOR_MODELS:
+        raise ValueError(f"model: must be one of {', '.join(MANIPULATOR_MODELS)}, got "
+                         f"{manipulator_model!r}")
     model = _model(model_or_path)
+    if manipulator_model == "bar-joint":
+        fw = bar_joint_model(model)
+        return flexion_order_of_system(fw.file, fw.name, framework_system(fw),
+                                       methods_named(methods), timeout, "manipulator-bar-joint")
     kind = ("constraints" if isinstance(model, ConstraintSpace) else
             "linkage" if isinstance(model, Linkage) else
             "manipulator" if isinstance(model, Manipulator) else "framework")
     return flexion_order_of_system(model.file, model.name, polynomial_system(model),
                                    methods_named(methods), timeout, kind)
+
+
+def bar_joint_model(model_or_path: Model | str | Path) -> Framework:
+    """The 3-RPR manipulator of a file with a pose as a bar-joint framework: base and platform
+    triangles as bar triangles, the legs as bars, M1 and M2 pinned (8 distance equations in
+    8 unknowns, seed 001's normalisation; ``docs/background.md``, "3-RPR manipulators").
+    Anything else is a :class:`~pipeline.errors.DefinitionError`."""
+    return bar_joint_framework(bar_joint_manipulator(model_or_path))
 
 
 def kinematic_analysis(model_or_path: Linkage | ConstraintSpace | str | Path,
@@ -245,6 +267,41 @@ def shakiness_hierarchy(model_or_path: Manipulator | str | Path, levels: int = 6
     levels, timeout = checked_levels(levels), checked_timeout(timeout)
     return run(hierarchy_model(model_or_path), levels, timeout, methods_named(methods),
                check_poses)
+
+
+def bar_joint_rigidity(models_or_paths: Sequence[Model | str | Path] = (),
+                       methods: str | Sequence[str] = ("local", "dual"),
+                       timeout: float = 120.0) -> BarJointResult:
+    """The bar-joint model's rigidity determinant factored by Singular and compared with
+    seed 001's s1 s2 s3, and for each 3-RPR model with a pose: its region of V1 with the
+    seed's bound n*, its multiplicity by ``methods`` in the bar-plate and the bar-joint model,
+    and the product rule bar-joint = 2^(flat triangles) x bar-plate as a check
+    (``docs/background.md``, "The bar-joint model").  Returns a
+    :class:`~pipeline.shakiness.bar_joint.BarJointResult`."""
+    from pipeline.shakiness.bar_joint import (
+        BarJointResult,
+        bar_joint_configuration,
+        determinant_check,
+    )
+
+    timeout, names = checked_timeout(timeout), methods_named(methods)
+    models = [bar_joint_manipulator(m) for m in models_or_paths]
+    return BarJointResult(determinant_check(timeout),
+                          [bar_joint_configuration(m, names, timeout) for m in models], names)
+
+
+def bar_joint_manipulator(model_or_path: Model | str | Path) -> Manipulator:
+    """The model, if it is a 3-RPR manipulator with a pose (what the bar-joint model needs);
+    anything else is a :class:`~pipeline.errors.DefinitionError`."""
+    model = _model(model_or_path)
+    if not isinstance(model, Manipulator):
+        raise DefinitionError(model.file, "", "not a 3-RPR manipulator file: the bar-joint "
+                                              "model needs base and platform points")
+    if model.pose is None:
+        raise DefinitionError(model.file, "pose", "missing: the bar-joint configuration is the "
+                                                  "manipulator at a pose [q0, q1, q2, q3]")
+    bar_joint_region(model)  # M1 != M2 (the seed's normalisation needs the bar M1 M2)
+    return model
 
 
 def hierarchy_model(model_or_path: Model | str | Path) -> Manipulator:

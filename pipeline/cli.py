@@ -20,6 +20,10 @@ from typing import Any, Callable
 
 from pipeline import __version__
 from pipeline.api import (
+    MANIPULATOR_MODELS,
+    bar_joint_manipulator,
+    bar_joint_model,
+    bar_joint_rigidity,
     checked_levels,
     checked_order,
     checked_timeout,
@@ -57,6 +61,10 @@ def _parser() -> argparse.ArgumentParser:
                         "route), numeric (phcpy perturbation count, local dimension, real "
                         "branch), dual (numerical dual space), exact (the first four) or all "
                         "(default: local)")
+    o.add_argument("--model", choices=MANIPULATOR_MODELS, default="bar-plate",
+                   help="for 3-RPR manipulator files: bar-plate (the platform a rigid plate, "
+                        "equations c_1..c_4, at most 6 realizations; default) or bar-joint "
+                        "(base and platform as bar triangles, 8 distance equations, at most 24)")
     o.add_argument("--json", action="store_true", help="print one JSON object per file")
     o.add_argument("--timeout", type=float, default=120.0, metavar="S",
                    help="wall-clock limit per method and file in seconds (default 120)")
@@ -89,6 +97,17 @@ def _parser() -> argparse.ArgumentParser:
     h.add_argument("--json", action="store_true", help="print one JSON object")
     h.add_argument("--timeout", type=float, default=600.0, metavar="S",
                    help="wall-clock limit for the hierarchy and its checks (default 600)")
+
+    b = rsub.add_parser("bar-joint", help="the rigidity determinant of the bar-joint model "
+                                          "against seed 001's factors s1 s2 s3, and for each "
+                                          "FILE its region of V1, the bound n*, and its "
+                                          "multiplicity in both models")
+    b.add_argument("files", nargs="*", metavar="FILE", help="3-RPR manipulator file with a pose")
+    b.add_argument("--methods", default="local,dual", metavar="M[,M...]",
+                   help="flexion-order methods for both models (default local,dual)")
+    b.add_argument("--json", action="store_true", help="print one JSON object")
+    b.add_argument("--timeout", type=float, default=120.0, metavar="S",
+                   help="wall-clock limit per method and model in seconds (default 120)")
 
     r = sub.add_parser("regress", help="every file under DIR with published values: "
                                        "published versus computed flexion order, and for "
@@ -135,18 +154,19 @@ def _command(argv: list[str] | None) -> int:
         if args.command == "linkage":
             checked_order(args.order)
         if args.command == "rpr":
-            checked_levels(args.levels)
+            if args.rpr_command == "hierarchy":
+                checked_levels(args.levels)
             methods_named(args.methods.split(","))
     except ValueError as e:
         print(f"flexion: --{e}", file=sys.stderr)
         return 2
     if args.command == "rpr":
-        return _hierarchy(args)
+        return _hierarchy(args) if args.rpr_command == "hierarchy" else _bar_joint(args)
     if args.command == "linkage":
         return _linkage(args.files, args.order, args.timeout, args.json)
     methods = METHOD_CHOICES[args.method]
     if args.command == "order":
-        return _order(args.files, methods, args.timeout, args.json)
+        return _order(args.files, methods, args.timeout, args.json, args.model)
     return _regress(args.root, methods, args.timeout, args.json, args.report)
 
 
@@ -174,8 +194,12 @@ def _each_file(files: list[str], validate: Callable[[Any], Any],
     return results
 
 
-def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: bool) -> int:
-    results = _each_file(files, polynomial_system, lambda m: flexion_order(m, methods, timeout))
+def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: bool,
+           manipulator_model: str = "bar-plate") -> int:
+    validate = (polynomial_system if manipulator_model == "bar-plate" else
+                lambda m: polynomial_system(bar_joint_model(m)))
+    results = _each_file(files, validate,
+                         lambda m: flexion_order(m, methods, timeout, manipulator_model))
     if results is None:
         return 2
     for res in results:
@@ -210,6 +234,21 @@ def _hierarchy(args: argparse.Namespace) -> int:
     if res.disagreements:
         return 1
     return 0 if res.status == "ok" else 3
+
+
+def _bar_joint(args: argparse.Namespace) -> int:
+    from pipeline.reports.bar_joint_text import bar_joint_text
+
+    models = _each_file(args.files, bar_joint_manipulator, lambda m: m)
+    if models is None:
+        return 2
+    res = bar_joint_rigidity(models, args.methods.split(","), args.timeout)
+    print(json.dumps(res.to_json()) if args.json else bar_joint_text(res))
+    if res.disagreements:
+        return 1
+    answered = res.determinant.status == "ok" and all(
+        c.bar_plate.answers and c.bar_joint.answers for c in res.configurations)
+    return 0 if answered else 3
 
 
 def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool, report: str) -> int:
