@@ -10,6 +10,8 @@ The public API (``docs/architecture.md``; the README has a worked example):
   configuration space given by its equations (cones K^k, δ_diff, δ_loc, shakiness);
 - :func:`shakiness_hierarchy`: the levels V_1 > V_2 > ... of a 3-RPR design, their real
   poses, each checked against the flexion-order methods;
+- :func:`bar_joint_model` and :func:`bar_joint_rigidity`: a 3-RPR as a bar-joint framework,
+  its rigidity determinant against seed 001's factors, the region of V1 and its bound n*;
 - :func:`polynomial_system`: the exact polynomial system the methods receive.
 
 The names are loaded on first use, so ``import pipeline`` costs next to nothing.  The
@@ -28,12 +30,14 @@ _API = {
     "load": "pipeline.api", "from_dict": "pipeline.api", "framework": "pipeline.api",
     "polynomial_system": "pipeline.api", "flexion_order": "pipeline.api",
     "kinematic_analysis": "pipeline.api", "shakiness_hierarchy": "pipeline.api",
+    "bar_joint_model": "pipeline.api", "bar_joint_rigidity": "pipeline.api",
     "DefinitionError": "pipeline.errors",
     "FlexionResult": "pipeline.methods.results", "MethodResult": "pipeline.methods.results",
     "LinkageResult": "pipeline.kinematics.results",
     "Framework": "pipeline.frameworks.model", "Linkage": "pipeline.linkages.model",
     "ConstraintSpace": "pipeline.cspaces.model", "Manipulator": "pipeline.manipulators.model",
-    "HierarchyResult": "pipeline.shakiness.hierarchy", "PolySystem": "pipeline.systems.polysystem",
+    "HierarchyResult": "pipeline.shakiness.hierarchy",
+    "BarJointResult": "pipeline.shakiness.bar_joint", "PolySystem": "pipeline.systems.polysystem",
     "METHODS": "pipeline.methods.registry",
 }
 __all__ = sorted(_API) + ["__version__"]
