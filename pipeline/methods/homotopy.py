@@ -40,7 +40,12 @@ Perturbation count (:func:`perturbation_count`)
     ``3 rx`` of X by a factor-10 gap at no eps in double precision: it gives ``no-gap``, never
     a wrong count.  Typical high multiplicities in our systems are products (``p = 1/2`` to
     ``1/4``: radius 1e-5 to 3e-3 at eps = 1e-10), which separate well.  Runs without any
-    candidate (usually the largest eps) are reported and left out if two runs remain.
+    candidate (usually the largest eps) are reported and left out if two runs remain.  A
+    cluster that separates only at the two smallest eps (a larger candidate there, shrinking
+    like ``eps^p`` with ``p >= 0.5/k``) is counted there, with a line of evidence: the limit
+    eps -> 0 is what the count means, and a cluster made of two speeds (the flexion-23
+    framework: 12 roots like ``eps^(1/2)``, 12 like ``eps^(1/6)``) is not yet apart from the
+    other solutions at eps = 1e-6.
 
 Local dimension (:func:`local_dimension_test`) and real branches (:func:`real_branch_check`)
     Replace the l equations by ``r = min(l, m - 1)`` random complex combinations of the
@@ -283,6 +288,21 @@ def _candidates(d: np.ndarray, radius_cap: float, gap: float) -> list[int]:
     return out
 
 
+def _largest_shrinking(runs: Sequence[tuple[float, np.ndarray, PerturbationRun]]
+                       ) -> tuple[set[int], int | None, float | None]:
+    """The cluster sizes that are candidates in every run, and the largest of them whose
+    radius d_k shrinks with eps at least like eps^(0.5/k) (0 if 0 is common), with its
+    fitted exponent; (common, None, None) if none does."""
+    common = set.intersection(*(set(x[2].candidates) for x in runs)) if runs else set()
+    for k in sorted(common, reverse=True):
+        if k == 0:
+            return common, 0, None
+        p = _slope([x[0] for x in runs], [x[1][k - 1] for x in runs])
+        if p is None or p >= 0.5 / k:
+            return common, k, p
+    return common, None, None
+
+
 def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8, 1e-10),
                        seeds: Sequence[int] = (1, 2), timeout: float = 60.0, *,
                        gap: float = GAP, mu_max: int = MU_MAX, tasks: int = 0,
@@ -345,16 +365,17 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
                 ev.append(f"seed {seed}, eps={eps:.0e}: no cluster separated by a gap")
         if len(usable) < min(2, len(seed_runs)):
             usable = []
-        common = set.intersection(*(set(x[2].candidates) for x in usable)) if usable else set()
-        chosen, p_chosen = None, None
-        for k in sorted(common, reverse=True):
-            if k == 0:
-                chosen = 0
-                break
-            p = _slope([x[0] for x in usable], [x[1][k - 1] for x in usable])
-            if p is None or p >= 0.5 / k:
-                chosen, p_chosen = k, p
-                break
+        common, chosen, p_chosen = _largest_shrinking(usable)
+        tail = seed_runs[-2:]
+        if len(seed_runs) > 2 and all(x[2].candidates for x in tail):
+            _, k_tail, p_tail = _largest_shrinking(tail)
+            if k_tail is not None and (chosen is None or k_tail > chosen):
+                ev.append(f"seed {seed}: a cluster of {k_tail} separates only at the two "
+                          f"smallest eps ({tail[0][0]:.0e}, {tail[1][0]:.0e}) and shrinks "
+                          f"there (exponent {_fmt(p_tail)}); the count is read there, the "
+                          "limit eps -> 0 being what counts")
+                usable, common, chosen, p_chosen = tail, set(tail[0][2].candidates) & set(
+                    tail[1][2].candidates), k_tail, p_tail
         per_seed[seed] = chosen
         result.exponents[seed] = p_chosen
         for eps, d, run in seed_runs:

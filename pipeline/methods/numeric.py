@@ -51,7 +51,7 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
         backend = count.version
         if count.status == "ok" and count.count:
             evidence.append(f"perturbation count: {count.count} solutions converge to X, the same "
-                            "for every eps and seed")
+                            "for every seed at the eps it was read from (above)")
             return MethodResult("numeric", f"PHCpack {backend}".strip(), multiplicity=count.count,
                                 local_dimension=0, seconds=time.perf_counter() - start,
                                 evidence=evidence)
