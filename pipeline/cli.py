@@ -247,7 +247,8 @@ def _bar_joint(args: argparse.Namespace) -> int:
     if res.disagreements:
         return 1
     answered = res.determinant.status == "ok" and all(
-        c.bar_plate.answers and c.bar_joint.answers for c in res.configurations)
+        m.answered for c in res.configurations for r in (c.bar_plate, c.bar_joint)
+        for m in r.methods)
     return 0 if answered else 3
 
 

@@ -41,8 +41,9 @@ Perturbation count (:func:`perturbation_count`)
     a wrong count.  Typical high multiplicities in our systems are products (``p = 1/2`` to
     ``1/4``: radius 1e-5 to 3e-3 at eps = 1e-10), which separate well.  Runs without any
     candidate (usually the largest eps) are reported and left out if two runs remain.  A
-    cluster that separates only at the two smallest eps (a larger candidate there, shrinking
-    like ``eps^p`` with ``p >= 0.5/k``) is counted there, with a line of evidence: the limit
+    cluster that separates only at the two smallest eps (a larger candidate there and not at
+    every eps, shrinking like ``eps^p`` with ``p >= 1/k``, each of its added points moving
+    towards X) is counted there, with a line of evidence: the limit
     eps -> 0 is what the count means, and a cluster made of two speeds (the flexion-23
     framework: 12 roots like ``eps^(1/2)``, 12 like ``eps^(1/6)``) is not yet apart from the
     other solutions at eps = 1e-6.
@@ -303,6 +304,21 @@ def _largest_shrinking(runs: Sequence[tuple[float, np.ndarray, PerturbationRun]]
     return common, None, None
 
 
+def _late_cluster(tail: Sequence[tuple[float, np.ndarray, PerturbationRun]], common: set[int],
+                  chosen: int | None, k: int | None, p: float | None) -> bool:
+    """Whether the cluster of ``k`` found at the two smallest eps (``tail``) replaces the
+    count ``chosen`` of all the eps: it must be larger, not a candidate at every eps (else
+    the whole run already judged it, and it did not shrink), shrink at least like the
+    slowest k-fold point (p >= 1/k), and each of its points beyond the old count must move
+    towards X between the two eps."""
+    if k is None or p is None or (chosen is not None and k <= chosen) or k in common:
+        return False
+    if p < 1.0 / k:
+        return False
+    (_, d_big, _), (_, d_small, _) = tail
+    return all(d_small[j] < d_big[j] for j in range(chosen or 0, k))
+
+
 def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8, 1e-10),
                        seeds: Sequence[int] = (1, 2), timeout: float = 60.0, *,
                        gap: float = GAP, mu_max: int = MU_MAX, tasks: int = 0,
@@ -369,7 +385,7 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
         tail = seed_runs[-2:]
         if len(seed_runs) > 2 and all(x[2].candidates for x in tail):
             _, k_tail, p_tail = _largest_shrinking(tail)
-            if k_tail is not None and (chosen is None or k_tail > chosen):
+            if _late_cluster(tail, common, chosen, k_tail, p_tail):
                 ev.append(f"seed {seed}: a cluster of {k_tail} separates only at the two "
                           f"smallest eps ({tail[0][0]:.0e}, {tail[1][0]:.0e}) and shrinks "
                           f"there (exponent {_fmt(p_tail)}); the count is read there, the "

@@ -31,6 +31,15 @@ def _determinant_lines(d: DeterminantCheck) -> list[str]:
     return out
 
 
+def _agreed(res: FlexionResult) -> str:
+    """The agreed multiplicity, ``inf``, ``differ`` or ``-`` (no answer)."""
+    if not res.answers:
+        return "-"
+    if not res.agree:
+        return "differ"
+    return "inf" if res.flexion_order == "inf" else str(res.multiplicity)
+
+
 def _answer(res: FlexionResult) -> str:
     """``local 6, dual 6``: each method's multiplicity, ``inf``, or why it did not answer."""
     def one(m) -> str:
@@ -55,7 +64,7 @@ def _configuration_lines(c: BarJointConfiguration) -> list[str]:
         out.append(f"  product rule: not applicable ({c.why_no_prediction})")
     if c.reaches_bound is not None:
         out.append(f"  bound n* = {r.n_star}: " + ("reached" if c.reaches_bound else
-                                                   f"not reached ({c.bar_joint.multiplicity})"))
+                                                   f"not reached ({_agreed(c.bar_joint)})"))
     out += [f"  !! DISAGREEMENT: {d}" for d in c.disagreements]
     return out
 
@@ -63,9 +72,8 @@ def _configuration_lines(c: BarJointConfiguration) -> list[str]:
 def bar_joint_text(res: BarJointResult) -> str:
     lines = _determinant_lines(res.determinant)
     if res.configurations:
-        rows = [[c.region.region, str(c.region.n_star),
-                 str(c.bar_plate.multiplicity if c.bar_plate.answers else "-"),
-                 str(c.bar_joint.multiplicity if c.bar_joint.answers else "-"),
+        rows = [[c.region.region, str(c.region.n_star), _agreed(c.bar_plate),
+                 _agreed(c.bar_joint),
                  "-" if c.reaches_bound is None else ("yes" if c.reaches_bound else "no"),
                  Path(c.file).name] for c in res.configurations]
         lines += ["", table(rows, ["region", "n*", "bar-plate", "bar-joint", "reached", "file"])]

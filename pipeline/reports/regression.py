@@ -94,9 +94,15 @@ def run_regression(root: str | Path, methods: tuple[str, ...] = METHODS, timeout
             if exp is None:
                 continue
             limit = min(timeout, exp.timeout) if exp.timeout else timeout
-            result = flexion_order(model, methods, limit, kind or "bar-plate")
+            label = "" if kind == "bar-plate" else kind
+            try:
+                result = flexion_order(model, methods, limit, kind or "bar-plate")
+            except DefinitionError as e:  # e.g. M1 = M2, which only the bar-joint model refuses
+                rows.append(RegressionRow(str(path), model.name, exp.flexion_order, exp.source,
+                                          None, str(e), label))
+                continue
             rows.append(RegressionRow(str(path), model.name, exp.flexion_order, exp.source,
-                                      result, model="" if kind == "bar-plate" else kind))
+                                      result, model=label))
     return rows
 
 

@@ -167,3 +167,51 @@ def test_a_framework_file_has_no_bar_joint_model(run_cli):
     for args in (["rpr", "bar-joint", triangle], ["order", triangle, "--model", "bar-joint"]):
         code, _, err = run_cli(*args)
         assert code == 2 and "not a 3-RPR manipulator file" in err
+
+
+def _truncated_local_length(eqs, xs, n: int) -> int:
+    """dim_Q Q[x]/(I + m^n) at x = 0 (sympy Groebner basis, no CAS): the number of monomials
+    of degree < n outside the leading monomials."""
+    from itertools import product
+
+    mons = [sympy.Mul(*(x ** e for x, e in zip(xs, es)))
+            for es in product(range(n + 1), repeat=len(xs)) if sum(es) == n]
+    g = sympy.groebner(list(eqs) + mons, *xs, order="grevlex")
+    lead = [sympy.Poly(p, *xs).monoms(order="grevlex")[0] for p in g.exprs]
+    return sum(1 for es in product(range(n), repeat=len(xs)) if sum(es) < n
+               and not any(all(e >= f for e, f in zip(es, le)) for le in lead))
+
+
+SIX = [p for p in REGIONS if load(p).expect.multiplicity == 6]
+
+
+@pytest.mark.parametrize("path", SIX, ids=lambda p: p.stem)
+def test_the_bar_plate_multiplicity_6_without_a_cas(path):
+    # an independent route to [expect] = 6: the pose (identity in these files) in the chart
+    # (t_x, t_y, t = tan(phi/2)) of SE(2), the leg conditions multiplied by n^2 = (1 + t^2)^2,
+    # and the length of Q[x]/(I + m^N) for N = 6 and 7: equal lengths mean m^N lies in
+    # I + m^(N+1), so m^N lies in I locally (Nakayama), and the length is the multiplicity
+    import tomllib
+
+    data = tomllib.loads(path.read_text())
+    assert data["rotation"] == [1, 0] and data["position"] == [0, 0]
+    tx, ty, t = xs = sympy.symbols("tx ty t")
+    c, s, n = 1 - t ** 2, 2 * t, 1 + t ** 2
+    eqs = []
+    for (A, B), (a, b) in zip(*([[sympy.Rational(str(v)) for v in p] for p in data[k]]
+                                for k in ("base", "platform"))):
+        x, y = c * a - s * b + tx * n, s * a + c * b + ty * n
+        eqs.append(sympy.expand((x - A * n) ** 2 + (y - B * n) ** 2
+                                - ((a - A) ** 2 + (b - B) ** 2) * n ** 2))
+    assert _truncated_local_length(eqs, xs, 6) == _truncated_local_length(eqs, xs, 7) == 6
+
+
+def test_the_regression_reports_a_bar_joint_model_it_cannot_build(run_cli, tmp_path):
+    # M1 = M2 is a valid bar-plate design but no bar-joint model: an INVALID row, no traceback
+    (tmp_path / "m.toml").write_text(
+        'name = "d"\nbase = [[1, 1], [1, 1], [1, 3]]\nplatform = [[0, 0], [1, 0], [2, 1]]\n'
+        'pose = [1, 0, 0, 0]\n[expect_bar_joint]\nmultiplicity = 1\nsource = "none"\n')
+    code, out, _ = run_cli("regress", tmp_path, "--method", "dual", "--report", "", "--json")
+    rows = json.loads(out)["rows"]
+    assert code == 1 and [r["status"] for r in rows] == ["INVALID"]
+    assert rows[0]["model"] == "bar-joint" and "M1 and M2 coincide" in rows[0]["error"]

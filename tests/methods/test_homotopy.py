@@ -244,3 +244,41 @@ def test_a_system_beyond_double_precision_is_not_applicable(run_cli, write_toml)
     for name in ("numeric", "dual"):
         assert methods[name]["status"] == "not-applicable"
         assert "beyond the range of double precision" in methods[name]["message"]
+
+
+# ------------------------------------------- a cluster that separates only at small eps
+
+def _fake_runs(monkeypatch, distances):
+    """Replace the solves by given sorted distances |z - X| / rx for each eps."""
+    import pipeline.methods.homotopy as h
+
+    def fake(fs, eps, seed, scales, u, deadline, gap, mu_max, tasks, method):
+        d = np.sort(np.array(distances(eps)))
+        cap = min(0.5, 2 * eps ** (1 / mu_max))
+        run = h.PerturbationRun(eps, seed, None, tuple(h._candidates(d, cap, gap)), None, None,
+                                len(d), len(d), 0, 0, 0, 0.0)
+        return d, run, "fake"
+
+    monkeypatch.setattr(h, "_perturbed_run", fake)
+    return system([{(1, 0): 1}, {(0, 1): 1}], [0, 0])
+
+
+def test_a_cluster_of_two_speeds_is_counted_where_it_separates(monkeypatch):
+    # 12 roots like eps^(1/2) and 12 like 0.7 eps^(1/6) around X, the other solutions at 0.5
+    # and 1: at eps = 1e-6 the 24 are not yet 10 times closer than the rest (0.07 against
+    # 0.5), at 1e-8 and 1e-10 they are; all 24 converge to X, the count is 24
+    fs = _fake_runs(monkeypatch, lambda eps: list(np.linspace(0.3, 1, 12) * eps ** 0.5)
+                    + list(np.linspace(0.8, 1, 12) * 0.7 * eps ** (1 / 6)) + [0.5, 1.0])
+    r = perturbation_count(fs)
+    assert (r.status, r.count) == ("ok", 24), r.evidence
+    assert any("separates only at the two smallest eps" in e for e in r.evidence)
+
+
+def test_a_neighbouring_cluster_is_not_added(monkeypatch):
+    # X 12-fold (eps^(1/2)); a 4-fold solution Y at distance 0.05 whose roots spread like
+    # 3 eps^(1/4) around Y, not X: they do not converge to X, the count stays 12
+    def d(eps):
+        y = [abs(0.05 + 3 * eps ** 0.25 * np.exp(1j * t)) for t in (0.3, 1.2, 2.0, 2.9)]
+        return list(np.linspace(0.3, 1.0, 12) * eps ** 0.5) + y + [1.0, 1.5]
+    r = perturbation_count(_fake_runs(monkeypatch, d))
+    assert (r.status, r.count) == ("ok", 12), r.evidence
