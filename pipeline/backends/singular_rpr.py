@@ -21,10 +21,10 @@ or at a level with nothing off the line (``@@k:rest -1 0``).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
-from pipeline.backends.runner import CasOutput, reads_cas_output
+from pipeline.backends.runner import CasOutput, CasTimeout, parse_tags, reads_cas_output
 from pipeline.backends.singular import NAME, library_line, run, singular_version
 
 _HIERARCHY_LOOP = """
@@ -150,6 +150,7 @@ class HierarchyData:
     stable_at: int | None
     seconds: float
     version: str
+    timed_out: str = ""   # the time-out message when the run was stopped after these levels
 
 
 def _coefficients(text: str) -> tuple[Fraction, ...]:
@@ -161,10 +162,11 @@ def _ints(text: str) -> list[int]:
 
 
 def parse_hierarchy(out: CasOutput) -> HierarchyData:
-    """The levels printed by the script (module docstring)."""
+    """The levels printed by the script (module docstring); a level counts once its ``ms``
+    line is printed (of a run stopped by its time limit, the levels it finished)."""
     levels = []
     k = 1
-    while f"{k}:generators" in out.tags:
+    while f"{k}:ms" in out.tags:
         t = lambda key: out.one(f"{k}:{key}")  # noqa: E731
         singular = tuple(_ints(t("singular"))) if f"{k}:singular" in out.tags else None
         charts = []
@@ -191,5 +193,13 @@ def parse_hierarchy(out: CasOutput) -> HierarchyData:
 @reads_cas_output(NAME)
 def shakiness_hierarchy_data(design: list[list[Fraction]], max_level: int,
                              timeout: float) -> HierarchyData:
-    """Run the hierarchy script for a design over Q (module docstring)."""
-    return parse_hierarchy(run(hierarchy_script(design, max_level), timeout))
+    """Run the hierarchy script for a design over Q (module docstring).  A run stopped by
+    its time limit after V_1 gives the levels it finished, with ``timed_out`` set."""
+    try:
+        return parse_hierarchy(run(hierarchy_script(design, max_level), timeout))
+    except CasTimeout as e:
+        tags = parse_tags(e.output)
+        if "1:ms" not in tags or "shakiness" not in tags:
+            raise
+        data = parse_hierarchy(CasOutput(tags, e.output, timeout, NAME))
+        return replace(data, timed_out=str(e))

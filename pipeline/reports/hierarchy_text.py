@@ -10,6 +10,7 @@ from pipeline.shakiness.hierarchy import (
     FinitePart,
     HierarchyLevel,
     HierarchyResult,
+    RealPose,
 )
 
 _DIM = {-1: "empty", 0: "points", 1: "curve", 2: "surface"}
@@ -40,7 +41,7 @@ def hierarchy_text(res: HierarchyResult) -> str:
     out = [f"{res.name}  ({res.file})",
            "  shakiness hierarchy of the bar-plate model (seed 001): V_1 = V(s), "
            "V_(k+1) from the gradients of the generators added at level k"]
-    if res.status != "ok":
+    if res.status != "ok" and not res.levels:
         out.append(f"  => {res.status}: {res.error}")
         return "\n".join(out)
     out.append(f"  s = {res.shakiness}")
@@ -54,6 +55,8 @@ def hierarchy_text(res: HierarchyResult) -> str:
         for part in lv.parts:
             out += _part_lines(lv, part)
     out.append(f"  stopped: {res.stopped}")
+    if res.status != "ok":
+        out.append(f"  => {res.status}: {res.error}")
     out += [f"  !! DISAGREEMENT: {d}" for d in res.disagreements]
     checked = [p for lv in res.levels for part in lv.parts for p in part.poses if p.engine]
     if checked and not res.disagreements:
@@ -61,6 +64,12 @@ def hierarchy_text(res: HierarchyResult) -> str:
                    f"{', '.join(res.methods)}")
     out.append(f"  ({res.seconds:.1f} s; {res.version})")
     return "\n".join(out)
+
+
+def _expected_text(p: RealPose) -> str:
+    if p.on_next_level is None:
+        return "V_next not computed"
+    return "on V_next" if p.on_next_level else str(p.expected_multiplicity)
 
 
 def _part_lines(lv: HierarchyLevel, part: FinitePart) -> list[str]:
@@ -80,7 +89,7 @@ def _part_lines(lv: HierarchyLevel, part: FinitePart) -> list[str]:
             rows.append([" ".join(f"{x:+.{8}f}" for x in p.q), f"{p.angle_degrees:+.6f}",
                          f"({p.translation[0]:+.6f}, {p.translation[1]:+.6f})",
                          " ".join(f"{r:.6f}" for r in p.legs),
-                         "on V_next" if p.on_next_level else str(p.expected_multiplicity),
+                         _expected_text(p),
                          "-" if p.engine is None else str(p.engine_multiplicity)])
         out.append("    " + table(rows, ["q0 q1 q2 q3 (q0^2 + q1^2 = 1)", "angle (deg)",
                                          "translation", "legs r1 r2 r3", "expected mult",

@@ -56,7 +56,7 @@ class RealPose:
     angle_degrees: float
     translation: tuple[float, float]
     legs: tuple[float, float, float]
-    on_next_level: bool = False
+    on_next_level: bool | None = False   # None: the next level was not computed
     expected_multiplicity: int | None = None
     engine: FlexionResult | None = None
 
@@ -184,7 +184,9 @@ def shakiness_hierarchy(man: Manipulator, max_level: int = DEFAULT_LEVELS,
     result.shakiness, result.version = data.shakiness, data.version
     result.levels = [_level(lv) for lv in data.levels]
     result.stopped = _stop_reason(data, max_level)
-    _mark_next_level(result.levels)
+    if data.timed_out:
+        result.status, result.error = "timeout", data.timed_out
+    _mark_next_level(result.levels, data.stable_at is not None)
     for lv in result.levels:
         for part in lv.parts:
             for pose in part.poses:
@@ -201,6 +203,9 @@ def shakiness_hierarchy(man: Manipulator, max_level: int = DEFAULT_LEVELS,
 
 
 def _stop_reason(data: HierarchyData, max_level: int) -> str:
+    if data.timed_out:
+        return (f"the time limit was reached while computing V_{len(data.levels) + 1} "
+                f"(V_1 .. V_{len(data.levels)} are complete)")
     if data.stable_at is not None:
         return (f"level {data.stable_at} gives no new condition: V_{data.stable_at} = "
                 f"V_{data.stable_at - 1}")
@@ -288,16 +293,22 @@ def _changes_sign(f: Sequence[Fraction], lo: Fraction, hi: Fraction) -> bool:
     return _horner(f, lo) * _horner(f, hi) <= 0
 
 
-def _mark_next_level(levels: list[HierarchyLevel]) -> None:
+def _mark_next_level(levels: list[HierarchyLevel], stable: bool) -> None:
     """Each real pose of a finite level that is also a real point of the next level (equal
     coordinates to :data:`MATCH_TOLERANCE`) is marked; the others must have multiplicity
-    level + 1 (seed 001's theorem)."""
+    level + 1 (seed 001's theorem).  The poses of the last level computed are on the next
+    level when the iteration became ``stable`` (V_(k+1) = V_k), and undecided (None)
+    otherwise: the level limit or the time limit stopped it before V_(k+1)."""
     for lv, nxt in zip(levels, levels[1:] + [None]):
         later = [p for part in (nxt.parts if nxt is not None else []) for p in part.poses]
         for part in lv.parts:
             for pose in part.poses:
-                pose.on_next_level = any(_same_point(pose, other) for other in later)
-                pose.expected_multiplicity = None if pose.on_next_level else lv.level + 1
+                if nxt is None:
+                    pose.on_next_level = True if stable else None
+                else:
+                    pose.on_next_level = any(_same_point(pose, other) for other in later)
+                pose.expected_multiplicity = (lv.level + 1 if pose.on_next_level is False
+                                              else None)
 
 
 def _same_point(p: RealPose, r: RealPose) -> bool:

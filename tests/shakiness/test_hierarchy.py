@@ -122,3 +122,42 @@ def test_bad_options(run_cli, write_toml, args, problem):
 def test_a_framework_file_is_not_a_design(run_cli):
     code, _, err = run_cli("rpr", "hierarchy", REPO / "data" / "frameworks" / "triangle.toml")
     assert code == 2 and "not a 3-RPR manipulator file" in err
+
+
+@needs_singular
+def test_the_last_level_computed_is_not_judged(run_cli):
+    # --levels 3 stops before V_4: whether a real pose of V_3 lies on V_4 is not known, so it
+    # gets no expected multiplicity and no engine check (a design with a pose on V_4 would
+    # otherwise be reported as a disagreement)
+    import jsonschema
+
+    code, out, _ = run_cli("rpr", "hierarchy", SEED, "--levels", "3", "--json")
+    obj = json.loads(out)
+    jsonschema.validate(obj, json_schema("rpr-hierarchy"), cls=jsonschema.Draft202012Validator)
+    poses = [p for c in obj["levels"][2]["charts"] for p in c["real_poses"]]
+    assert code == 0 and len(poses) == PUBLISHED["v3_real_points"]
+    assert all(p["on_next_level"] is None and p["expected_multiplicity"] is None
+               and p["engine"] is None for p in poses)
+    assert "level limit 3" in obj["stopped"]
+
+
+@needs_singular
+def test_a_run_stopped_by_its_time_limit_keeps_the_levels_it_finished(monkeypatch):
+    # the script's real output cut after V_1 stands for a run killed during V_2
+    from pipeline.api import load
+    from pipeline.backends import singular_rpr
+    from pipeline.backends.runner import CasTimeout
+    from pipeline.shakiness.hierarchy import rational_design, shakiness_hierarchy
+
+    design = rational_design(load(SEED))
+    full = singular_rpr.run(singular_rpr.hierarchy_script(design, 2), 120).stdout
+    cut = full[:full.index("\n", full.index("@@1:ms")) + 1] + "@@2:generators 5\n"
+
+    def stopped(script, timeout):
+        raise CasTimeout("Singular", f"no answer within the time limit of {timeout:g} s", cut)
+
+    monkeypatch.setattr(singular_rpr, "run", stopped)
+    res = shakiness_hierarchy(load(SEED), 6, 30, check_poses=False)
+    assert res.status == "timeout" and "time limit" in res.error
+    assert [lv.level for lv in res.levels] == [1] and res.levels[0].degree == 4
+    assert "while computing V_2" in res.stopped
