@@ -160,6 +160,9 @@ def polynomial_system(model: Model) -> PolySystem:
     if isinstance(model, Framework):
         return framework_system(model)
     if isinstance(model, Manipulator):
+        if model.parameters:
+            raise DefinitionError(model.file, "parameters", "the flexion order needs numbers: "
+                                  "a design with symbolic parameters has no pose")
         if model.pose is None:
             raise DefinitionError(model.file, "pose", "missing: the flexion order is that of a "
                                                       "pose [q0, q1, q2, q3] of the platform")
@@ -297,6 +300,9 @@ def bar_joint_manipulator(model_or_path: Model | str | Path) -> Manipulator:
     if not isinstance(model, Manipulator):
         raise DefinitionError(model.file, "", "not a 3-RPR manipulator file: the bar-joint "
                                               "model needs base and platform points")
+    if model.parameters:
+        raise DefinitionError(model.file, "parameters", "the bar-joint model needs numbers: a "
+                                                        "design with symbolic parameters has no pose")
     if model.pose is None:
         raise DefinitionError(model.file, "pose", "missing: the bar-joint configuration is the "
                                                   "manipulator at a pose [q0, q1, q2, q3]")
@@ -307,11 +313,11 @@ def bar_joint_manipulator(model_or_path: Model | str | Path) -> Manipulator:
 def hierarchy_model(model_or_path: Model | str | Path) -> Manipulator:
     """The model, if the shakiness hierarchy applies to it (a 3-RPR file with rational
     coordinates); anything else is a :class:`~pipeline.errors.DefinitionError`."""
-    from pipeline.shakiness.hierarchy import rational_design
+    from pipeline.shakiness.hierarchy import hierarchy_design
 
     model = _model(model_or_path)
     if not isinstance(model, Manipulator):
         raise DefinitionError(model.file, "", "not a 3-RPR manipulator file: the shakiness "
                                               "hierarchy needs base and platform points")
-    rational_design(model)
+    hierarchy_design(model)
     return model

@@ -8,7 +8,8 @@ lines ``@@k:key value`` (``parse_hierarchy`` reads them back):
 - ``line d m``: the line q0 = q1 = 0 in V_k (``lineMultiplicity``);
 - ``rest d e``: V_k off the line, dimension and degree;
 - ``singular d n``: the rank criterion for singular points off the line (surface and curve
-  levels);
+  levels; not for a design with symbolic parameters, where its 60 minors over Q(parameters)
+  take minutes already at V_2);
 - ``ms``: milliseconds since the start of the script when the level was done (for the
   benchmark);
 - for a finite rest, per chart c (1: q1 != 0, 0: q1 = 0 and q0 != 0) ``chartc d len n k nr``
@@ -24,6 +25,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
 
+from pipeline.algebra.poly import Poly
 from pipeline.backends.runner import CasOutput, CasTimeout, parse_tags, reads_cas_output
 from pipeline.backends.singular import NAME, library_line, run, singular_version
 
@@ -61,7 +63,7 @@ for (lv = 1; lv <= maxLevel; lv++)
   {
     r = restOfLevel(I);
     print(tag + "rest " + string(r[1]) + " " + string(r[2]));
-    if (r[1] <= 2)
+    if (r[1] <= 2 && npars(basering) == 0)
     {
       r = singularPointsOff(I, 3 - r[1]);
       print(tag + "singular " + string(r[1]) + " " + string(r[2]));
@@ -97,15 +99,36 @@ for (lv = 1; lv <= maxLevel; lv++)
 """
 
 
-def hierarchy_script(design: list[list[Fraction]], max_level: int) -> str:
-    """The script for :func:`shakiness_hierarchy_data`: ``design[i] = [A_i, B_i, a_i, b_i]``."""
-    numbers = ", ".join(number_text(x) for row in design for x in row)
+def hierarchy_script(design: list[list[Fraction | Poly]], max_level: int,
+                     parameters: int = 0) -> str:
+    """The script for :func:`shakiness_hierarchy_data`: ``design[i] = [A_i, B_i, a_i, b_i]``,
+    rationals, or with ``parameters`` = m polynomials whose variables 1..m are the design's
+    parameters (written p1..pm: generated names, coefficients printed from the parsed
+    numbers)."""
+    numbers = ", ".join(coordinate_text(x, parameters) for row in design for x in row)
+    coefficients = "0" if not parameters else \
+        "(0," + ",".join(f"p{j}" for j in range(1, parameters + 1)) + ")"
     return (library_line("flexion_rpr.lib")
             + 'print("@@version " + string(system("version")));\n'
-            + "ring R = 0,(q0,q1,q2,q3),dp;\n"
+            + f"ring R = {coefficients},(q0,q1,q2,q3),dp;\n"
             + f"matrix D[3][4] = {numbers};\n"
             + f"int maxLevel = {int(max_level)};\n"
             + _HIERARCHY_LOOP)
+
+
+def coordinate_text(x: Fraction | Poly, parameters: int = 0) -> str:
+    """A design coordinate as Singular text: a rational (:func:`number_text`), or a
+    polynomial in the parameters p1..pm (variables 1..m of ``x``; variable 0, the field
+    generator, must not occur), e.g. ``(1)/(2)*p1^2+(-3)``."""
+    if not isinstance(x, Poly):
+        return number_text(x)
+    terms = []
+    for e, c in sorted(x.terms.items(), reverse=True):
+        if e[0]:
+            raise ValueError("coordinate_text: a radical in a parametric design")
+        factors = [f"p{j}" + (f"^{k}" if k > 1 else "") for j, k in enumerate(e) if j and k]
+        terms.append("*".join([f"({number_text(c)})"] + factors))
+    return "+".join(terms) or "0"
 
 
 def number_text(x: Fraction) -> str:
@@ -191,12 +214,12 @@ def parse_hierarchy(out: CasOutput) -> HierarchyData:
 
 
 @reads_cas_output(NAME)
-def shakiness_hierarchy_data(design: list[list[Fraction]], max_level: int,
-                             timeout: float) -> HierarchyData:
+def shakiness_hierarchy_data(design: list[list[Fraction | Poly]], max_level: int,
+                             timeout: float, parameters: int = 0) -> HierarchyData:
     """Run the hierarchy script for a design over Q (module docstring).  A run stopped by
     its time limit after V_1 gives the levels it finished, with ``timed_out`` set."""
     try:
-        return parse_hierarchy(run(hierarchy_script(design, max_level), timeout))
+        return parse_hierarchy(run(hierarchy_script(design, max_level, parameters), timeout))
     except CasTimeout as e:
         tags = parse_tags(e.output)
         if "1:ms" not in tags or "shakiness" not in tags:

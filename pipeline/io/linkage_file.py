@@ -15,7 +15,6 @@ fractions, decimals, ``sqrt``).  See the README, "Linkage files".
 
 from __future__ import annotations
 
-import re
 from pathlib import Path
 from typing import Any
 
@@ -29,6 +28,7 @@ from pipeline.io.values import (
     coordinate_tree,
     field_value,
     is_name,
+    parameter_names,
     polynomial_tree,
     read_toml,
 )
@@ -69,25 +69,11 @@ def _number_tree(file: str, where: str, value: Any, parameters: tuple[str, ...])
                            f"the parameters are {', '.join(parameters)}")
 
 
-def _parameters(file: str, raw: Any) -> tuple[str, ...]:
-    """``parameters = ["a", "b"]``: names of symbolic lengths, treated as generic."""
-    if raw is None:
-        return ()
-    if not isinstance(raw, list) or not raw:
-        raise _fail(file, "parameters", 'expected a non-empty list of names such as ["a", "b"]')
-    for k, v in enumerate(raw):
-        if not is_name(v) or v == "sqrt" or re.fullmatch(r"x\d+", v):
-            raise _fail(file, f"parameters[{k}]", f"not a valid parameter name: {v!r} (letters, "
-                                                  "digits and _; x1, x2, ... are the joint rates)")
-    if len(set(raw)) != len(raw):
-        raise _fail(file, "parameters", "lists a name twice")
-    return tuple(raw)
-
-
 def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
     """Validate parsed TOML data (see :func:`load_linkage`)."""
     name = check_header(file, data, TOP_KEYS)
-    params = _parameters(file, data.get("parameters"))
+    params = parameter_names(file, data.get("parameters"), r"x\d+",
+                             "x1, x2, ... are the joint rates")
     joints = data.get("joints")
     if not isinstance(joints, list) or not joints:
         raise _fail(file, "joints", "missing or empty list of [[joints]] tables")

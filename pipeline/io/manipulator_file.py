@@ -6,7 +6,9 @@ fixed frame), ``platform`` (three points m_i = [a_i, b_i] in the moving frame), 
 0; with q0^2 + q1^2 = 1 the system is the seed's c_1..c_4, else the chart system) or instead
 ``rotation`` [cos phi, sin phi] and ``position`` [t_x, t_y] of the motion m -> R(phi) m + t, optional
 ``legs`` (the leg lengths [r1, r2, r3], which must be those of the pose).  Numbers are exact
-as in framework files (integers, fractions, decimals, ``sqrt``).  See the README,
+as in framework files (integers, fractions, decimals, ``sqrt``).  With ``parameters`` (names)
+the coordinates may be polynomials in them, and the file is a family of designs without a
+pose (for the shakiness hierarchy of generic members).  See the README,
 "3-RPR manipulator files", and ``docs/background.md``, "3-RPR manipulators".
 
 >>> man = manipulator_from_dict({"name": "seed 001", "base": [[0, 0], [3, 0], [1, 3]],
@@ -26,12 +28,19 @@ from pipeline.algebra.numberfield import radical_field
 from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError, ExpressionError
 from pipeline.io.expectation import read_expectation
-from pipeline.io.values import check_header, coordinate_tree, field_value, read_toml
+from pipeline.io.values import (
+    check_header,
+    coordinate_tree,
+    field_value,
+    parameter_names,
+    polynomial_tree,
+    read_toml,
+)
 from pipeline.manipulators.model import Manipulator
 from pipeline.manipulators.system import pose_parameters, squared_leg_lengths
 
 TOP_KEYS = {"name", "source", "description", "base", "platform", "pose", "legs", "expect",
-            "expect_bar_joint", "expect_hierarchy", "rotation", "position"}
+            "expect_bar_joint", "expect_hierarchy", "rotation", "position", "parameters"}
 
 
 def is_manipulator_data(data: dict[str, Any]) -> bool:
@@ -63,9 +72,47 @@ def _pose_from_motion(file: str, fld, value: dict[str, Any]) -> tuple:
     return pose_parameters(q0, q1, value["position[0]"], value["position[1]"], fld)
 
 
+POSE_KEYS = ("pose", "rotation", "position", "legs", "expect", "expect_bar_joint",
+             "expect_hierarchy")
+
+
+def _parametric_design(file: str, name: str, data: dict[str, Any],
+                       params: tuple[str, ...]) -> Manipulator:
+    """A design whose coordinates are polynomials in the symbolic ``params`` (rational
+    coefficients): its shakiness hierarchy holds for generic values.  It has no pose: the
+    flexion order and the bar-joint model need numbers."""
+    for key in POSE_KEYS:
+        if key in data:
+            raise DefinitionError(file, key, "a design with symbolic parameters has no pose or "
+                                             "published values: its hierarchy is computed for "
+                                             "generic values of the parameters")
+    names = {p: i + 1 for i, p in enumerate(params)}
+    fld, radicals = radical_field([], 1 + len(params))
+    value = {}
+    for key in ("base", "platform"):
+        for i, p in enumerate(_list(file, key, data.get(key), 3)):
+            for k, v in enumerate(_list(file, f"{key}[{i}]", p, 2)):
+                where = f"{key}[{i}][{k}]"
+                tree = (polynomial_tree(file, where, v, set(params),
+                                        f"the parameters are {', '.join(params)}")
+                        if isinstance(v, str) else coordinate_tree(file, where, v))
+                if sqrt_nodes(tree):
+                    raise DefinitionError(file, where, "sqrt together with symbolic parameters "
+                                                       "is not supported: use rationals")
+                value[where] = field_value(file, where, tree, radicals, fld, names,
+                                           1 + len(params), "parameters")
+    point = lambda key, i: (value[f"{key}[{i}][0]"], value[f"{key}[{i}][1]"])  # noqa: E731
+    return Manipulator(file, name, tuple(point("base", i) for i in range(3)),
+                       tuple(point("platform", i) for i in range(3)), fld, None, None,
+                       data.get("source", ""), data.get("description", ""), parameters=params)
+
+
 def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipulator:
     """The model of a manipulator file's data (module docstring)."""
     name = check_header(file, data, TOP_KEYS)
+    params = parameter_names(file, data.get("parameters"))
+    if params:
+        return _parametric_design(file, name, data, params)
     trees: dict[str, Any] = {}
     for key in ("base", "platform"):
         for i, p in enumerate(_list(file, key, data.get(key), 3)):

@@ -158,3 +158,23 @@ def polynomial_tree(file: str, where: str, text: str, allowed: set[str], describ
             raise _fail(file, where, "sqrt may only be taken of a number")
     check_radicands(file, where, tree)
     return tree
+
+
+def parameter_names(file: str, raw: Any, reserved: str = "", why: str = "") -> tuple[str, ...]:
+    """``parameters = ["a", "b"]``: names of symbolic parameters, treated as generic; a name
+    matching the regular expression ``reserved`` is refused (``why`` says what it means).
+
+    >>> parameter_names("f.toml", ["l", "h"])
+    ('l', 'h')
+    """
+    if raw is None:
+        return ()
+    if not isinstance(raw, list) or not raw:
+        raise _fail(file, "parameters", 'expected a non-empty list of names such as ["a", "b"]')
+    for k, v in enumerate(raw):
+        if not is_name(v) or v == "sqrt" or (reserved and re.fullmatch(reserved, v)):
+            raise _fail(file, f"parameters[{k}]", f"not a valid parameter name: {v!r} (letters, "
+                                                  f"digits and _{'; ' + why if why else ''})")
+    if len(set(raw)) != len(raw):
+        raise _fail(file, "parameters", "lists a name twice")
+    return tuple(raw)

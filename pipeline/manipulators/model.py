@@ -21,7 +21,8 @@ class Manipulator:
     q0^2 + q1^2 != 0 (or None), ``legs2`` the squared leg lengths r_i^2 there; ``expect`` the
     published flexion order of the pose in the bar-plate model (``[expect]``) and
     ``expect_bar_joint`` in the bar-joint model (``[expect_bar_joint]``), for the regression
-    suite."""
+    suite.  With ``parameters`` the coordinates are polynomials in them (a design for generic
+    parameter values, without a pose)."""
 
     file: str
     name: str
@@ -34,3 +35,4 @@ class Manipulator:
     description: str = ""
     expect: Expectation | None = None
     expect_bar_joint: Expectation | None = None
+    parameters: tuple[str, ...] = ()   # symbolic parameters: variables 1..m of the field elements

@@ -44,6 +44,9 @@ def hierarchy_text(res: HierarchyResult) -> str:
     if res.status != "ok" and not res.levels:
         out.append(f"  => {res.status}: {res.error}")
         return "\n".join(out)
+    if res.parameters:
+        out.append(f"  symbolic parameters {', '.join(res.parameters)}: every level holds for "
+                   "generic values of them")
     out.append(f"  s = {res.shakiness}")
     rows = [[f"V_{lv.level}", str(lv.generators), _DIM.get(lv.dimension, str(lv.dimension)),
              str(lv.degree), _line_text(lv), _rest_text(lv), _singular_text(lv)]
@@ -53,7 +56,7 @@ def hierarchy_text(res: HierarchyResult) -> str:
                             ).replace("\n", "\n  "))
     for lv in res.levels:
         for part in lv.parts:
-            out += _part_lines(lv, part)
+            out += _part_lines(lv, part, bool(res.parameters))
     out.append(f"  stopped: {res.stopped}")
     if res.status != "ok":
         out.append(f"  => {res.status}: {res.error}")
@@ -72,8 +75,14 @@ def _expected_text(p: RealPose) -> str:
     return "on V_next" if p.on_next_level else str(p.expected_multiplicity)
 
 
-def _part_lines(lv: HierarchyLevel, part: FinitePart) -> list[str]:
+def _part_lines(lv: HierarchyLevel, part: FinitePart, parametric: bool) -> list[str]:
     d = part.data
+    if d.separating < 0:
+        why = ("real points are those of a specialisation, not counted for symbolic parameters"
+               if parametric else "no separating form q2 + k q0 + k^2 q3 with k <= 30: real "
+               "points not located")
+        return [f"  V_{lv.level}, {CHART_NAMES[d.chart]}: {d.length} points with multiplicity, "
+                f"{d.distinct} distinct; {why}"]
     out = [f"  V_{lv.level}, {CHART_NAMES[d.chart]}: {d.length} points with multiplicity, "
            f"{d.distinct} distinct; eliminant of u = "
            f"{'q2' if d.separating == 0 else f'q2 + {d.separating} q0 + {d.separating ** 2} q3'}"

@@ -15,6 +15,7 @@ multiplicity of each real pose (``docs/background.md``, "The shakiness hierarchy
 from __future__ import annotations
 
 import math
+import re
 import time
 from dataclasses import dataclass, field, replace
 from fractions import Fraction
@@ -90,7 +91,9 @@ class FinitePart:
                 "distinct_points": d.distinct, "separating_form": _form_text(d.separating),
                 "eliminant": [str(c) for c in d.eliminant],
                 "eliminant_factor_degrees": [len(f) - 1 for f in d.factors],
-                "real_points": d.real_roots, "real_points_sympy": self.real_roots_sympy,
+                "real_points": d.real_roots if d.real_roots >= 0 else None,
+                "real_points_sympy": (self.real_roots_sympy if self.real_roots_sympy >= 0
+                                      else None),
                 "real_poses": [p.to_json() for p in self.poses]}
 
 
@@ -134,10 +137,12 @@ class HierarchyResult:
     status: str = "ok"
     error: str = ""
     disagreements: list[str] = field(default_factory=list)
+    parameters: tuple[str, ...] = ()
 
     def to_json(self) -> dict[str, Any]:
         return {"schema": "flexion-rpr-hierarchy/1", "file": self.file, "name": self.name,
                 "status": self.status, "error": self.error,
+                "parameters": list(self.parameters),
                 "shakiness_polynomial": self.shakiness,
                 "levels": [lv.to_json() for lv in self.levels], "stopped": self.stopped,
                 "methods": list(self.methods), "disagreements": self.disagreements,
@@ -148,6 +153,21 @@ def _form_text(k: int) -> str | None:
     if k < 0:
         return None
     return "q2" if k == 0 else f"q2 + {k}*q0 + {k * k}*q3"
+
+
+def hierarchy_design(man: Manipulator) -> list[list[Fraction | Poly]]:
+    """``[A_i, B_i, a_i, b_i]`` for i = 1..3: rationals (:func:`rational_design`), or for a
+    design with symbolic parameters the polynomials in them."""
+    if not man.parameters:
+        return rational_design(man)
+    return [[x for x in (A, B, a, b)] for (A, B), (a, b) in zip(man.base, man.platform)]
+
+
+def parameter_names_in(text: str, parameters: Sequence[str]) -> str:
+    """Singular's text with the generated parameter names p1..pm replaced by the file's."""
+    if not parameters:
+        return text
+    return re.sub(r"\bp(\d+)\b", lambda m: parameters[int(m.group(1)) - 1], text)
 
 
 def rational_design(man: Manipulator) -> list[list[Fraction]]:
@@ -173,15 +193,17 @@ def shakiness_hierarchy(man: Manipulator, max_level: int = DEFAULT_LEVELS,
     each real pose not on the next level run through the flexion-order ``methods``, which
     must find multiplicity level + 1.  Every disagreement is listed."""
     start = time.monotonic()
-    design = rational_design(man)
-    result = HierarchyResult(man.file, man.name, "", [], "", 0.0, "", tuple(methods))
+    design = hierarchy_design(man)
+    result = HierarchyResult(man.file, man.name, "", [], "", 0.0, "", tuple(methods),
+                             parameters=man.parameters)
     try:
-        data = shakiness_hierarchy_data(design, max_level, timeout)
+        data = shakiness_hierarchy_data(design, max_level, timeout, len(man.parameters))
     except CasError as e:
         result.status, result.error = e.kind, str(e)
         result.seconds = time.monotonic() - start
         return result
-    result.shakiness, result.version = data.shakiness, data.version
+    result.shakiness = parameter_names_in(data.shakiness, man.parameters)
+    result.version = data.version
     result.levels = [_level(lv) for lv in data.levels]
     result.stopped = _stop_reason(data, max_level)
     if data.timed_out:
@@ -191,7 +213,7 @@ def shakiness_hierarchy(man: Manipulator, max_level: int = DEFAULT_LEVELS,
         for part in lv.parts:
             for pose in part.poses:
                 pose.legs = _pose_legs(man, pose.coordinates)
-            if part.real_roots_sympy != part.data.real_roots:
+            if part.data.real_roots >= 0 and part.real_roots_sympy != part.data.real_roots:
                 result.disagreements.append(
                     f"level {lv.level}, {CHART_NAMES[part.data.chart]}: Singular's nrroots "
                     f"counts {part.data.real_roots} real points, sympy's isolation "
@@ -204,8 +226,9 @@ def shakiness_hierarchy(man: Manipulator, max_level: int = DEFAULT_LEVELS,
 
 def _stop_reason(data: HierarchyData, max_level: int) -> str:
     if data.timed_out:
+        done = "V_1 is" if len(data.levels) == 1 else f"V_1 .. V_{len(data.levels)} are"
         return (f"the time limit was reached while computing V_{len(data.levels) + 1} "
-                f"(V_1 .. V_{len(data.levels)} are complete)")
+                f"({done} complete)")
     if data.stable_at is not None:
         return (f"level {data.stable_at} gives no new condition: V_{data.stable_at} = "
                 f"V_{data.stable_at - 1}")
@@ -221,9 +244,11 @@ def _level(lv) -> HierarchyLevel:
     Singular's nrroots)."""
     parts = []
     for c in lv.charts:
-        if c.separating >= 0 and c.dimension == 0:
+        if c.dimension == 0 and c.separating >= 0:
             poses = _real_poses(c)
             parts.append(FinitePart(c, len(poses), poses))
+        elif c.dimension == 0:  # counted, not located: symbolic parameters, or no k <= 30
+            parts.append(FinitePart(c, -1, []))
     return HierarchyLevel(lv.level, lv.generators, lv.dimension, lv.degree, lv.line, lv.rest,
                           lv.singular, parts)
 

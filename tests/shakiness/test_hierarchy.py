@@ -161,3 +161,58 @@ def test_a_run_stopped_by_its_time_limit_keeps_the_levels_it_finished(monkeypatc
     assert res.status == "timeout" and "time limit" in res.error
     assert [lv.level for lv in res.levels] == [1] and res.levels[0].degree == 4
     assert "while computing V_2" in res.stopped
+
+
+FAMILY = """name = "seed 001 design with M2 = (h, 0)"
+parameters = ["h"]
+base = [[0, 0], ["h", 0], [1, 3]]
+platform = [[0, 0], [1, 0], [2, 1]]
+"""
+
+
+@needs_singular
+def test_a_design_with_a_parameter(run_cli, write_toml):
+    # the seed's design with M2 = (h, 0): for generic h the levels V_1, V_2 must be those of a
+    # random specialisation h = 17/5 computed over Q (another path: no ring parameters), and
+    # of the seed's own h = 3 (published); s specialised at h = 3 is -512 x the printed quartic
+    import sympy
+
+    code, out, _ = run_cli("rpr", "hierarchy", write_toml(FAMILY), "--levels", "2", "--json")
+    family = json.loads(out)
+    assert code == 0 and family["parameters"] == ["h"]
+    special = write_toml(FAMILY.replace('parameters = ["h"]\n', "").replace('"h"', '"17/5"'),
+                         "special.toml")
+    code, out, _ = run_cli("rpr", "hierarchy", special, "--levels", "2", "--json")
+    assert code == 0
+    shape = lambda obj: [(lv["degree"], lv["line"], lv["rest"]) for lv in obj["levels"]]  # noqa: E731
+    assert shape(family) == shape(json.loads(out))
+    v2 = family["levels"][1]
+    assert (v2["degree"], v2["line"]["multiplicity"], v2["rest"]["degree"]) == (
+        PUBLISHED["v2_degree"], PUBLISHED["v2_line_multiplicity"], PUBLISHED["v2_rest_degree"])
+    q0, q1, q2, q3, h = sympy.symbols("q0 q1 q2 q3 h")
+    s = sympy.sympify(family["shakiness_polynomial"], locals={"h": h})
+    printed = sympy.sympify(PUBLISHED["shakiness"])
+    assert sympy.expand(s.subs(h, 3) + 512 * printed) == 0
+
+
+@pytest.mark.parametrize("extra, field", [("pose = [1, 0, 0, 0]\n", "pose"),
+                                          ("[expect_hierarchy]\nv2_degree = 18\n", "expect_hierarchy")])
+def test_a_parametric_design_has_no_pose(run_cli, write_toml, extra, field):
+    code, out, err = run_cli("rpr", "hierarchy", write_toml(FAMILY + extra))
+    assert code == 2 and out == "" and f": {field}: a design with symbolic parameters" in err
+
+
+@pytest.mark.parametrize("value, problem", [('"sqrt(2)*h"', "sqrt together with symbolic"),
+                                            ('"k + 1"', "unknown symbol 'k'"),
+                                            ('"1/h"', "division by an expression")])
+def test_bad_parametric_coordinates(run_cli, write_toml, value, problem):
+    code, _, err = run_cli("rpr", "hierarchy", write_toml(FAMILY.replace('["h", 0]', f"[{value}, 0]")))
+    assert code == 2 and "base[1][0]" in err and problem in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("args", [["order", "FILE"], ["order", "FILE", "--model", "bar-joint"],
+                                  ["rpr", "bar-joint", "FILE"]])
+def test_a_parametric_design_has_no_flexion_order(run_cli, write_toml, args):
+    path = write_toml(FAMILY)
+    code, _, err = run_cli(*(path if a == "FILE" else a for a in args))
+    assert code == 2 and ": parameters: " in err and "needs numbers" in err
