@@ -319,6 +319,30 @@ def _late_cluster(tail: Sequence[tuple[float, np.ndarray, PerturbationRun]], com
     return all(d_small[j] < d_big[j] for j in range(chosen or 0, k))
 
 
+def _seed_count(seed: int, seed_runs: list[tuple[float, np.ndarray, PerturbationRun]],
+                ev: list[str]) -> tuple[list, set[int], int | None, float | None]:
+    """The count of one seed from its runs (one per eps): the runs used, their common
+    candidates, the largest shrinking one with its exponent (:func:`_largest_shrinking`), or
+    the cluster that separates only at the two smallest eps (:func:`_late_cluster`)."""
+    usable = [x for x in seed_runs if x[2].candidates]
+    for eps, _, run in seed_runs:
+        if not run.candidates:
+            ev.append(f"seed {seed}, eps={eps:.0e}: no cluster separated by a gap")
+    if len(usable) < min(2, len(seed_runs)):
+        usable = []
+    common, chosen, p_chosen = _largest_shrinking(usable)
+    tail = seed_runs[-2:]
+    if len(seed_runs) > 2 and all(x[2].candidates for x in tail):
+        tail_common, k_tail, p_tail = _largest_shrinking(tail)
+        if _late_cluster(tail, common, chosen, k_tail, p_tail):
+            ev.append(f"seed {seed}: a cluster of {k_tail} separates only at the two "
+                      f"smallest eps ({tail[0][0]:.0e}, {tail[1][0]:.0e}) and shrinks "
+                      f"there (exponent {_fmt(p_tail)}); the count is read there, the "
+                      "limit eps -> 0 being what counts")
+            return list(tail), tail_common, k_tail, p_tail
+    return usable, common, chosen, p_chosen
+
+
 def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8, 1e-10),
                        seeds: Sequence[int] = (1, 2), timeout: float = 60.0, *,
                        gap: float = GAP, mu_max: int = MU_MAX, tasks: int = 0,
@@ -375,23 +399,7 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
             except (CasError, ValueError) as e:
                 return done(_error_status(e), f"eps={eps:.0e} seed={seed}: {e}")
             seed_runs.append((eps, d, run))
-        usable = [x for x in seed_runs if x[2].candidates]
-        for eps, _, run in seed_runs:
-            if not run.candidates:
-                ev.append(f"seed {seed}, eps={eps:.0e}: no cluster separated by a gap")
-        if len(usable) < min(2, len(seed_runs)):
-            usable = []
-        common, chosen, p_chosen = _largest_shrinking(usable)
-        tail = seed_runs[-2:]
-        if len(seed_runs) > 2 and all(x[2].candidates for x in tail):
-            _, k_tail, p_tail = _largest_shrinking(tail)
-            if _late_cluster(tail, common, chosen, k_tail, p_tail):
-                ev.append(f"seed {seed}: a cluster of {k_tail} separates only at the two "
-                          f"smallest eps ({tail[0][0]:.0e}, {tail[1][0]:.0e}) and shrinks "
-                          f"there (exponent {_fmt(p_tail)}); the count is read there, the "
-                          "limit eps -> 0 being what counts")
-                usable, common, chosen, p_chosen = tail, set(tail[0][2].candidates) & set(
-                    tail[1][2].candidates), k_tail, p_tail
+        usable, common, chosen, p_chosen = _seed_count(seed, seed_runs, ev)
         per_seed[seed] = chosen
         result.exponents[seed] = p_chosen
         for eps, d, run in seed_runs:
