@@ -15,7 +15,8 @@ from pipeline.systems.polysystem import PolySystem
 
 METHODS = ("local", "global", "global-m2", "uresultant", "numeric", "dual")
 EXACT_METHODS = METHODS[:4]
-METHOD_CHOICES = {m: (m,) for m in METHODS}
+SHORTCUTS = ("first-order",)   # by name only: not a cross-check, so not in "all" or "exact"
+METHOD_CHOICES = {m: (m,) for m in METHODS + SHORTCUTS}
 METHOD_CHOICES["all"] = METHODS
 METHOD_CHOICES["exact"] = EXACT_METHODS
 
@@ -37,7 +38,11 @@ def run_method(method: str, system: PolySystem, timeout: float) -> MethodResult:
     if method == "dual":
         from pipeline.methods.numeric import dual_method
         return dual_method(system, timeout)
-    raise ValueError(f"method: unknown method {method!r} (one of {', '.join(METHODS)})")
+    if method == "first-order":
+        from pipeline.methods.first_order import first_order_method
+        return first_order_method(system, timeout)
+    raise ValueError(f"method: unknown method {method!r} (one of "
+                     f"{', '.join(METHODS + SHORTCUTS)})")
 
 
 def methods_named(methods: str | Sequence[str]) -> tuple[str, ...]:
@@ -52,10 +57,10 @@ def methods_named(methods: str | Sequence[str]) -> tuple[str, ...]:
     if names is None:
         raise ValueError(f"methods: unknown method {methods!r} (one of "
                          f"{', '.join(sorted(METHOD_CHOICES))})")
-    bad = [m for m in names if m not in METHODS]
+    bad = [m for m in names if m not in METHODS + SHORTCUTS]
     if bad or not names:
         raise ValueError(f"methods: unknown method {bad[0] if bad else '(none given)'!r} "
-                         f"(one of {', '.join(METHODS)})")
+                         f"(one of {', '.join(METHODS + SHORTCUTS)})")
     return names
 
 

@@ -1,0 +1,53 @@
+"""The first-order method: a configuration whose constraint Jacobian has full rank is a
+regular isolated solution, of multiplicity 1.
+
+With the trivial motions removed (pinned points or the linear slice), the system
+f(z) = 0 has m unknowns.  If the Jacobian df(X) has rank m, the implicit function theorem
+makes X an isolated solution, and the local ring at X is the field itself: multiplicity 1,
+flexion order 0 (``docs/background.md``, "Flexion order"; for a framework this is
+infinitesimal rigidity: the rigidity matrix has full rank).  The rank is computed exactly over
+Q or Q(a), in polynomial time and without a CAS.  A smaller rank decides nothing: X may be
+isolated of higher multiplicity or lie on a flex, and the method says ``not-decided``.
+"""
+
+from __future__ import annotations
+
+import time
+
+from pipeline.algebra.linalg import independent_rows
+from pipeline.methods.results import MethodResult
+from pipeline.systems.polysystem import PolySystem
+
+NAME = "first-order"
+BACKEND = "exact linear algebra (Python)"
+
+
+def first_order_method(system: PolySystem, timeout: float = 120.0) -> MethodResult:
+    """Multiplicity 1 if the Jacobian at X has rank equal to the number of unknowns (module
+    docstring); ``not-decided`` otherwise, ``not-applicable`` for approximate input,
+    ``not-a-zero`` if X does not satisfy the equations exactly.  ``timeout`` is not needed:
+    the work is one exact Gaussian elimination of an l x m matrix."""
+    start = time.perf_counter()
+
+    def result(status: str, message: str = "", **kw) -> MethodResult:
+        return MethodResult(NAME, BACKEND, status, seconds=time.perf_counter() - start,
+                            message=message, **kw)
+
+    if not system.exact:
+        return result("not-applicable", "approximate coordinates: the exact rank is not "
+                                        "defined (use numeric or dual)")
+    if any(not system.field.is_zero(v) for v in system.residuals()):
+        return result("not-a-zero", "X does not satisfy the equations exactly")
+    ring = system.ring
+    jacobian = ring.jacobian_at(list(system.equations), list(system.point))
+    rank = len(independent_rows(jacobian, system.field))
+    m = system.m
+    evidence = [f"Jacobian of the {len(system.equations)} equations at X: rank {rank} of "
+                f"{m} unknowns (exact, over {system.field.describe()})"]
+    if rank == m:
+        evidence.append("full rank: X is a regular isolated solution (implicit function "
+                        "theorem), multiplicity 1")
+        return result("ok", multiplicity=1, local_dimension=0, evidence=evidence)
+    return result("not-decided", f"the Jacobian at X has rank {rank} < {m}: first order does "
+                                 "not decide (X may be isolated of higher multiplicity or lie "
+                                 "on a flex)", evidence=evidence)
