@@ -20,6 +20,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from pipeline.algebra.expr import Node, evaluate, parse
 from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError
@@ -36,6 +37,8 @@ SEED_FACTORS = {
     "s3": ("A3*a1*b2*b3 - A3*a2*b1*b3 - B3*a1*a3*b2 + B3*a2*a3*b1 - A3*b1*b2 + A3*b1*b3 "
            "+ B3*a1*b2 - B3*a3*b1 - a1*b2*b3 + a3*b1*b2"),
 }
+
+_FACTOR_TREES = tuple(parse(t) for t in SEED_FACTORS.values())
 
 # (s1 = 0, s2 = 0, s3 = 0) -> (region, n*) of seed 001's table.
 N_STAR = {
@@ -76,14 +79,15 @@ def normalised(point: tuple[Poly, Poly], m1: tuple[Poly, Poly], d: tuple[Poly, P
 
 
 def seed_factor_values(c: dict[str, Poly], field: Field) -> tuple[Poly, Poly, Poly]:
-    """s1, s2, s3 of :data:`SEED_FACTORS` at the normalised coordinates ``c``."""
-    A3, B3, a1, b1, a2, b2, a3, b3 = (c[k] for k in COORDINATES)
-    s1 = B3
-    s2 = a1 * b2 - a1 * b3 - a2 * b1 + a2 * b3 + a3 * b1 - a3 * b2
-    s3 = (A3 * a1 * b2 * b3 - A3 * a2 * b1 * b3 - B3 * a1 * a3 * b2 + B3 * a2 * a3 * b1
-          - A3 * b1 * b2 + A3 * b1 * b3 + B3 * a1 * b2 - B3 * a3 * b1 - a1 * b2 * b3
-          + a3 * b1 * b2)
-    return tuple(field.reduce(s) for s in (s1, s2, s3))
+    """s1, s2, s3 of :data:`SEED_FACTORS` (the printed text itself, parsed) at the
+    normalised coordinates ``c``."""
+    def leaf(n: Node) -> Poly:
+        return c[n[1]] if n[0] == "name" else Poly.const(1, n[1])
+
+    def divide(a: Poly, b: Poly) -> Poly:
+        raise ValueError("the seed's factors have no division")
+
+    return tuple(field.reduce(evaluate(t, leaf, divide)) for t in _FACTOR_TREES)
 
 
 def bar_joint_region(man: Manipulator) -> BarJointRegion:
