@@ -160,13 +160,7 @@ def polynomial_system(model: Model) -> PolySystem:
     if isinstance(model, Framework):
         return framework_system(model)
     if isinstance(model, Manipulator):
-        if model.parameters:
-            raise DefinitionError(model.file, "parameters", "the flexion order needs numbers: "
-                                  "a design with symbolic parameters has no pose")
-        if model.pose is None:
-            raise DefinitionError(model.file, "pose", "missing: the flexion order is that of a "
-                                                      "pose [q0, q1, q2, q3] of the platform")
-        return manipulator_system(model)
+        return manipulator_system(_with_pose(model, "the flexion order"))
     if isinstance(model, ConstraintSpace):
         return cspace_system(model)
     if isinstance(model, Linkage):
@@ -177,6 +171,17 @@ def polynomial_system(model: Model) -> PolySystem:
                                   f"flexion order needs a polynomial form: {e}") from None
     raise TypeError(f"model: expected a Framework, Linkage, ConstraintSpace or Manipulator, "
                     f"got {type(model).__name__}")
+
+
+def _with_pose(man: Manipulator, what: str) -> Manipulator:
+    """``man``, if it has numbers and a pose (what ``what`` needs)."""
+    if man.parameters:
+        raise DefinitionError(man.file, "parameters", f"{what} needs numbers: a design with "
+                                                      "symbolic parameters has no pose")
+    if man.pose is None:
+        raise DefinitionError(man.file, "pose", f"missing: {what} is that of a pose "
+                                                "[q0, q1, q2, q3] of the platform")
+    return man
 
 
 def _model(model_or_path: Model | str | Path) -> Model:
@@ -300,12 +305,7 @@ def bar_joint_manipulator(model_or_path: Model | str | Path) -> Manipulator:
     if not isinstance(model, Manipulator):
         raise DefinitionError(model.file, "", "not a 3-RPR manipulator file: the bar-joint "
                                               "model needs base and platform points")
-    if model.parameters:
-        raise DefinitionError(model.file, "parameters", "the bar-joint model needs numbers: a "
-                                                        "design with symbolic parameters has no pose")
-    if model.pose is None:
-        raise DefinitionError(model.file, "pose", "missing: the bar-joint configuration is the "
-                                                  "manipulator at a pose [q0, q1, q2, q3]")
+    _with_pose(model, "the bar-joint model")
     bar_joint_region(model)  # M1 != M2 (the seed's normalisation needs the bar M1 M2)
     return model
 

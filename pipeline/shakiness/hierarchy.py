@@ -160,7 +160,7 @@ def hierarchy_design(man: Manipulator) -> list[list[Fraction | Poly]]:
     design with symbolic parameters the polynomials in them."""
     if not man.parameters:
         return rational_design(man)
-    return [[x for x in (A, B, a, b)] for (A, B), (a, b) in zip(man.base, man.platform)]
+    return [[A, B, a, b] for (A, B), (a, b) in zip(man.base, man.platform)]
 
 
 def parameter_names_in(text: str, parameters: Sequence[str]) -> str:
