@@ -87,22 +87,21 @@ def run_regression(root: str | Path, methods: tuple[str, ...] = METHODS, timeout
         except DefinitionError as e:
             rows.append(RegressionRow(str(path), path.stem, None, "", None, str(e)))
             continue
-        cases = [("bar-plate" if isinstance(model, Manipulator) else "", model.expect)]
+        cases = [("bar-plate", model.expect)]  # the model kind matters for 3-RPR files only
         if isinstance(model, Manipulator):
             cases.append(("bar-joint", model.expect_bar_joint))
         for kind, exp in cases:
             if exp is None:
                 continue
             limit = min(timeout, exp.timeout) if exp.timeout else timeout
-            label = "" if kind == "bar-plate" else kind
+            label = "bar-joint" if kind == "bar-joint" else ""
             try:
-                result = flexion_order(model, methods, limit, kind or "bar-plate")
+                result = flexion_order(model, methods, limit, kind)
+                error = ""
             except DefinitionError as e:  # e.g. M1 = M2, which only the bar-joint model refuses
-                rows.append(RegressionRow(str(path), model.name, exp.flexion_order, exp.source,
-                                          None, str(e), label))
-                continue
+                result, error = None, str(e)
             rows.append(RegressionRow(str(path), model.name, exp.flexion_order, exp.source,
-                                      result, model=label))
+                                      result, error, label))
     return rows
 
 
