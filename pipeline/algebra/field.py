@@ -7,6 +7,8 @@ interface, so no caller tests for "no field":
 
 - ``reduce(p)``: ``p`` with the exponents of ``a`` (variable 0) reduced modulo the minimal
   polynomial (the identity over Q); ``is_zero``, ``inverse``, ``approx_value`` of elements;
+- ``sign(x)``: the exact sign -1, 0 or 1 of an element in the real embedding (for ``Q(a)``
+  by exact interval arithmetic on an isolating interval of ``a``);
 - ``describe()``: the field for people (``"Q"``, ``"Q(a), a = sqrt(2)"``);
 - ``minpoly_text()``: the minimal polynomial in CAS syntax, in the name ``a``, or ``None``
   over Q (the back-ends' one ring builder turns it into ``(0,a)`` with ``minpoly``);
@@ -25,6 +27,8 @@ Field elements are :class:`~pipeline.algebra.poly.Poly` objects that use only va
 ('2*a', '1/2*a', 'Q(a), a = sqrt(2)')
 >>> k.root_bracket()
 ('+', '')
+>>> k.sign(a - Poly.const(1, Fraction(141, 100))), k.sign(a ** 2 - Poly.const(1, 2))
+(1, 0)
 """
 
 from __future__ import annotations
@@ -79,6 +83,11 @@ class RationalField:
 
     def approx_value(self, p: Poly) -> float:
         return float(p.constant_value())
+
+    def sign(self, p: Poly) -> int:
+        """The sign -1, 0 or 1 of a rational constant."""
+        v = p.constant_value()
+        return (v > 0) - (v < 0)
 
     def minpoly_text(self) -> None:
         return None
@@ -160,6 +169,34 @@ class NumberField:
         x = self.approx_fraction
         return float(sum((c * x ** e[0] for e, c in p.terms.items()), Fraction(0)))
 
+    def sign(self, p: Poly) -> int:
+        """The exact sign -1, 0 or 1 of a field element at the real root ``a``.  Zero is
+        decided exactly; otherwise the element is evaluated by rational interval arithmetic
+        on an isolating interval of ``a``, halved until the value interval excludes 0 (it
+        must: a nonzero element is nonzero at ``a``)."""
+        p = self.reduce(p)
+        if p.is_zero():
+            return 0
+        coeffs = _coeffs(p)
+        lo, hi = _isolating_interval(self.minpoly, self.approx)
+        f = lambda x: sum((c * x ** k for k, c in enumerate(self.minpoly)), Fraction(0))  # noqa: E731
+        f_lo = f(lo)
+        for _ in range(2000):
+            vlo, vhi = _interval_horner(coeffs, lo, hi)
+            if vlo > 0:
+                return 1
+            if vhi < 0:
+                return -1
+            mid = (lo + hi) / 2
+            f_mid = f(mid)
+            if f_mid == 0:  # cannot happen for an irreducible minimal polynomial of degree > 1
+                lo = hi = mid
+            elif (f_mid > 0) == (f_lo > 0):
+                lo, f_lo = mid, f_mid
+            else:
+                hi = mid
+        raise ArithmeticError("sign: the interval refinement did not separate the value from 0")
+
     def root_bracket(self) -> tuple[str, str]:
         """How to single out the real root ``a``: ``("+", "")`` if it is the only positive
         real root of the minimal polynomial, ``("-", "")`` the only negative one, else
@@ -190,6 +227,37 @@ def _root_bracket(minpoly: tuple[Fraction, ...], approx: float) -> tuple[str, st
                 break
             return (f"{lo.numerator}/{lo.denominator}", f"{hi.numerator}/{hi.denominator}")
     raise ValueError("could not isolate the real root of the field generator")
+
+
+@lru_cache(maxsize=32)
+def _isolating_interval(minpoly: tuple[Fraction, ...], approx: float) -> tuple[Fraction, Fraction]:
+    """Rationals ``lo < hi`` with the real root ``approx`` of ``minpoly`` the only root in
+    ``[lo, hi]`` (sympy's exact real root isolation)."""
+    import sympy
+
+    x = sympy.Symbol("x")
+    p = sympy.Poly(sum(sympy.Rational(c.numerator, c.denominator) * x ** k
+                       for k, c in enumerate(minpoly)), x)
+    best = None
+    for (lo, hi), _ in p.intervals():
+        lo, hi = Fraction(int(lo.p), int(lo.q)), Fraction(int(hi.p), int(hi.q))
+        dist = 0 if lo <= approx <= hi else min(abs(float(lo) - approx), abs(float(hi) - approx))
+        if best is None or dist < best[0]:
+            best = (dist, lo, hi)
+    if best is None:
+        raise ValueError("the minimal polynomial has no real root")
+    return best[1], best[2]
+
+
+def _interval_horner(coeffs: list[Fraction], lo: Fraction, hi: Fraction
+                     ) -> tuple[Fraction, Fraction]:
+    """An interval containing ``sum coeffs[k] x^k`` for every x in ``[lo, hi]`` (Horner's
+    scheme in exact interval arithmetic)."""
+    vlo = vhi = coeffs[-1]
+    for c in reversed(coeffs[:-1]):
+        products = (vlo * lo, vlo * hi, vhi * lo, vhi * hi)
+        vlo, vhi = min(products) + c, max(products) + c
+    return vlo, vhi
 
 
 def from_coeffs(c: Sequence[Fraction], nvars: int) -> Poly:

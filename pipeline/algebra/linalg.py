@@ -4,6 +4,9 @@
   reduced modulo its minimal polynomial): rank, a kernel basis, a basis of the left kernel,
   and an invertible pivot block, so that ``J y = b`` with a consistent right-hand side can be
   solved symbolically (the Jacobian J(0) of a linkage, :mod:`pipeline.kinematics.cones`).
+- :func:`rational_rank_kernel`: rank and kernel of a rational matrix by FLINT (fraction-free
+  over Z, python-flint), fast enough for rigidity matrices with thousands of columns;
+  :func:`rank_kernel` dispatches to it over Q and to :func:`echelon` over Q(a).
 - :func:`independent_rows`: a maximal independent set of rows (trivial motions, screws).
 - :func:`generic_rank`: the rank over ``Q(a)(p1..pm)`` by Bareiss' fraction-free
   elimination, with :func:`exact_quotient` (linkages with symbolic parameters).
@@ -23,6 +26,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from fractions import Fraction
 from typing import Sequence
@@ -103,6 +107,49 @@ def echelon(m: Matrix, field: Field) -> Echelon:
     block_inverse = [row[k:] for row in red]
     return Echelon(k, pivot_rows, pivot_cols, block_inverse, _kernel(m, field),
                    _kernel(transpose(m), field) if m else [])
+
+
+def rational_rank_kernel(rows: Sequence[Sequence[Fraction]], ncols: int
+                         ) -> tuple[int, list[list[Fraction]]]:
+    """Rank and a kernel basis (vectors v with M v = 0) of the rational matrix ``rows``
+    with ``ncols`` columns.  Each row is scaled by the lcm of its denominators (which changes
+    neither rank nor kernel) and FLINT computes over Z; the kernel vectors are made primitive
+    integer vectors with a positive first nonzero entry.
+
+    >>> from fractions import Fraction as F
+    >>> rational_rank_kernel([[F(1), F(2)], [F(1, 2), F(1)]], 2)
+    (1, [[Fraction(2, 1), Fraction(-1, 1)]])
+    """
+    import flint
+
+    if not rows:
+        return 0, [[Fraction(int(i == j)) for i in range(ncols)] for j in range(ncols)]
+    scaled = []
+    for row in rows:
+        den = math.lcm(*(x.denominator for x in row)) if row else 1
+        scaled.append([int(x * den) for x in row])
+    m = flint.fmpz_mat(scaled)
+    null, nullity = m.nullspace()
+    kernel = []
+    for j in range(nullity):
+        v = [int(null[i, j]) for i in range(ncols)]
+        g = math.gcd(*v) or 1
+        first = next(x for x in v if x)
+        g = -g if first < 0 else g
+        kernel.append([Fraction(x // g) for x in v])
+    return ncols - nullity, kernel
+
+
+def rank_kernel(m: Matrix, ncols: int, field: Field) -> tuple[int, Matrix]:
+    """Rank and a kernel basis of ``m`` (entries field elements, ``ncols`` columns): by
+    :func:`rational_rank_kernel` over Q, by :func:`echelon`'s elimination over Q(a)."""
+    if field.is_rational:
+        rank, kernel = rational_rank_kernel([[x.constant_value() for x in row] for row in m], ncols)
+        return rank, [[Poly.const(1, x) for x in v] for v in kernel]
+    if not m:
+        return 0, [[Poly.const(1, int(i == j)) for i in range(ncols)] for j in range(ncols)]
+    red, pivots = _rref(m, field)
+    return len(pivots), _kernel(m, field)
 
 
 def independent_rows(rows: Sequence[Sequence[Poly]], field: Field) -> list[int]:
