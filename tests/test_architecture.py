@@ -18,7 +18,7 @@ LAYERS = [
     {"frameworks", "linkages", "cspaces", "manipulators"},
     {"io"},
     {"backends"},
-    {"methods", "kinematics", "shakiness"},
+    {"methods", "kinematics", "shakiness", "rigidity"},
     {"api", "__init__"},
     {"reports"},
     {"cli", "__main__"},

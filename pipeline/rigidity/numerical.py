@@ -1,0 +1,70 @@
+"""Infinitesimal rigidity for approximate coordinates (``accuracy`` in the file), by the
+singular value decomposition of R(X) in doubles.
+
+Tolerance.  The file says every coordinate is known to within ``accuracy`` = delta.  A bar
+row holds coordinate differences, each off by at most 2 delta, so the error matrix E has
+Frobenius norm at most ``2 delta sqrt(nnz)`` (nnz: the nonzero entries of R), and by Weyl's
+inequality every singular value moves by at most ``||E||_2 <= ||E||_F``.  Singular values
+above ``tau = 2 delta sqrt(nnz) + n eps sigma_max`` (the second term: rounding in the SVD)
+are nonzero for every framework within the accuracy: the rank is at least the number of
+them, and that is the rank reported.  Smaller singular values are consistent with zero, so
+their vectors are reported as flexes and stresses; the verdicts say they hold within the
+tolerance.  Guidance equations are not bounded by this argument (their rows are not
+differences of coordinates); the output says so.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from pipeline.rigidity.matrix import RigidityMatrix
+
+
+@dataclass(frozen=True)
+class NumericalFlexes:
+    """``rank`` (singular values above ``tolerance``), ``trivial_flexes``, ``flexes`` and
+    ``stresses`` as lists of floats, the ``singular_values`` and the ``tolerance``."""
+
+    rank: int
+    trivial_flexes: int
+    flexes: list[list[float]]
+    stresses: list[list[float]]
+    singular_values: list[float]
+    tolerance: float
+
+
+def numerical_flexes_and_stresses(matrix: RigidityMatrix) -> NumericalFlexes:
+    """Rank, nontrivial flexes and stresses of R(X) within the stated tolerance."""
+    import numpy as np
+
+    f = matrix.field
+    rows, n = len(matrix.rows), matrix.ncols
+    r = np.zeros((rows, n))
+    for i, row in enumerate(matrix.rows):
+        for j, x in row.items():
+            r[i, j] = f.approx_value(x)
+    delta = float(matrix.accuracy or 0)
+    nnz = sum(len(row) for row in matrix.rows)
+    u, sigma, vt = np.linalg.svd(r) if rows else (np.zeros((0, 0)), np.zeros(0), np.eye(n))
+    eps = np.finfo(float).eps
+    tol = 2 * delta * np.sqrt(max(nnz, 1)) + max(rows, n) * eps * (sigma[0] if len(sigma) else 0)
+    rank = int(np.sum(sigma > tol))
+    null = vt[rank:].T  # n x (n - rank)
+    trivial = np.array([[f.approx_value(x) for x in t] for t in matrix.trivial]).reshape(-1, n)
+    if len(trivial):
+        q, _ = np.linalg.qr(trivial.T)
+        # the trivial motions that are flexes within the tolerance
+        t_flex = [q[:, j] for j in range(q.shape[1]) if np.linalg.norm(r @ q[:, j]) <= tol]
+    else:
+        t_flex = []
+    if t_flex:
+        t = np.array(t_flex).T
+        null = null - t @ (t.T @ null)
+    flexes: list[list[float]] = []
+    if null.size:
+        uu, ss, _ = np.linalg.svd(null, full_matrices=False)
+        keep = ss > 1e-8
+        flexes = [list(map(float, uu[:, j])) for j in range(len(ss)) if keep[j]]
+    stresses = [list(map(float, u[:, j])) for j in range(rank, rows)]
+    return NumericalFlexes(rank, len(t_flex), flexes, stresses, [float(s) for s in sigma],
+                           float(tol))
