@@ -12,6 +12,9 @@ The public API (``docs/architecture.md``; the README has a worked example):
   poses, each checked against the flexion-order methods;
 - :func:`bar_joint_model` and :func:`bar_joint_rigidity`: a 3-RPR as a bar-joint framework,
   its rigidity determinant against seed 001's factors, the region of V1 and its bound n*;
+- :func:`infinitesimal_rigidity`: the rigidity matrix, infinitesimal flexes, self-stresses,
+  prestress stability and second-order rigidity of a framework, and the generic rigidity of
+  its graph (the pebble game);
 - :func:`polynomial_system`: the exact polynomial system the methods receive.
 
 The names are loaded on first use, so ``import pipeline`` costs next to nothing.  The
@@ -31,6 +34,8 @@ _API = {
     "polynomial_system": "pipeline.api", "flexion_order": "pipeline.api",
     "kinematic_analysis": "pipeline.api", "shakiness_hierarchy": "pipeline.api",
     "bar_joint_model": "pipeline.api", "bar_joint_rigidity": "pipeline.api",
+    "infinitesimal_rigidity": "pipeline.api",
+    "InfinitesimalResult": "pipeline.rigidity.analysis",
     "DefinitionError": "pipeline.errors",
     "FlexionResult": "pipeline.methods.results", "MethodResult": "pipeline.methods.results",
     "LinkageResult": "pipeline.kinematics.results",

@@ -37,11 +37,13 @@ from pipeline.methods.results import FlexionResult
 from pipeline.systems.polysystem import PolySystem
 
 if TYPE_CHECKING:
+    from pipeline.rigidity.analysis import InfinitesimalResult
     from pipeline.shakiness.bar_joint import BarJointResult
     from pipeline.shakiness.hierarchy import HierarchyResult
 
 __all__ = ["load", "from_dict", "framework", "polynomial_system", "flexion_order",
-           "kinematic_analysis", "shakiness_hierarchy", "bar_joint_model", "bar_joint_rigidity"]
+           "kinematic_analysis", "shakiness_hierarchy", "bar_joint_model", "bar_joint_rigidity",
+           "infinitesimal_rigidity"]
 
 Number = int | Fraction | str
 MAX_TIMEOUT = 7 * 24 * 3600.0  # seconds: a longer time limit is no limit
@@ -210,6 +212,33 @@ def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str
             "manipulator" if isinstance(model, Manipulator) else "framework")
     return flexion_order_of_system(model.file, model.name, polynomial_system(model),
                                    methods_named(methods), timeout, kind)
+
+
+def infinitesimal_rigidity(model_or_path: Framework | str | Path,
+                           timeout: float = 60.0) -> "InfinitesimalResult":
+    """First- and second-order rigidity of a framework at X: the rank of the rigidity
+    matrix, a basis of the nontrivial infinitesimal flexes and of the self-stresses,
+    infinitesimal rigidity, prestress stability and second-order rigidity (each verdict with
+    the criterion that decided it, or ``None`` with the reason), and the generic rigidity of
+    the graph (``docs/background.md``, "Infinitesimal and second-order rigidity").  Exact over
+    the field of the coordinates; within a stated tolerance for approximate coordinates.
+    ``timeout`` bounds the one CAS call of the general second-order case.
+
+    >>> from pipeline import framework, infinitesimal_rigidity
+    >>> square = framework([(0, 1), (1, 2), (2, 3), (3, 0)],
+    ...                    {0: [0, 0], 1: [1, 0], 2: [1, 1], 3: [0, 1]})
+    >>> res = infinitesimal_rigidity(square)
+    >>> res.rank, len(res.flexes), len(res.stresses), res.second_order.second_order_rigid
+    (4, 1, 0, False)
+    """
+    from pipeline.rigidity.analysis import infinitesimal_analysis
+
+    timeout = checked_timeout(timeout)
+    model = _model(model_or_path)
+    if not isinstance(model, Framework):
+        raise DefinitionError(model.file, "", "flexion infinitesimal needs a framework file "
+                              "(points and bars)")
+    return infinitesimal_analysis(model, timeout)
 
 
 def bar_joint_model(model_or_path: Model | str | Path) -> Framework:

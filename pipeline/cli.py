@@ -5,7 +5,8 @@ Exit status: 0 answered (and, for ``regress``, every file agrees with its publis
 hierarchy``: a real pose whose multiplicity is not level + 1, or two real-root counts differ); 2 bad input
 (one message naming the file, the field and the problem); 3 no method could answer;
 4 ``regress`` could not write its report (the table was printed); 128 + N ended by signal N
-(130 SIGINT, 143 SIGTERM), after stopping the CAS.
+(130 SIGINT, 143 SIGTERM), after stopping the CAS.  For ``infinitesimal``: 3 when second-order
+rigidity is not decided for some file.
 """
 
 from __future__ import annotations
@@ -36,6 +37,7 @@ from pipeline.api import (
     shakiness_hierarchy,
 )
 from pipeline.errors import DefinitionError
+from pipeline.frameworks.model import Framework
 from pipeline.kinematics.results import DEFAULT_MAX_ORDER
 from pipeline.methods.registry import METHOD_CHOICES, methods_named
 from pipeline.reports.regression import (
@@ -79,6 +81,16 @@ def _parser() -> argparse.ArgumentParser:
     lk.add_argument("--json", action="store_true", help="print one JSON object per file")
     lk.add_argument("--timeout", type=float, default=120.0, metavar="S",
                     help="wall-clock limit per file in seconds (default 120)")
+
+    inf = sub.add_parser("infinitesimal", help="first and second order: rigidity matrix rank, "
+                                              "infinitesimal flexes, self-stresses, prestress "
+                                              "stability, second-order rigidity, and the "
+                                              "generic rigidity of the graph")
+    inf.add_argument("files", nargs="+", metavar="FILE", help="framework definition file (TOML)")
+    inf.add_argument("--json", action="store_true", help="print one JSON object per file")
+    inf.add_argument("--timeout", type=float, default=60.0, metavar="S",
+                     help="wall-clock limit per file for the CAS call of the general "
+                          "second-order case, in seconds (default 60)")
 
     rpr = sub.add_parser("rpr", help="3-RPR manipulators (bar-plate model)")
     rsub = rpr.add_subparsers(dest="rpr_command", required=True)
@@ -164,6 +176,8 @@ def _command(argv: list[str] | None) -> int:
         return _hierarchy(args) if args.rpr_command == "hierarchy" else _bar_joint(args)
     if args.command == "linkage":
         return _linkage(args.files, args.order, args.timeout, args.json)
+    if args.command == "infinitesimal":
+        return _infinitesimal(args.files, args.timeout, args.json)
     methods = METHOD_CHOICES[args.method]
     if args.command == "order":
         return _order(args.files, methods, args.timeout, args.json, args.model)
@@ -220,6 +234,26 @@ def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int
     for res in results:
         print(json.dumps(res.to_json()) if as_json else linkage_text(res))
     return 0 if all(r.status == "ok" for r in results) else 3
+
+
+def _infinitesimal(files: list[str], timeout: float, as_json: bool) -> int:
+    from pipeline.api import infinitesimal_rigidity
+    from pipeline.reports.infinitesimal_text import infinitesimal_text
+    from pipeline.rigidity.matrix import rigidity_matrix
+
+    def validate(model: Any) -> None:
+        if not isinstance(model, Framework):
+            raise DefinitionError(model.file, "points", "flexion infinitesimal needs a framework "
+                                  "file (points and bars)")
+        rigidity_matrix(model)
+
+    results = _each_file(files, validate, lambda m: infinitesimal_rigidity(m, timeout))
+    if results is None:
+        return 2
+    for res in results:
+        print(json.dumps(res.to_json()) if as_json else infinitesimal_text(res))
+    decided = all(r.second_order.second_order_rigid is not None for r in results)
+    return 0 if decided else 3
 
 
 def _hierarchy(args: argparse.Namespace) -> int:

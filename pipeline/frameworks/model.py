@@ -22,6 +22,17 @@ class Expectation:
 
 
 @dataclass(frozen=True)
+class RigidityExpectation:
+    """Published first- and second-order verdicts (``[expect_rigidity]``), each True, False
+    or None (not stated), with their citation; checked by the test suite."""
+
+    infinitesimally_rigid: bool | None
+    prestress_stable: bool | None
+    second_order_rigid: bool | None
+    source: str
+
+
+@dataclass(frozen=True)
 class Framework:
     """A bar-joint framework in a configuration X, with exact coordinates in Q or Q(a).
 
@@ -43,6 +54,7 @@ class Framework:
     source: str = ""
     description: str = ""
     accuracy: Fraction | None = None
+    expect_rigidity: RigidityExpectation | None = None
 
     def coordinates(self, name: str) -> tuple[Poly, ...]:
         """Coordinates at X of a point or a derived point."""

@@ -6,7 +6,7 @@ from __future__ import annotations
 from typing import Any
 
 from pipeline.errors import DefinitionError
-from pipeline.frameworks.model import Expectation
+from pipeline.frameworks.model import Expectation, RigidityExpectation
 
 EXPECT_KEYS = {"flexion_order", "multiplicity", "source", "note", "timeout"}
 
@@ -43,3 +43,32 @@ def read_expectation(file: str, raw: Any, key: str = "expect") -> Expectation | 
         raise DefinitionError(file, f"{key}.timeout", f"must be a number of seconds in (0, 3600], "
                                                       f"got {limit!r}")
     return Expectation(order, mult, source, None if limit is None else float(limit))
+
+
+RIGIDITY_KEYS = {"infinitesimally_rigid", "prestress_stable", "second_order_rigid", "source",
+                 "note"}
+
+
+def read_rigidity_expectation(file: str, raw: Any) -> RigidityExpectation | None:
+    """The ``[expect_rigidity]`` table of a framework file: published verdicts of
+    ``flexion infinitesimal`` (true or false each; a key left out is not stated), with their
+    citation (``source``, required)."""
+    key = "expect_rigidity"
+    if raw is None:
+        return None
+    if not isinstance(raw, dict):
+        raise DefinitionError(file, key, "must be a table")
+    unknown = sorted(set(raw) - RIGIDITY_KEYS)
+    if unknown:
+        raise DefinitionError(file, f"{key}.{unknown[0]}",
+                              f"unknown key (allowed: {', '.join(sorted(RIGIDITY_KEYS))})")
+    values = {}
+    for name in ("infinitesimally_rigid", "prestress_stable", "second_order_rigid"):
+        v = raw.get(name)
+        if v is not None and not isinstance(v, bool):
+            raise DefinitionError(file, f"{key}.{name}", f"must be true or false, got {v!r}")
+        values[name] = v
+    source = raw.get("source")
+    if not isinstance(source, str) or not source.strip():
+        raise DefinitionError(file, f"{key}.source", "published values need a citation")
+    return RigidityExpectation(source=source, **values)

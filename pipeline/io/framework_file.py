@@ -23,7 +23,7 @@ from pipeline.algebra.numberfield import radical_field
 from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError, ExpressionError
 from pipeline.frameworks.model import Framework
-from pipeline.io.expectation import read_expectation
+from pipeline.io.expectation import read_expectation, read_rigidity_expectation
 from pipeline.io.values import (
     check_header,
     coordinate_tree,
@@ -34,7 +34,7 @@ from pipeline.io.values import (
 )
 
 TOP_KEYS = {"name", "dimension", "source", "description", "pinned", "bars", "equations",
-            "points", "derived", "expect", "accuracy"}
+            "points", "derived", "expect", "accuracy", "expect_rigidity"}
 COORDINATE_PREFIXES = ("x_", "y_", "z_")
 
 
@@ -70,9 +70,10 @@ def framework_from_dict(data: dict[str, Any], file: str = "<input>") -> Framewor
     bars = _bars(file, data.get("bars", []), without_bars)
     pinned = _pinned(file, data.get("pinned"), points, derived)
     expect = read_expectation(file, data.get("expect"))
+    expect_rigidity = read_rigidity_expectation(file, data.get("expect_rigidity"))
     return Framework(file, name, dim, points, fld, derived, bars, tuple(equations),
                      values, pinned, expect, data.get("source", ""), data.get("description", ""),
-                     accuracy)
+                     accuracy, expect_rigidity)
 
 
 def _point_trees(file: str, pts: Any, dim: int, approximate: bool) -> dict[str, list[Node]]:
