@@ -6,7 +6,8 @@
   solved symbolically (the Jacobian J(0) of a linkage, :mod:`pipeline.kinematics.cones`).
 - :func:`rational_rank_kernel`: rank and kernel of a rational matrix by FLINT (fraction-free
   over Z, python-flint), fast enough for rigidity matrices with thousands of columns;
-  :func:`rank_kernel` dispatches to it over Q and to :func:`echelon` over Q(a).
+  :func:`rank_kernel` dispatches to it over Q and to :func:`echelon` over Q(a);
+  :func:`sparse_rank` the rank of sparse rows (a Jacobian of distance equations).
 - :func:`independent_rows`: a maximal independent set of rows (trivial motions, screws).
 - :func:`generic_rank`: the rank over ``Q(a)(p1..pm)`` by Bareiss' fraction-free
   elimination, with :func:`exact_quotient` (linkages with symbolic parameters).
@@ -138,6 +139,25 @@ def rational_rank_kernel(rows: Sequence[Sequence[Fraction]], ncols: int
         g = -g if first < 0 else g
         kernel.append([Fraction(x // g) for x in v])
     return ncols - nullity, kernel
+
+
+def sparse_rank(rows: Sequence[dict[int, Poly]], ncols: int, field: Field) -> int:
+    """The rank of a matrix given by sparse rows (column -> field element): FLINT over Z
+    after scaling each row to integers over Q, exact elimination over Q(a)."""
+    if field.is_rational:
+        import flint
+
+        dense = []
+        for row in rows:
+            values = {j: x.constant_value() for j, x in row.items()}
+            den = math.lcm(*(v.denominator for v in values.values())) if values else 1
+            r = [0] * ncols
+            for j, v in values.items():
+                r[j] = int(v * den)
+            dense.append(r)
+        return flint.fmpz_mat(dense).rank() if dense and ncols else 0
+    zero = Poly(1)
+    return len(independent_rows([[row.get(j, zero) for j in range(ncols)] for row in rows], field))
 
 
 def rank_kernel(m: Matrix, ncols: int, field: Field) -> tuple[int, Matrix]:

@@ -95,6 +95,25 @@ class PolyRing:
         """The matrix ``d f_i / d z_j`` at the point, as field elements."""
         return [[self.evaluate(self.derivative(f, j), point) for j in range(self.m)] for f in polys]
 
+    def sparse_jacobian_at(self, polys: Sequence[Poly], point: Sequence[Poly]
+                           ) -> list[dict[int, Poly]]:
+        """The rows of :meth:`jacobian_at` as dicts ``column -> nonzero entry``, computing only
+        the derivatives by the unknowns that occur in each polynomial (a distance equation
+        has 4 or 6 of them, whatever the size of the framework)."""
+        if len(point) != self.m:
+            raise ValueError(f"point: {len(point)} coordinates for {self.m} unknowns")
+        values = [None] + [self.from_field(x) for x in point]  # converted once, not per entry
+        rows = []
+        for f in polys:
+            used = sorted({k for e in f.terms for k in range(self.m) if e[k + 1]})
+            row = {}
+            for j in used:
+                v = self.to_field(self.reduce(self.derivative(f, j).substitute(values)))
+                if not v.is_zero():
+                    row[j] = v
+            rows.append(row)
+        return rows
+
     def format(self, p: Poly) -> str:
         """``p`` in the syntax shared by Singular and Macaulay2, reduced, with the generated
         names (``a`` for the field generator)."""

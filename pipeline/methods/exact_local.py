@@ -10,6 +10,11 @@ A local standard basis on a positive-dimensional germ can run for minutes (docs/
 "Singular"), so Mora's algorithm first gets a quarter of the time limit; if it does not
 finish, isolation is decided globally by saturation, and only an isolated X is handed to
 Mora again with the rest of the time.
+
+Large systems first try the first-order proof (:mod:`pipeline.methods.first_order`): from
+:data:`FIRST_ORDER_FROM` unknowns on, a Jacobian of full rank at X (exact rank, python-flint)
+answers multiplicity 1 without Singular, and the evidence says so.  Below that size Singular
+answers in milliseconds and stays an independent check of the first-order method.
 """
 
 from __future__ import annotations
@@ -19,10 +24,13 @@ import time
 from pipeline.backends import singular
 from pipeline.backends.runner import CasError, CasTimeout
 from pipeline.methods.common import APPROXIMATE, failed, not_applicable
+from pipeline.methods.first_order import BACKEND as BACKEND_FIRST_ORDER
+from pipeline.methods.first_order import jacobian_rank
 from pipeline.methods.results import MethodResult
 from pipeline.systems.polysystem import PolySystem
 
 METHOD = "local"
+FIRST_ORDER_FROM = 40  # unknowns: from here on a full-rank Jacobian answers without Singular
 
 
 def local_method(system: PolySystem, timeout: float) -> MethodResult:
@@ -31,6 +39,16 @@ def local_method(system: PolySystem, timeout: float) -> MethodResult:
         return not_applicable(METHOD, APPROXIMATE)
     start = time.perf_counter()
     evidence: list[str] = []
+    if system.m >= FIRST_ORDER_FROM and not any(
+            not system.field.is_zero(v) for v in system.residuals()):
+        rank = jacobian_rank(system)
+        evidence.append(f"first order: the Jacobian at X has rank {rank} of {system.m} "
+                        f"unknowns (exact, {time.perf_counter() - start:.3f} s)")
+        if rank == system.m:
+            evidence.append("full rank: X is a regular isolated solution, multiplicity 1 "
+                            "(implicit function theorem); Singular not run")
+            return MethodResult(METHOD, BACKEND_FIRST_ORDER, multiplicity=1, local_dimension=0,
+                                seconds=time.perf_counter() - start, evidence=evidence)
     first = max(1.0, min(timeout, 0.25 * timeout))
     try:
         germ = singular.local_germ(system, first)

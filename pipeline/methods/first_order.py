@@ -6,7 +6,8 @@ f(z) = 0 has m unknowns.  If the Jacobian df(X) has rank m, the implicit functio
 makes X an isolated solution, and the local ring at X is the field itself: multiplicity 1,
 flexion order 0 (``docs/background.md``, "Flexion order"; for a framework this is
 infinitesimal rigidity: the rigidity matrix has full rank).  The rank is computed exactly over
-Q or Q(a), in polynomial time and without a CAS.  A smaller rank decides nothing: X may be
+Q (python-flint, fraction-free over Z) or Q(a), in polynomial time and without a CAS, from the
+sparse Jacobian (a distance equation involves 4 or 6 unknowns).  A smaller rank decides nothing: X may be
 isolated of higher multiplicity or lie on a flex, and the method says ``not-decided``.
 """
 
@@ -14,12 +15,18 @@ from __future__ import annotations
 
 import time
 
-from pipeline.algebra.linalg import independent_rows
+from pipeline.algebra.linalg import sparse_rank
 from pipeline.methods.results import MethodResult
 from pipeline.systems.polysystem import PolySystem
 
 NAME = "first-order"
 BACKEND = "exact linear algebra (Python)"
+
+
+def jacobian_rank(system: PolySystem) -> int:
+    """The exact rank of the Jacobian of the system's equations at X."""
+    rows = system.ring.sparse_jacobian_at(list(system.equations), list(system.point))
+    return sparse_rank(rows, system.m, system.field)
 
 
 def first_order_method(system: PolySystem, timeout: float = 120.0) -> MethodResult:
@@ -38,9 +45,7 @@ def first_order_method(system: PolySystem, timeout: float = 120.0) -> MethodResu
                                         "defined (use numeric or dual)")
     if any(not system.field.is_zero(v) for v in system.residuals()):
         return result("not-a-zero", "X does not satisfy the equations exactly")
-    ring = system.ring
-    jacobian = ring.jacobian_at(list(system.equations), list(system.point))
-    rank = len(independent_rows(jacobian, system.field))
+    rank = jacobian_rank(system)
     m = system.m
     evidence = [f"Jacobian of the {len(system.equations)} equations at X: rank {rank} of "
                 f"{m} unknowns (exact, over {system.field.describe()})"]

@@ -59,3 +59,45 @@ def test_not_in_all_and_in_the_json(run_cli):
     obj = json.loads(out)
     jsonschema.validate(obj, json_schema("order"), cls=jsonschema.Draft202012Validator)
     assert code == 0 and obj["methods"]["first-order"]["multiplicity"] == 1
+
+
+def _henneberg(n: int, seed: int, collinear_last: bool = False):
+    """A random Henneberg type-I framework (each new vertex on two bars to older ones) with
+    integer coordinates; optionally the last vertex on the line through its anchors."""
+    import random
+
+    rnd = random.Random(seed)
+    edges, pos = [(0, 1)], {0: [0, 0], 1: [7, 1]}
+    for v in range(2, n):
+        a, b = rnd.sample(range(v), 2)
+        edges += [(a, v), (b, v)]
+        pos[v] = [rnd.randint(-50, 50), rnd.randint(-50, 50)]
+        if collinear_last and v == n - 1:
+            # the reflection of b in a: on the line ab, not between the anchors
+            pos[v] = [2 * pos[a][0] - pos[b][0], 2 * pos[a][1] - pos[b][1]]
+    return edges, pos
+
+
+def test_local_uses_the_first_order_proof_on_large_rigid_systems():
+    from pipeline.api import polynomial_system
+    from pipeline.backends import singular
+    from pipeline.methods.exact_local import FIRST_ORDER_FROM
+
+    edges, pos = _henneberg(30, seed=2)
+    fw = framework(edges, pos)
+    system = polynomial_system(fw)
+    assert system.m >= FIRST_ORDER_FROM
+    (m,) = flexion_order(fw, ["local"]).methods
+    assert m.status == "ok" and m.multiplicity == 1
+    assert any("Singular not run" in e for e in m.evidence)
+    # the independent check: Singular's local standard basis on the same system
+    assert singular.local_germ(system, 60).multiplicity == 1
+
+
+def test_local_runs_singular_when_first_order_does_not_decide():
+    # the last vertex on the line through its two anchors: the Jacobian loses rank, so the
+    # first-order proof does not apply and Singular must answer (multiplicity > 1)
+    edges, pos = _henneberg(30, seed=2, collinear_last=True)
+    (m,) = flexion_order(framework(edges, pos), ["local"]).methods
+    assert m.status == "ok" and m.multiplicity > 1
+    assert any("rank" in e for e in m.evidence) and not any("Singular not run" in e for e in m.evidence)
