@@ -118,7 +118,7 @@ def rigidity_matrix(fw: Framework) -> RigidityMatrix:
         for i, c in weights.items():
             for k in range(d):
                 if not diff[k].is_zero():
-                    row[d * i + k] = diff[k].scale(c)
+                    row[d * i + k] = diff[k] if c == 1 else -diff[k] if c == -1 else diff[k].scale(c)
         rows.append(row)
         labels.append(f"bar {p}-{q}")
         weights_list.append(weights)

@@ -45,26 +45,27 @@ def numerical_flexes_and_stresses(matrix: RigidityMatrix) -> NumericalFlexes:
             r[i, j] = f.approx_value(x)
     delta = float(matrix.accuracy or 0)
     nnz = sum(len(row) for row in matrix.rows)
-    u, sigma, vt = np.linalg.svd(r) if rows else (np.zeros((0, 0)), np.zeros(0), np.eye(n))
     eps = np.finfo(float).eps
+    sigma = np.linalg.svd(r, compute_uv=False) if rows and n else np.zeros(0)
     tol = 2 * delta * np.sqrt(max(nnz, 1)) + max(rows, n) * eps * (sigma[0] if len(sigma) else 0)
     rank = int(np.sum(sigma > tol))
-    null = vt[rank:].T  # n x (n - rank)
     trivial = np.array([[f.approx_value(x) for x in t] for t in matrix.trivial]).reshape(-1, n)
-    if len(trivial):
-        q, _ = np.linalg.qr(trivial.T)
-        # the trivial motions that are flexes within the tolerance
-        t_flex = [q[:, j] for j in range(q.shape[1]) if np.linalg.norm(r @ q[:, j]) <= tol]
-    else:
-        t_flex = []
+    q = np.linalg.qr(trivial.T)[0] if len(trivial) else np.zeros((n, 0))
+    # the trivial motions that are flexes within the tolerance
+    t_flex = [q[:, j] for j in range(q.shape[1]) if np.linalg.norm(r @ q[:, j]) <= tol]
+    if rank == rows and n - rank == len(t_flex):
+        # independent rows and only trivial flexes: no basis to compute (the common case of
+        # an infinitesimally rigid framework without stresses; the singular values suffice)
+        return NumericalFlexes(rank, len(t_flex), [], [], [float(x) for x in sigma], float(tol))
+    u, _, vt = np.linalg.svd(r) if rows else (np.zeros((0, 0)), None, np.eye(n))
+    null = vt[rank:].T  # n x (n - rank)
     if t_flex:
         t = np.array(t_flex).T
         null = null - t @ (t.T @ null)
     flexes: list[list[float]] = []
     if null.size:
         uu, ss, _ = np.linalg.svd(null, full_matrices=False)
-        keep = ss > 1e-8
-        flexes = [list(map(float, uu[:, j])) for j in range(len(ss)) if keep[j]]
+        flexes = [list(map(float, uu[:, j])) for j in range(len(ss)) if ss[j] > 1e-8]
     stresses = [list(map(float, u[:, j])) for j in range(rank, rows)]
-    return NumericalFlexes(rank, len(t_flex), flexes, stresses, [float(s) for s in sigma],
+    return NumericalFlexes(rank, len(t_flex), flexes, stresses, [float(x) for x in sigma],
                            float(tol))

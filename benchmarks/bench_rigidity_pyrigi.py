@@ -1,0 +1,144 @@
+"""Benchmark of infinitesimal rigidity against PyRigi, in the same run, on random Laman
+frameworks (Henneberg type I: each new vertex on two bars to two older ones; random integer
+coordinates), issue 13.
+
+For each row, the same framework goes to
+
+- PyRigi 1.3: ``rigidity_matrix_rank()`` and ``is_inf_rigid()`` (exact: sympy's
+  ``Matrix.rank``), or with ``numerical=True`` (numpy, tolerance 1e-9), each in a child process
+  with a time limit (``--limit``, default 120 s; a PyRigi call past it shows as ``> limit``);
+- flexion: the exact rank of R(X) by python-flint (the sparse rows scaled to integers) and
+  the whole ``infinitesimal_rigidity`` analysis (flexes, stresses, second order, pebble game);
+  for the numerical rows the SVD of :mod:`pipeline.rigidity.numerical`.
+
+The answers (rank, infinitesimally rigid) must be equal; the table says so per row.  PyRigi is
+not a dependency of flexion: run with an environment that has both::
+
+    python3 -m venv /tmp/pyrigi-venv && /tmp/pyrigi-venv/bin/pip install pyrigi==1.3.0 -e .
+    /tmp/pyrigi-venv/bin/python benchmarks/bench_rigidity_pyrigi.py [--limit S] [--quick]
+
+Measured on this machine kind (2 cores; PyRigi 1.3.0, sympy 1.14, python-flint 0.9) -- see
+the table in the closing note of issue 13 and ``docs/background.md``, "Infinitesimal and
+second-order rigidity", for the methods.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import random
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from pipeline.algebra.linalg import sparse_rank  # noqa: E402
+from pipeline.api import framework, infinitesimal_rigidity  # noqa: E402
+from pipeline.rigidity.matrix import rigidity_matrix  # noqa: E402
+from pipeline.rigidity.numerical import numerical_flexes_and_stresses  # noqa: E402
+
+_PYRIGI_CHILD = r"""
+import json, sys, time
+t0 = time.perf_counter()
+from pyrigi import Framework, Graph
+edges, pos, numerical = json.loads(sys.stdin.read())
+F = Framework(Graph([tuple(e) for e in edges]), {int(k): v for k, v in pos.items()})
+t1 = time.perf_counter()
+rank = F.rigidity_matrix_rank(numerical=numerical)
+t2 = time.perf_counter()
+rigid = F.is_inf_rigid(numerical=numerical)
+t3 = time.perf_counter()
+print(json.dumps({"rank": int(rank), "rigid": bool(rigid), "import": t1 - t0, "rank_s": t2 - t1,
+                  "rigid_s": t3 - t2}))
+"""
+
+
+def laman(n: int, size: int, seed: int) -> tuple[list[tuple[int, int]], dict[int, list[int]]]:
+    if (2 * size + 1) ** 2 < 2 * n:
+        raise ValueError(f"size: |x| <= {size} leaves too few distinct points for n = {n}")
+    rnd = random.Random(seed)
+    edges = [(0, 1)]
+    for v in range(2, n):
+        a, b = rnd.sample(range(v), 2)
+        edges += [(a, v), (b, v)]
+    pos, seen = {}, set()
+    for v in range(n):  # distinct points (a bar of length zero is refused)
+        while (p := (rnd.randint(-size, size), rnd.randint(-size, size))) in seen:
+            pass
+        seen.add(p)
+        pos[v] = list(p)
+    return edges, pos
+
+
+def pyrigi(edges, pos, numerical: bool, limit: float) -> dict | None:
+    try:
+        out = subprocess.run([sys.executable, "-c", _PYRIGI_CHILD], capture_output=True,
+                             text=True, timeout=limit,
+                             input=json.dumps([edges, {str(k): v for k, v in pos.items()},
+                                               numerical]))
+    except subprocess.TimeoutExpired:
+        return None
+    if out.returncode != 0:
+        raise RuntimeError(out.stderr[-500:])
+    return json.loads(out.stdout)
+
+
+def ours(edges, pos, numerical: bool) -> dict:
+    fw = framework(edges, pos)  # reading the input, like PyRigi's Framework(...): not timed
+    t0 = time.perf_counter()
+    matrix = rigidity_matrix(fw)
+    t1 = time.perf_counter()
+    if numerical:
+        nf = numerical_flexes_and_stresses(matrix)
+        t2 = time.perf_counter()
+        full = 2 * len(pos) - 3
+        return {"rank": nf.rank, "rigid": nf.rank == full, "rank_s": t2 - t0, "all_s": t2 - t0}
+    rank = sparse_rank(list(matrix.rows), matrix.ncols, fw.field)
+    t2 = time.perf_counter()
+    res = infinitesimal_rigidity(fw)
+    t3 = time.perf_counter()
+    return {"rank": rank, "rigid": res.infinitesimally_rigid, "rank_s": t2 - t0,
+            "all_s": t3 - t2}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--limit", type=float, default=120.0)
+    ap.add_argument("--quick", action="store_true", help="only n = 30 and n = 200 numerical")
+    args = ap.parse_args()
+    rows = [(30, 10, False), (30, 10 ** 6, False), (100, 10, False), (100, 10 ** 6, False),
+            (200, 10, False), (200, 10 ** 6, False), (200, 10, True), (200, 10 ** 6, True),
+            (1000, 30, True), (1000, 10 ** 6, True)]  # |x| <= 10 has only 441 points
+    if args.quick:
+        rows = [r for r in rows if r[0] == 30 or (r[0] == 200 and r[2])]
+    print(f"{'n':>5} {'|x|<=':>8} {'kind':>9} | {'PyRigi rank':>11} {'inf_rigid':>9} | "
+          f"{'ours rank':>9} {'analysis':>8} | {'speed-up':>8} answers")
+    for n, size, numerical in rows:
+        edges, pos = laman(n, size, seed=n + size)
+        theirs = pyrigi(edges, pos, numerical, args.limit)
+        mine = ours(edges, pos, numerical)
+        if theirs is None:
+            t_rank = t_rigid = f"> {args.limit:g}"
+            speed, same = f"> {args.limit / mine['rank_s']:.0f}", "PyRigi timed out"
+        else:
+            t_rank, t_rigid = f"{theirs['rank_s']:.3f}", f"{theirs['rigid_s']:.3f}"
+            speed = f"{theirs['rank_s'] / mine['rank_s']:.0f}x"
+            same = "equal" if (theirs["rank"], theirs["rigid"]) == (mine["rank"], mine["rigid"]) \
+                else f"DIFFER: PyRigi {theirs['rank']}/{theirs['rigid']}, ours {mine['rank']}/{mine['rigid']}"
+        print(f"{n:>5} {size:>8} {'numerical' if numerical else 'exact':>9} | {t_rank:>11} "
+              f"{t_rigid:>9} | {mine['rank_s']:>9.3f} {mine['all_s']:>8.3f} | {speed:>8} {same}",
+              flush=True)
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "import pyrigi"], check=True)
+    t1 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "import pipeline.api, pipeline.rigidity.analysis"],
+                   check=True)
+    t2 = time.perf_counter()
+    print(f"\nprocess start-up with the import: PyRigi {t1 - t0:.2f} s, flexion {t2 - t1:.2f} s")
+
+
+if __name__ == "__main__":
+    main()
