@@ -90,7 +90,6 @@ def ours(edges, pos, numerical: bool) -> dict:
     fw = framework(edges, pos)  # reading the input, like PyRigi's Framework(...): not timed
     t0 = time.perf_counter()
     matrix = rigidity_matrix(fw)
-    t1 = time.perf_counter()
     if numerical:
         nf = numerical_flexes_and_stresses(matrix)
         t2 = time.perf_counter()

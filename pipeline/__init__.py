@@ -15,6 +15,7 @@ The public API (``docs/architecture.md``; the README has a worked example):
 - :func:`infinitesimal_rigidity`: the rigidity matrix, infinitesimal flexes, self-stresses,
   prestress stability and second-order rigidity of a framework, and the generic rigidity of
   its graph (the pebble game);
+- :func:`from_pyrigi` and :func:`to_pyrigi`: frameworks to and from PyRigi, when installed;
 - :func:`polynomial_system`: the exact polynomial system the methods receive.
 
 The names are loaded on first use, so ``import pipeline`` costs next to nothing.  The
@@ -35,6 +36,7 @@ _API = {
     "kinematic_analysis": "pipeline.api", "shakiness_hierarchy": "pipeline.api",
     "bar_joint_model": "pipeline.api", "bar_joint_rigidity": "pipeline.api",
     "infinitesimal_rigidity": "pipeline.api",
+    "from_pyrigi": "pipeline.pyrigi_bridge", "to_pyrigi": "pipeline.pyrigi_bridge",
     "InfinitesimalResult": "pipeline.rigidity.analysis",
     "DefinitionError": "pipeline.errors",
     "FlexionResult": "pipeline.methods.results", "MethodResult": "pipeline.methods.results",

@@ -19,7 +19,7 @@ LAYERS = [
     {"io"},
     {"backends"},
     {"methods", "kinematics", "shakiness", "rigidity"},
-    {"api", "__init__"},
+    {"api", "__init__", "pyrigi_bridge"},
     {"reports"},
     {"cli", "__main__"},
 ]
