@@ -14,7 +14,7 @@ Equations (seed 001, "Algebraic approach to rigidity theory"):
 from __future__ import annotations
 
 from pipeline.algebra.expr import Node, evaluate
-from pipeline.algebra.linalg import independent_rows
+from pipeline.algebra.linalg import independent_rows, rank_kernel
 from pipeline.algebra.poly import Poly
 from pipeline.algebra.ring import PolyRing
 from pipeline.errors import DefinitionError
@@ -43,6 +43,55 @@ def trivial_motions(fw: Framework, names: list[str]) -> list[list[Poly]]:
                 row.extend(c if isinstance(c, Poly) else Poly.const(1, c) for c in cross)
             motions.append(row)
     return motions
+
+
+def _motion_fields(d: int, free: list[str], ring: PolyRing) -> list[list[Poly]]:
+    """The standard trivial motions as vector fields on the unknowns (translations first,
+    then rotations, as in :func:`trivial_motions`): the velocity of each coordinate as a
+    polynomial (constant or linear) in the unknowns."""
+    one, zero = ring.const(1), ring.zero()
+    x = {p: ring.gens[d * i:d * i + d] for i, p in enumerate(free)}
+    fields = [[one if j == k else zero for _ in free for j in range(d)] for k in range(d)]
+    if d == 2:
+        fields.append([c for p in free for c in (-x[p][1], x[p][0])])
+    else:
+        for k in range(3):
+            row = []
+            for p in free:
+                e = [0, 0, 0]
+                e[k] = 1
+                xp = x[p]
+                row += [xp[2] * e[1] - xp[1] * e[2], xp[0] * e[2] - xp[2] * e[0],
+                        xp[1] * e[0] - xp[0] * e[1]]
+            fields.append([c if isinstance(c, Poly) else ring.const(c) for c in row])
+    return fields
+
+
+def invariant_motions(fw: Framework, free: list[str], ring: PolyRing,
+                      guidance: list[Poly]) -> list[list[Poly]]:
+    """A basis of the trivial motions of the free points (values at X) under which every
+    guidance equation is invariant: the combinations ``t = sum c_j t_j`` of the standard
+    motions whose Lie derivative ``sum_i (dg/dz_i) t_i(z)`` vanishes identically for each g.
+    Distance equations are invariant under every rigid motion; a guidance equation (a point
+    on a line, a fixed coordinate) may break some, and those are then genuine motions of the
+    system, not trivial ones.  Without guidance equations: the standard motions."""
+    motions = trivial_motions(fw, free)
+    if not guidance:
+        return motions
+    fields = _motion_fields(fw.dimension, free, ring)
+    rows: dict[tuple[int, tuple[int, ...]], list[Poly]] = {}
+    for gi, g in enumerate(guidance):
+        for j, t in enumerate(fields):
+            lie = ring.reduce(sum((ring.derivative(g, i) * ti for i, ti in enumerate(t)
+                                   if not ti.is_zero()), ring.zero()))
+            for e, c in lie.terms.items():
+                key = (gi, e[1:])
+                rows.setdefault(key, [Poly(1) for _ in fields])
+                rows[key][j] = rows[key][j] + Poly(1, {(e[0],): c})
+    _, kernel = rank_kernel([[fw.field.reduce(x) for x in r] for r in rows.values()],
+                            len(fields), fw.field)
+    return [[fw.field.reduce(sum((c * m[i] for c, m in zip(v, motions)), Poly(1)))
+             for i in range(len(motions[0]))] for v in kernel]
 
 
 def framework_system(fw: Framework) -> PolySystem:
@@ -76,7 +125,8 @@ def framework_system(fw: Framework) -> PolySystem:
     for k, (text, tree) in enumerate(fw.equations):
         equations.append(_guidance_equation(fw, k, text, tree, coord, point, ring))
         eq_labels.append(f"equation {text}")
-    slices, slice_labels, how = _trivial_motion_slice(fw, free, point, ring)
+    slices, slice_labels, how = _trivial_motion_slice(fw, free, point, ring,
+                                                      equations[len(fw.bars):])
     equations += slices
     eq_labels += slice_labels
     slice_count = len(slices)
@@ -101,20 +151,28 @@ def _guidance_equation(fw: Framework, k: int, text: str, tree, coord: dict[str, 
     return f
 
 
-def _trivial_motion_slice(fw: Framework, free: list[str], point: tuple[Poly, ...], ring: PolyRing
-                          ) -> tuple[list[Poly], list[str], str]:
+def _trivial_motion_slice(fw: Framework, free: list[str], point: tuple[Poly, ...], ring: PolyRing,
+                          guidance: list[Poly]) -> tuple[list[Poly], list[str], str]:
     """Without pinned points: the slice ``sum_i <x_i - X_i, t_i> = 0`` for a basis t of the
-    trivial infinitesimal motions at X (``docs/background.md``, "Trivial motions"); with
-    them, no equation (the pinning is checked).  Returns the equations, their labels and how
-    the trivial motions were removed."""
+    trivial infinitesimal motions at X that leave the guidance equations invariant
+    (:func:`invariant_motions`; ``docs/background.md``, "Trivial motions"); with pinned
+    points, no equation (the pinning is checked).  Returns the equations, their labels and
+    how the trivial motions were removed."""
     if fw.pinned is not None:
         _check_pinning(fw)
         return [], [], f"pinned points {', '.join(fw.pinned)} (coordinates fixed)"
     axes = "xyz"[: fw.dimension]
-    motions = trivial_motions(fw, free)
+    standard = trivial_motions(fw, free)
+    motions = invariant_motions(fw, free, ring, guidance)
+    if not motions:
+        return [], [], ("no slice: no rigid motion leaves the guidance equations invariant, so "
+                        "there are no trivial motions to remove")
     chosen = independent_rows(motions, fw.field)
     names = ["translation " + axes[k] for k in range(fw.dimension)]
     names += ["rotation"] if fw.dimension == 2 else [f"rotation about {ax}" for ax in axes]
+    if motions != standard:  # the guidance equations keep only some combinations
+        names = [f"rigid motion {k + 1} that leaves the guidance equations invariant"
+                 for k in range(len(motions))]
     equations = []
     for k in chosen:
         t = motions[k]

@@ -34,7 +34,7 @@ from pipeline.algebra.field import Field
 from pipeline.algebra.linalg import independent_rows
 from pipeline.algebra.poly import Poly
 from pipeline.frameworks.model import Framework
-from pipeline.frameworks.system import framework_system, trivial_motions
+from pipeline.frameworks.system import framework_system, invariant_motions, trivial_motions
 
 Vector = list[Poly]
 
@@ -45,8 +45,9 @@ class RigidityMatrix:
     form: ``bar_weights[e]`` for a bar (free point index -> c_u, so that
     ``v_p - v_q = sum_u c_u v_u``), ``hessians[e]`` for an equation (``(i, j)`` with i <= j ->
     the second derivative at X).  ``trivial`` is a basis of the trivial infinitesimal motions
-    (translations, rotations) of the free points when nothing is pinned, else empty: pinned
-    points already remove them."""
+    (translations, rotations) of the free points that leave the guidance equations invariant
+    (:func:`~pipeline.frameworks.system.invariant_motions`) when nothing is pinned, else
+    empty: pinned points already remove them."""
 
     field: Field
     dimension: int
@@ -58,6 +59,7 @@ class RigidityMatrix:
     hessians: tuple[dict[tuple[int, int], Poly] | None, ...]
     trivial: tuple[tuple[Poly, ...], ...]
     accuracy: Fraction | None = None
+    spreads: tuple[Fraction | None, ...] = ()  # per bar row: sum of |weights| of both ends
 
     @property
     def ncols(self) -> int:
@@ -105,8 +107,11 @@ def rigidity_matrix(fw: Framework) -> RigidityMatrix:
     d = fw.dimension
     columns = tuple(f"{ax}_{p}" for p in free for ax in "xyz"[:d])
     rows: list[dict[int, Poly]] = []
-    labels, weights_list, hessians = [], [], []
+    labels, weights_list, hessians, spreads = [], [], [], []
     for p, q in fw.bars:
+        spreads.append(sum((abs(w) for name in (p, q) for w in
+                            (fw.derived[name].values() if name in fw.derived else [Fraction(1)])),
+                           Fraction(0)))
         diff = [fw.field.reduce(a - b) for a, b in zip(fw.coordinates(p), fw.coordinates(q))]
         weights: dict[int, Fraction] = {}
         for name, sign in ((p, 1), (q, -1)):
@@ -123,21 +128,27 @@ def rigidity_matrix(fw: Framework) -> RigidityMatrix:
         labels.append(f"bar {p}-{q}")
         weights_list.append(weights)
         hessians.append(None)
+    guidance: list[Poly] = []
+    system = None
     if fw.equations or fw.pinned is not None:
         system = framework_system(fw)  # checks the equations at X and the pinning
         nb = len(fw.bars)
-        for (text, _), g in zip(fw.equations, system.equations[nb:nb + len(fw.equations)]):
+        guidance = list(system.equations[nb:nb + len(fw.equations)])
+        for (text, _), g in zip(fw.equations, guidance):
             grad, hess = _gradient_and_hessian(system, g)
             rows.append(grad)
             labels.append(f"equation {text}")
             weights_list.append(None)
             hessians.append(hess)
+            spreads.append(None)
     trivial: tuple[tuple[Poly, ...], ...] = ()
     if fw.pinned is None:
-        motions = trivial_motions(fw, free)
+        motions = (invariant_motions(fw, free, system.ring, guidance) if guidance else
+                   trivial_motions(fw, free))
         trivial = tuple(tuple(motions[k]) for k in independent_rows(motions, fw.field))
     return RigidityMatrix(fw.field, d, tuple(free), columns, tuple(rows), tuple(labels),
-                          tuple(weights_list), tuple(hessians), trivial, fw.accuracy)
+                          tuple(weights_list), tuple(hessians), trivial, fw.accuracy,
+                          tuple(spreads))
 
 
 def _gradient_and_hessian(system, g: Poly) -> tuple[dict[int, Poly], dict[tuple[int, int], Poly]]:

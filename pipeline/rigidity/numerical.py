@@ -2,10 +2,11 @@
 singular value decomposition of R(X) in doubles.
 
 Tolerance.  The file says every coordinate is known to within ``accuracy`` = delta.  A bar
-row holds coordinate differences, each off by at most 2 delta, so the error matrix E has
-Frobenius norm at most ``2 delta sqrt(nnz)`` (nnz: the nonzero entries of R), and by Weyl's
+row holds coordinate differences, each off by at most 2 delta (more for derived points, by
+their weights: :func:`_error_frobenius`), so the error matrix E has Frobenius norm at most
+``delta F`` (``F = 2 sqrt(nnz)`` for plain points, nnz the nonzero entries of R), and by Weyl's
 inequality every singular value moves by at most ``||E||_2 <= ||E||_F``.  Singular values
-above ``tau = 2 delta sqrt(nnz) + n eps sigma_max`` (the second term: rounding in the SVD)
+above ``tau = delta F + n eps sigma_max`` (the second term: rounding in the SVD)
 are nonzero for every framework within the accuracy: the rank is at least the number of
 them, and that is the rank reported.  Smaller singular values are consistent with zero, so
 their vectors are reported as flexes and stresses; the verdicts say they hold within the
@@ -33,6 +34,22 @@ class NumericalFlexes:
     tolerance: float
 
 
+def _error_frobenius(matrix: RigidityMatrix) -> float:
+    """The Frobenius norm of the entry errors of R(X) per unit of accuracy: the entry of free
+    point u in bar row e is ``c_u (X_p - X_q)``, and ``X_p - X_q`` (each point an affine
+    combination of coordinates known to within delta) is off by at most ``delta * S_e`` with
+    ``S_e`` the sum of the absolute weights of both ends (2 for two plain points).  Equation
+    rows count with S_e = 2 (not a bound: the output says so)."""
+    total = 0.0
+    for e, row in enumerate(matrix.rows):
+        weights = matrix.bar_weights[e]
+        spread = float(matrix.spreads[e]) if weights is not None else 2.0
+        for j in row:
+            c = abs(float(weights[j // matrix.dimension])) if weights is not None else 1.0
+            total += (c * spread) ** 2
+    return total ** 0.5
+
+
 def numerical_flexes_and_stresses(matrix: RigidityMatrix) -> NumericalFlexes:
     """Rank, nontrivial flexes and stresses of R(X) within the stated tolerance."""
     import numpy as np
@@ -44,15 +61,20 @@ def numerical_flexes_and_stresses(matrix: RigidityMatrix) -> NumericalFlexes:
         for j, x in row.items():
             r[i, j] = f.approx_value(x)
     delta = float(matrix.accuracy or 0)
-    nnz = sum(len(row) for row in matrix.rows)
     eps = np.finfo(float).eps
     sigma = np.linalg.svd(r, compute_uv=False) if rows and n else np.zeros(0)
-    tol = 2 * delta * np.sqrt(max(nnz, 1)) + max(rows, n) * eps * (sigma[0] if len(sigma) else 0)
+    tol = delta * _error_frobenius(matrix) + max(rows, n) * eps * (sigma[0] if len(sigma) else 0)
     rank = int(np.sum(sigma > tol))
     trivial = np.array([[f.approx_value(x) for x in t] for t in matrix.trivial]).reshape(-1, n)
     q = np.linalg.qr(trivial.T)[0] if len(trivial) else np.zeros((n, 0))
-    # the trivial motions that are flexes within the tolerance
-    t_flex = [q[:, j] for j in range(q.shape[1]) if np.linalg.norm(r @ q[:, j]) <= tol]
+    # the trivial motions that are flexes within the tolerance: the whole subspace of them,
+    # the right singular vectors of R q with singular values <= tol (not basis vectors one by one)
+    if q.shape[1] and rows:
+        _, sq, vq = np.linalg.svd(r @ q)
+        sq = np.concatenate([sq, np.zeros(q.shape[1] - len(sq))])
+        t_flex = [q @ vq[j] for j in range(q.shape[1]) if sq[j] <= tol]
+    else:
+        t_flex = [q[:, j] for j in range(q.shape[1])]
     if rank == rows and n - rank == len(t_flex):
         # independent rows and only trivial flexes: no basis to compute (the common case of
         # an infinitesimally rigid framework without stresses; the singular values suffice)

@@ -281,6 +281,8 @@ def _numerical_combination(basis: list[FormMatrix], field: Field, restarts: int 
     :func:`definiteness` (so a returned c is proven, never trusted from floats)."""
     import numpy as np
 
+    if not basis:
+        return None
     mats = np.array([[[field.approx_value(x) for x in row] for row in m] for m in basis])
     scale = max(np.abs(mats).max(), 1e-300)
     mats = mats / scale
