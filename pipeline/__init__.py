@@ -15,6 +15,8 @@ The public API (``docs/architecture.md``; the README has a worked example):
 - :func:`infinitesimal_rigidity`: the rigidity matrix, infinitesimal flexes, self-stresses,
   prestress stability and second-order rigidity of a framework, and the generic rigidity of
   its graph (the pebble game);
+- :func:`classical_flexes`: the classical power-series analysis ((k, n)-flexes, Stachel's
+  sequence, Gáspár–Tarnai), and :func:`compare_definitions`: every definition side by side;
 - :func:`from_pyrigi` and :func:`to_pyrigi`: frameworks to and from PyRigi, when installed;
 - :func:`polynomial_system`: the exact polynomial system the methods receive.
 
@@ -35,7 +37,8 @@ _API = {
     "polynomial_system": "pipeline.api", "flexion_order": "pipeline.api",
     "kinematic_analysis": "pipeline.api", "shakiness_hierarchy": "pipeline.api",
     "bar_joint_model": "pipeline.api", "bar_joint_rigidity": "pipeline.api",
-    "infinitesimal_rigidity": "pipeline.api",
+    "infinitesimal_rigidity": "pipeline.api", "classical_flexes": "pipeline.api",
+    "compare_definitions": "pipeline.api",
     "from_pyrigi": "pipeline.pyrigi_bridge", "to_pyrigi": "pipeline.pyrigi_bridge",
     "InfinitesimalResult": "pipeline.rigidity.analysis",
     "DefinitionError": "pipeline.errors",

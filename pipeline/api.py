@@ -38,12 +38,14 @@ from pipeline.systems.polysystem import PolySystem
 
 if TYPE_CHECKING:
     from pipeline.rigidity.analysis import InfinitesimalResult
+    from pipeline.rigidity.classical import ClassicalResult
+    from pipeline.rigidity.compare import Comparison
     from pipeline.shakiness.bar_joint import BarJointResult
     from pipeline.shakiness.hierarchy import HierarchyResult
 
 __all__ = ["load", "from_dict", "framework", "polynomial_system", "flexion_order",
            "kinematic_analysis", "shakiness_hierarchy", "bar_joint_model", "bar_joint_rigidity",
-           "infinitesimal_rigidity"]
+           "infinitesimal_rigidity", "classical_flexes", "compare_definitions"]
 
 Number = int | Fraction | str
 MAX_TIMEOUT = 7 * 24 * 3600.0  # seconds: a longer time limit is no limit
@@ -239,6 +241,57 @@ def infinitesimal_rigidity(model_or_path: Framework | str | Path,
         raise DefinitionError(model.file, "", "flexion infinitesimal needs a framework file "
                               "(points and bars)")
     return infinitesimal_analysis(model, timeout)
+
+
+MAX_CLASSICAL_ORDER = 30  # jets beyond this are far past what a real radical finishes
+
+
+def checked_classical(max_order: int, max_k: int) -> tuple[int, int]:
+    """``--max-order`` and ``--max-k`` of ``flexion classical``: 1 <= max_k <= max_order <= 30."""
+    for name, v in (("max-order", max_order), ("max-k", max_k)):
+        if isinstance(v, bool) or not isinstance(v, int) or not 1 <= v <= MAX_CLASSICAL_ORDER:
+            raise ValueError(f"{name}: must be an integer from 1 to {MAX_CLASSICAL_ORDER}, got {v!r}")
+    if max_k > max_order:
+        raise ValueError(f"max-k: must be at most --max-order ({max_order}), got {max_k}")
+    return max_order, max_k
+
+
+def classical_flexes(model_or_path: Model | str | Path, max_order: int = 8, max_k: int = 3,
+                     timeout: float = 120.0) -> "ClassicalResult":
+    """The classical power-series analysis of the configuration: for k = 1..max_k the largest
+    n (up to ``max_order``) of a real (k, n)-flex, its irreducibility where the count decides
+    it, the classical order (k = 1), Gáspár–Tarnai's (from k = 2) and Stachel's sequence
+    (``docs/background.md``, "Classical higher-order flexes"); exact, by real radicals in
+    Singular within ``timeout`` seconds in all.
+
+    >>> from pipeline import framework, classical_flexes
+    >>> flat = framework([(0, 1), (1, 2)], {0: [0, 0], 1: [1, 0], 2: [2, 0]}, pinned=[0, 2])
+    >>> classical_flexes(flat, max_order=3, max_k=1).classical
+    'flexible of order 1, rigid of order 2'
+    """
+    from pipeline.rigidity.classical import classical_analysis
+
+    max_order, max_k = checked_classical(max_order, max_k)
+    timeout = checked_timeout(timeout)
+    model = _model(model_or_path)
+    return classical_analysis(polynomial_system(model), max_order, max_k, timeout,
+                              model.file, model.name)
+
+
+def compare_definitions(model_or_path: Model | str | Path, max_order: int = 8, max_k: int = 3,
+                        methods: str | Sequence[str] = "local", timeout: float = 120.0
+                        ) -> "Comparison":
+    """The definitions side by side: first and second order (frameworks), classical,
+    Gáspár–Tarnai, Stachel's sequence, and the global flexion order by ``methods``, with a
+    plain-language verdict and the disagreements between definitions stated."""
+    from pipeline.rigidity.compare import Comparison
+
+    model = _model(model_or_path)
+    infinitesimal = infinitesimal_rigidity(model, timeout) if isinstance(model, Framework) \
+        else None
+    classical = classical_flexes(model, max_order, max_k, timeout)
+    order = flexion_order(model, methods, timeout)
+    return Comparison(model.file, model.name, infinitesimal, classical, order)
 
 
 def bar_joint_model(model_or_path: Model | str | Path) -> Framework:

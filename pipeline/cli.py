@@ -6,7 +6,8 @@ hierarchy``: a real pose whose multiplicity is not level + 1, or two real-root c
 (one message naming the file, the field and the problem); 3 no method could answer;
 4 ``regress`` could not write its report (the table was printed); 128 + N ended by signal N
 (130 SIGINT, 143 SIGTERM), after stopping the CAS.  For ``infinitesimal``: 3 when second-order
-rigidity is not decided for some file.
+rigidity is not decided for some file; for ``classical``: 3 when a file is not applicable
+(approximate coordinates); for ``compare``: 1 and 3 as for ``order``.
 """
 
 from __future__ import annotations
@@ -25,6 +26,7 @@ from pipeline.api import (
     bar_joint_manipulator,
     bar_joint_model,
     bar_joint_rigidity,
+    checked_classical,
     checked_levels,
     checked_order,
     checked_timeout,
@@ -91,6 +93,25 @@ def _parser() -> argparse.ArgumentParser:
     inf.add_argument("--timeout", type=float, default=60.0, metavar="S",
                      help="wall-clock limit per file for the CAS call of the general "
                           "second-order case, in seconds (default 60)")
+
+    for command, helptext in (
+            ("classical", "the classical power-series analysis: for k = 1..K the largest n of "
+                          "a real (k, n)-flex, irreducibility, the classical order, "
+                          "Gaspar-Tarnai's and Stachel's sequence"),
+            ("compare", "the definitions side by side: first and second order, classical, "
+                        "Gaspar-Tarnai, Stachel, and the global flexion order")):
+        c = sub.add_parser(command, help=helptext)
+        c.add_argument("files", nargs="+", metavar="FILE", help="definition file (TOML)")
+        c.add_argument("--max-order", type=int, default=8, metavar="N",
+                       help="largest n of a (k, n)-flex to look for (default 8)")
+        c.add_argument("--max-k", type=int, default=3, metavar="K",
+                       help="largest leading order k (default 3)")
+        if command == "compare":
+            c.add_argument("--method", choices=sorted(METHOD_CHOICES), default="local",
+                           help="flexion-order methods for the global order (default local)")
+        c.add_argument("--json", action="store_true", help="print one JSON object per file")
+        c.add_argument("--timeout", type=float, default=120.0, metavar="S",
+                       help="wall-clock limit per file and analysis in seconds (default 120)")
 
     rpr = sub.add_parser("rpr", help="3-RPR manipulators (bar-plate model)")
     rsub = rpr.add_subparsers(dest="rpr_command", required=True)
@@ -165,6 +186,8 @@ def _command(argv: list[str] | None) -> int:
         checked_timeout(args.timeout)
         if args.command == "linkage":
             checked_order(args.order)
+        if args.command in ("classical", "compare"):
+            checked_classical(args.max_order, args.max_k)
         if args.command == "rpr":
             if args.rpr_command == "hierarchy":
                 checked_levels(args.levels)
@@ -178,6 +201,8 @@ def _command(argv: list[str] | None) -> int:
         return _linkage(args.files, args.order, args.timeout, args.json)
     if args.command == "infinitesimal":
         return _infinitesimal(args.files, args.timeout, args.json)
+    if args.command in ("classical", "compare"):
+        return _classical(args)
     methods = METHOD_CHOICES[args.method]
     if args.command == "order":
         return _order(args.files, methods, args.timeout, args.json, args.model)
@@ -254,6 +279,30 @@ def _infinitesimal(files: list[str], timeout: float, as_json: bool) -> int:
         print(json.dumps(res.to_json()) if as_json else infinitesimal_text(res))
     decided = all(r.second_order.second_order_rigid is not None for r in results)
     return 0 if decided else 3
+
+
+def _classical(args: argparse.Namespace) -> int:
+    from pipeline.api import classical_flexes, compare_definitions
+    from pipeline.reports.classical_text import classical_text, comparison_text
+
+    if args.command == "classical":
+        results = _each_file(args.files, polynomial_system, lambda m: classical_flexes(
+            m, args.max_order, args.max_k, args.timeout))
+        if results is None:
+            return 2
+        for res in results:
+            print(json.dumps(res.to_json()) if args.json else classical_text(res))
+        return 0 if all(r.status == "ok" for r in results) else 3
+    methods = METHOD_CHOICES[args.method]
+    results = _each_file(args.files, polynomial_system, lambda m: compare_definitions(
+        m, args.max_order, args.max_k, methods, args.timeout))
+    if results is None:
+        return 2
+    for res in results:
+        print(json.dumps(res.to_json()) if args.json else comparison_text(res))
+    if any(not r.order.agree for r in results):
+        return 1
+    return 0 if all(r.order.answers for r in results) else 3
 
 
 def _hierarchy(args: argparse.Namespace) -> int:

@@ -1,11 +1,13 @@
-"""Singular script for the common zeros of quadratic forms (``commonZeroDimension`` of
-``m2scripts/flexion_rigidity.lib``): the stress energies of a framework on its flexes.  The
-forms are printed from field elements in generated names ``x(1..k)``; no input is pasted."""
+"""Singular scripts of ``m2scripts/flexion_rigidity.lib``: the common zeros of quadratic forms
+(``commonZeroDimension``, ``linearCommonZeros``: the stress energies of a framework on its
+flexes) and the real (k, n)-flexes (``realJetFlexible``).  Polynomials are printed from field
+elements in generated names (``x(1..k)``, ``y(1..)``); no input is pasted."""
 
 from __future__ import annotations
 
 from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
+from pipeline.algebra.ring import PolyRing
 from pipeline.backends.runner import reads_cas_output
 from pipeline.backends.singular import NAME, library_line, ring_lines, run
 
@@ -50,3 +52,17 @@ def linear_common_zeros(forms: list[list[list[Poly]]], k: int, field: Field,
     if int(out.one("count")) != len(lines):
         raise ValueError("the printed components do not match their count")
     return lines
+
+
+@reads_cas_output(NAME)
+def real_jet_flexible(ring: PolyRing, conditions: list[Poly], d: int, timeout: float) -> bool:
+    """Does ``conditions = 0`` have a real zero with one of the first ``d`` variables nonzero
+    (``realJetFlexible``)?  ``ring`` names the variables ``y(1..)``."""
+    script = (library_line("flexion_rigidity.lib")
+              + ring_lines("R", f"y(1..{ring.m})", ring.field)
+              + "ideal C = " + ",\n  ".join(ring.format(c) for c in conditions) + ";\n"
+              + f'print("@@flexible " + string(realJetFlexible(C, {d})));\n')
+    answer = run(script, timeout).one("flexible")
+    if answer not in ("0", "1"):
+        raise ValueError(f"realJetFlexible printed {answer!r}")
+    return answer == "1"

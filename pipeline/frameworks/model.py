@@ -33,6 +33,15 @@ class RigidityExpectation:
 
 
 @dataclass(frozen=True)
+class ClassicalExpectation:
+    """Published classical analysis (``[expect_classical]``): Stachel's sequence as pairs
+    (k, N(k)), N(k) an integer or ``"inf"``, with its citation; checked by the test suite."""
+
+    sequence: tuple[tuple[int, int | str], ...]
+    source: str
+
+
+@dataclass(frozen=True)
 class Framework:
     """A bar-joint framework in a configuration X, with exact coordinates in Q or Q(a).
 
@@ -55,6 +64,7 @@ class Framework:
     description: str = ""
     accuracy: Fraction | None = None
     expect_rigidity: RigidityExpectation | None = None
+    expect_classical: ClassicalExpectation | None = None
 
     def coordinates(self, name: str) -> tuple[Poly, ...]:
         """Coordinates at X of a point or a derived point."""

@@ -6,7 +6,7 @@ from __future__ import annotations
 from typing import Any
 
 from pipeline.errors import DefinitionError
-from pipeline.frameworks.model import Expectation, RigidityExpectation
+from pipeline.frameworks.model import ClassicalExpectation, Expectation, RigidityExpectation
 
 EXPECT_KEYS = {"flexion_order", "multiplicity", "source", "note", "timeout"}
 
@@ -72,3 +72,33 @@ def read_rigidity_expectation(file: str, raw: Any) -> RigidityExpectation | None
     if not isinstance(source, str) or not source.strip():
         raise DefinitionError(file, f"{key}.source", "published values need a citation")
     return RigidityExpectation(source=source, **values)
+
+
+def read_classical_expectation(file: str, raw: Any) -> ClassicalExpectation | None:
+    """The ``[expect_classical]`` table: ``sequence = [[k, n], ...]`` (n an integer or
+    ``"inf"``: Stachel's (k, n)-flexes, n the largest order for that k) and ``source``."""
+    key = "expect_classical"
+    if raw is None:
+        return None
+    if not isinstance(raw, dict):
+        raise DefinitionError(file, key, "must be a table")
+    unknown = sorted(set(raw) - {"sequence", "source", "note"})
+    if unknown:
+        raise DefinitionError(file, f"{key}.{unknown[0]}", "unknown key (allowed: note, sequence, source)")
+    seq = raw.get("sequence")
+    if not isinstance(seq, list) or not seq:
+        raise DefinitionError(file, f"{key}.sequence", "must be a list of pairs [k, n]")
+    pairs = []
+    for i, pair in enumerate(seq):
+        ok = (isinstance(pair, list) and len(pair) == 2 and isinstance(pair[0], int)
+              and not isinstance(pair[0], bool) and pair[0] >= 1
+              and (pair[1] == "inf" or (isinstance(pair[1], int) and not isinstance(pair[1], bool)
+                                        and pair[1] >= pair[0])))
+        if not ok:
+            raise DefinitionError(file, f"{key}.sequence[{i}]",
+                                  f'must be [k, n] with 1 <= k <= n or n = "inf", got {pair!r}')
+        pairs.append((pair[0], pair[1]))
+    source = raw.get("source")
+    if not isinstance(source, str) or not source.strip():
+        raise DefinitionError(file, f"{key}.source", "published values need a citation")
+    return ClassicalExpectation(tuple(pairs), source)

@@ -23,7 +23,11 @@ from pipeline.algebra.numberfield import radical_field
 from pipeline.algebra.poly import Poly
 from pipeline.errors import DefinitionError, ExpressionError
 from pipeline.frameworks.model import Framework
-from pipeline.io.expectation import read_expectation, read_rigidity_expectation
+from pipeline.io.expectation import (
+    read_classical_expectation,
+    read_expectation,
+    read_rigidity_expectation,
+)
 from pipeline.io.values import (
     check_header,
     coordinate_tree,
@@ -34,7 +38,7 @@ from pipeline.io.values import (
 )
 
 TOP_KEYS = {"name", "dimension", "source", "description", "pinned", "bars", "equations",
-            "points", "derived", "expect", "accuracy", "expect_rigidity"}
+            "points", "derived", "expect", "accuracy", "expect_rigidity", "expect_classical"}
 COORDINATE_PREFIXES = ("x_", "y_", "z_")
 
 
@@ -71,9 +75,10 @@ def framework_from_dict(data: dict[str, Any], file: str = "<input>") -> Framewor
     pinned = _pinned(file, data.get("pinned"), points, derived)
     expect = read_expectation(file, data.get("expect"))
     expect_rigidity = read_rigidity_expectation(file, data.get("expect_rigidity"))
+    expect_classical = read_classical_expectation(file, data.get("expect_classical"))
     return Framework(file, name, dim, points, fld, derived, bars, tuple(equations),
                      values, pinned, expect, data.get("source", ""), data.get("description", ""),
-                     accuracy, expect_rigidity)
+                     accuracy, expect_rigidity, expect_classical)
 
 
 def _point_trees(file: str, pts: Any, dim: int, approximate: bool) -> dict[str, list[Node]]:

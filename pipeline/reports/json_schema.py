@@ -1,7 +1,8 @@
 """The JSON Schema of each command's ``--json`` output (files in ``schemas/`` beside this
 module, installed with the package).  Each object carries its schema's name and version in
 the key ``schema`` (``flexion-order/1``, ``flexion-linkage/1``, ``flexion-regress/1``,
-``flexion-rpr-hierarchy/1``, ``flexion-rpr-bar-joint/1``, ``flexion-infinitesimal/1``); a
+``flexion-rpr-hierarchy/1``, ``flexion-rpr-bar-joint/1``, ``flexion-infinitesimal/1``,
+``flexion-classical/1``, ``flexion-compare/1``); a
 change of a key's meaning gets a new version.
 
 >>> sorted(json_schema("order")["required"])[:3]
@@ -14,7 +15,8 @@ import json
 from pathlib import Path
 from typing import Any
 
-COMMANDS = ("order", "linkage", "regress", "rpr-hierarchy", "rpr-bar-joint", "infinitesimal")
+COMMANDS = ("order", "linkage", "regress", "rpr-hierarchy", "rpr-bar-joint", "infinitesimal",
+            "classical", "compare")
 
 
 def schema_path(command: str) -> Path:
