@@ -17,9 +17,28 @@ not a dependency of flexion: run with an environment that has both::
     python3 -m venv /tmp/pyrigi-venv && /tmp/pyrigi-venv/bin/pip install pyrigi==1.3.0 -e .
     /tmp/pyrigi-venv/bin/python benchmarks/bench_rigidity_pyrigi.py [--limit S] [--quick]
 
-Measured on this machine kind (2 cores; PyRigi 1.3.0, sympy 1.14, python-flint 0.9) -- see
-the table in the closing note of issue 13 and ``docs/background.md``, "Infinitesimal and
-second-order rigidity", for the methods.
+Measured on this machine kind (2 cores, nothing else running; PyRigi 1.3.0, python-flint
+0.9, ``--limit 100``; seconds; "analysis" is the whole ``infinitesimal_rigidity``: flexes,
+stresses, second order, pebble game):
+
+       n   |x|<=       kind | PyRigi rank inf_rigid | ours rank analysis | speed-up answers
+      30      10      exact |       0.402     0.377 |     0.029    0.027 |      14x equal
+      30 1000000      exact |       4.442     4.405 |     0.005    0.022 |     821x equal
+     100      10      exact |       > 100     > 100 |     0.025    0.123 |  > 3955x
+     100 1000000      exact |       > 100     > 100 |     0.039    0.177 |  > 2549x
+     200      10      exact |       > 100     > 100 |     0.116    0.646 |   > 861x
+     200 1000000      exact |       > 100     > 100 |     0.112    0.431 |   > 897x
+     200      10  numerical |       3.450     3.363 |     0.142    0.142 |      24x equal
+     200 1000000  numerical |       3.838     3.579 |     0.060    0.060 |      64x equal
+    1000      30  numerical |       > 100     > 100 |     3.525    3.525 |    > 28x
+    1000 1000000  numerical |       > 100     > 100 |     1.484    1.484 |    > 67x
+
+    process start-up with the import: PyRigi 1.06 s, flexion 0.12 s
+
+The numerical rows miss the 100x of issue 13: our time there is the SVD itself (numpy, the
+full decomposition when the framework has stresses or extra flexes, singular values only
+otherwise) plus 17 ms of building R(X) from exact field elements.  The definitions are in
+``docs/background.md``, "Infinitesimal and second-order rigidity".
 """
 
 from __future__ import annotations
