@@ -193,13 +193,16 @@ def _model(model_or_path: Model | str | Path) -> Model:
 
 
 def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str] = "local",
-                  timeout: float = 120.0, manipulator_model: str = "bar-plate") -> FlexionResult:
+                  timeout: float = 120.0, manipulator_model: str = "bar-plate",
+                  system: PolySystem | None = None) -> FlexionResult:
     """Run the flexion-order ``methods`` (a name of ``flexion order --method``, or a list of
     method names) independently on the model's system at X, each within ``timeout`` seconds;
     the result says what each answered, with its evidence, and whether they agree.  A 3-RPR
     manipulator is read in the bar-plate model (at most 6 realizations) or, with
     ``manipulator_model="bar-joint"``, as the framework of :func:`bar_joint_model` (at most
-    24)."""
+    24).  ``system``: the model's system if it was already built (by
+    :func:`polynomial_system`, of the bar-joint model for ``"bar-joint"``), so that a large
+    framework is not built twice."""
     timeout = checked_timeout(timeout)
     if manipulator_model not in MANIPULATOR_MODELS:
         raise ValueError(f"model: must be one of {', '.join(MANIPULATOR_MODELS)}, got "
@@ -207,12 +210,12 @@ def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str
     model = _model(model_or_path)
     if manipulator_model == "bar-joint":
         fw = bar_joint_model(model)
-        return flexion_order_of_system(fw.file, fw.name, framework_system(fw),
+        return flexion_order_of_system(fw.file, fw.name, system or framework_system(fw),
                                        methods_named(methods), timeout, "manipulator-bar-joint")
     kind = ("constraints" if isinstance(model, ConstraintSpace) else
             "linkage" if isinstance(model, Linkage) else
             "manipulator" if isinstance(model, Manipulator) else "framework")
-    return flexion_order_of_system(model.file, model.name, polynomial_system(model),
+    return flexion_order_of_system(model.file, model.name, system or polynomial_system(model),
                                    methods_named(methods), timeout, kind)
 
 

@@ -235,10 +235,14 @@ def _each_file(files: list[str], validate: Callable[[Any], Any],
 
 def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: bool,
            manipulator_model: str = "bar-plate") -> int:
-    validate = (polynomial_system if manipulator_model == "bar-plate" else
-                lambda m: polynomial_system(bar_joint_model(m)))
-    results = _each_file(files, validate,
-                         lambda m: flexion_order(m, methods, timeout, manipulator_model))
+    systems: dict[int, Any] = {}  # id(model) -> its system, built once by the validation
+
+    def validate(m: Any) -> None:
+        systems[id(m)] = polynomial_system(m if manipulator_model == "bar-plate" else
+                                           bar_joint_model(m))
+
+    results = _each_file(files, validate, lambda m: flexion_order(
+        m, methods, timeout, manipulator_model, systems[id(m)]))
     if results is None:
         return 2
     for res in results:
