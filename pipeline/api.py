@@ -133,8 +133,11 @@ def framework(graph: Any, positions: Mapping[Any, Sequence[Number]], *,
     for e in edges:
         if len(e) != 2:
             raise ValueError(f"graph: the edge {e!r} must join two vertices")
-    vertices = list(dict.fromkeys(nodes + [v for e in edges for v in e] + list(positions)))
+    derived_names = set(derived or {})  # bars may end at a derived point, which has no position
+    vertices = list(dict.fromkeys(v for v in nodes + [v for e in edges for v in e] + list(positions)
+                                  if v not in derived_names))
     names = _vertex_names(vertices)
+    names.update({d: d for d in derived_names})
     missing = [v for v in vertices if v not in positions]
     if missing:
         raise ValueError(f"positions: vertex {missing[0]!r} has no position")

@@ -84,3 +84,18 @@ def test_square_from_networkx_flexes():
     # a 4-cycle in the plane is a four-bar: a continuous flex through X (infinite order)
     sq = pipeline.framework(nx.cycle_graph(4), {0: [0, 0], 1: [1, 0], 2: [1, 1], 3: [0, 1]})
     assert pipeline.flexion_order(sq).flexion_order == "inf"
+
+
+def test_bars_may_end_at_derived_points():
+    # v0, v1 pinned, N their midpoint, one bar N-v2: v2 swings on a circle about N (a real
+    # one-parameter motion), so the flexion order is infinity; the same as a definition file
+    from pipeline.api import flexion_order, framework, from_dict
+
+    fw = framework([(0, 1), ("N", 2)], {0: [0, 0], 1: [2, 0], 2: [1, 1]},
+                   derived={"N": "(v0 + v1)/2"}, pinned=[0, 1])
+    assert fw.bars == (("v0", "v1"), ("N", "v2"))
+    same = from_dict({"name": "framework", "dimension": 2, "pinned": ["v0", "v1"],
+                      "bars": [["v0", "v1"], ["N", "v2"]], "derived": {"N": "(v0 + v1)/2"},
+                      "points": {"v0": [0, 0], "v1": [2, 0], "v2": [1, 1]}})
+    assert (fw.points, fw.derived, fw.bars) == (same.points, same.derived, same.bars)
+    assert flexion_order(fw, ["local"]).flexion_order == "inf"
