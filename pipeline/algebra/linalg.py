@@ -79,9 +79,8 @@ def _rref(m: Matrix, field: Field) -> tuple[Matrix, list[int]]:
     return a, pivots
 
 
-def _kernel(m: Matrix, field: Field) -> Matrix:
-    cols = len(m[0]) if m else 0
-    red, pivots = _rref(m, field)
+def _kernel_of_rref(red: Matrix, pivots: list[int], cols: int) -> Matrix:
+    """A kernel basis from a reduced row echelon form (one free column per vector)."""
     free = [c for c in range(cols) if c not in pivots]
     basis = []
     for f in free:
@@ -99,15 +98,26 @@ def transpose(m: Matrix) -> Matrix:
 
 def echelon(m: Matrix, field: Field) -> Echelon:
     """Rank, pivots, pivot-block inverse, kernel and left kernel of ``m``."""
-    _, pivot_cols = _rref(m, field)
-    _, pivot_rows = _rref(transpose(m), field)
+    red_m, pivot_cols = _rref(m, field)
+    red_t, pivot_rows = _rref(transpose(m), field)
     block = [[m[i][j] for j in pivot_cols] for i in pivot_rows]
     k = len(pivot_cols)
     aug = [row + [Poly.const(1, 1) if i == j else Poly(1) for j in range(k)] for i, row in enumerate(block)]
     red, _ = _rref(aug, field) if k else ([], [])
     block_inverse = [row[k:] for row in red]
-    return Echelon(k, pivot_rows, pivot_cols, block_inverse, _kernel(m, field),
-                   _kernel(transpose(m), field) if m else [])
+    return Echelon(k, pivot_rows, pivot_cols, block_inverse,
+                   _kernel_of_rref(red_m, pivot_cols, len(m[0]) if m else 0),
+                   _kernel_of_rref(red_t, pivot_rows, len(m)) if m else [])
+
+
+def _integer_row(values: dict[int, Fraction], ncols: int) -> list[int]:
+    """A rational row (column -> value) times the lcm of its denominators, as integers: the
+    same rank and kernel, for FLINT's computation over Z."""
+    den = math.lcm(*(v.denominator for v in values.values())) if values else 1
+    row = [0] * ncols
+    for j, v in values.items():
+        row[j] = int(v * den)
+    return row
 
 
 def rational_rank_kernel(rows: Sequence[Sequence[Fraction]], ncols: int
@@ -125,11 +135,7 @@ def rational_rank_kernel(rows: Sequence[Sequence[Fraction]], ncols: int
 
     if not rows:
         return 0, [[Fraction(int(i == j)) for i in range(ncols)] for j in range(ncols)]
-    scaled = []
-    for row in rows:
-        den = math.lcm(*(x.denominator for x in row)) if row else 1
-        scaled.append([int(x * den) for x in row])
-    m = flint.fmpz_mat(scaled)
+    m = flint.fmpz_mat([_integer_row(dict(enumerate(row)), ncols) for row in rows])
     null, nullity = m.nullspace()
     kernel = []
     for j in range(nullity):
@@ -147,14 +153,8 @@ def sparse_rank(rows: Sequence[dict[int, Poly]], ncols: int, field: Field) -> in
     if field.is_rational:
         import flint
 
-        dense = []
-        for row in rows:
-            values = {j: x.constant_value() for j, x in row.items()}
-            den = math.lcm(*(v.denominator for v in values.values())) if values else 1
-            r = [0] * ncols
-            for j, v in values.items():
-                r[j] = int(v * den)
-            dense.append(r)
+        dense = [_integer_row({j: x.constant_value() for j, x in row.items()}, ncols)
+                 for row in rows]
         return flint.fmpz_mat(dense).rank() if dense and ncols else 0
     zero = Poly(1)
     return len(independent_rows([[row.get(j, zero) for j in range(ncols)] for row in rows], field))
@@ -169,7 +169,7 @@ def rank_kernel(m: Matrix, ncols: int, field: Field) -> tuple[int, Matrix]:
     if not m:
         return 0, [[Poly.const(1, int(i == j)) for i in range(ncols)] for j in range(ncols)]
     red, pivots = _rref(m, field)
-    return len(pivots), _kernel(m, field)
+    return len(pivots), _kernel_of_rref(red, pivots, ncols)
 
 
 def independent_rows(rows: Sequence[Sequence[Poly]], field: Field) -> list[int]:

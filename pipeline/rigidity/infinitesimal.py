@@ -39,12 +39,12 @@ def flexes_and_stresses(matrix: RigidityMatrix) -> FlexesAndStresses:
     """Rank, nontrivial flexes and self-stresses of R(X), exactly (module docstring)."""
     f, n = matrix.field, matrix.ncols
     trivial = _trivial_flexes(matrix)
-    if f.is_rational:
+    if f.is_rational:  # rank_kernel's rational path, from Fractions: no dense matrix of Polys
         rows = matrix.rational_rows()
         extra = [[x.constant_value() for x in t] for t in trivial]
         _, kernel = rational_rank_kernel(rows + extra, n)
         flexes = [[Poly.const(1, x) for x in v] for v in kernel]
-        left_rank, left = rational_rank_kernel([list(c) for c in zip(*rows)], len(rows)) \
+        _, left = rational_rank_kernel([list(c) for c in zip(*rows)], len(rows)) \
             if rows else (0, [])
         stresses = [[Poly.const(1, x) for x in v] for v in left]
     else:
