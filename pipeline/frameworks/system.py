@@ -13,6 +13,8 @@ Equations (seed 001, "Algebraic approach to rigidity theory"):
 
 from __future__ import annotations
 
+from typing import Sequence
+
 from pipeline.algebra.expr import Node, evaluate
 from pipeline.algebra.linalg import independent_rows, rank_kernel
 from pipeline.algebra.poly import Poly
@@ -22,49 +24,34 @@ from pipeline.frameworks.model import Framework
 from pipeline.systems.polysystem import PolySystem, unknown_names
 
 
+def _standard_motions(d: int, points: list[Sequence[Poly]], one: Poly, zero: Poly
+                      ) -> list[list[Poly]]:
+    """Translations along the axes, then the rotations (in 3-D about e_k: ``e_k x p``), as
+    flat lists of the velocity components of the given points; ``points`` are coordinates
+    at X (values) or the unknowns themselves (vector fields)."""
+    motions = [[one if j == k else zero for _ in points for j in range(d)] for k in range(d)]
+    if d == 2:
+        motions.append([c for x in points for c in (-x[1], x[0])])
+        return motions
+    motions.append([c for x in points for c in (zero, -x[2], x[1])])  # e_0 x p
+    motions.append([c for x in points for c in (x[2], zero, -x[0])])  # e_1 x p
+    motions.append([c for x in points for c in (-x[1], x[0], zero)])  # e_2 x p
+    return motions
+
+
 def trivial_motions(fw: Framework, names: list[str]) -> list[list[Poly]]:
     """The standard trivial infinitesimal motions at X, restricted to the points ``names``:
     each a flat list of velocity components (field elements), translations first."""
-    d = fw.dimension
-    zero, one = Poly(1), Poly.const(1, 1)
-    motions: list[list[Poly]] = []
-    for k in range(d):  # translations
-        motions.append([one if j == k else zero for _ in names for j in range(d)])
-    if d == 2:
-        motions.append([c for p in names for c in (-fw.points[p][1], fw.points[p][0])])
-    else:
-        for k in range(3):  # rotation about axis e_k: e_k x p
-            row = []
-            for p in names:
-                x = fw.points[p]
-                e = [0, 0, 0]
-                e[k] = 1
-                cross = [e[1] * x[2] - e[2] * x[1], e[2] * x[0] - e[0] * x[2], e[0] * x[1] - e[1] * x[0]]
-                row.extend(c if isinstance(c, Poly) else Poly.const(1, c) for c in cross)
-            motions.append(row)
-    return motions
+    return _standard_motions(fw.dimension, [fw.points[p] for p in names], Poly.const(1, 1),
+                             Poly(1))
 
 
 def _motion_fields(d: int, free: list[str], ring: PolyRing) -> list[list[Poly]]:
     """The standard trivial motions as vector fields on the unknowns (translations first,
     then rotations, as in :func:`trivial_motions`): the velocity of each coordinate as a
     polynomial (constant or linear) in the unknowns."""
-    one, zero = ring.const(1), ring.zero()
-    x = {p: ring.gens[d * i:d * i + d] for i, p in enumerate(free)}
-    fields = [[one if j == k else zero for _ in free for j in range(d)] for k in range(d)]
-    if d == 2:
-        fields.append([c for p in free for c in (-x[p][1], x[p][0])])
-    else:
-        for k in range(3):
-            row = []
-            for p in free:
-                e = [0, 0, 0]
-                e[k] = 1
-                xp = x[p]
-                row += [xp[2] * e[1] - xp[1] * e[2], xp[0] * e[2] - xp[2] * e[0],
-                        xp[1] * e[0] - xp[0] * e[1]]
-            fields.append([c if isinstance(c, Poly) else ring.const(c) for c in row])
-    return fields
+    points = [ring.gens[d * i:d * i + d] for i in range(len(free))]
+    return _standard_motions(d, points, ring.const(1), ring.zero())
 
 
 def invariant_motions(fw: Framework, free: list[str], ring: PolyRing,
