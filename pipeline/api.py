@@ -40,6 +40,7 @@ if TYPE_CHECKING:
     from pipeline.rigidity.analysis import InfinitesimalResult
     from pipeline.rigidity.classical import ClassicalResult
     from pipeline.rigidity.compare import Comparison
+    from pipeline.rigidity.matrix import RigidityMatrix
     from pipeline.shakiness.bar_joint import BarJointResult
     from pipeline.shakiness.hierarchy import HierarchyResult
 
@@ -222,15 +223,16 @@ def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str
                                    methods_named(methods), timeout, kind)
 
 
-def infinitesimal_rigidity(model_or_path: Framework | str | Path,
-                           timeout: float = 60.0) -> "InfinitesimalResult":
+def infinitesimal_rigidity(model_or_path: Framework | str | Path, timeout: float = 60.0,
+                           matrix: "RigidityMatrix | None" = None) -> "InfinitesimalResult":
     """First- and second-order rigidity of a framework at X: the rank of the rigidity
     matrix, a basis of the nontrivial infinitesimal flexes and of the self-stresses,
     infinitesimal rigidity, prestress stability and second-order rigidity (each verdict with
     the criterion that decided it, or ``None`` with the reason), and the generic rigidity of
     the graph (``docs/background.md``, "Infinitesimal and second-order rigidity").  Exact over
     the field of the coordinates; within a stated tolerance for approximate coordinates.
-    ``timeout`` bounds the one CAS call of the general second-order case.
+    ``timeout`` bounds the one CAS call of the general second-order case; ``matrix``: the
+    framework's rigidity matrix if it was already built.
 
     >>> from pipeline import framework, infinitesimal_rigidity
     >>> square = framework([(0, 1), (1, 2), (2, 3), (3, 0)],
@@ -246,7 +248,7 @@ def infinitesimal_rigidity(model_or_path: Framework | str | Path,
     if not isinstance(model, Framework):
         raise DefinitionError(model.file, "", "flexion infinitesimal needs a framework file "
                               "(points and bars)")
-    return infinitesimal_analysis(model, timeout)
+    return infinitesimal_analysis(model, timeout, matrix)
 
 
 MAX_CLASSICAL_ORDER = 30  # jets beyond this are far past what a real radical finishes
@@ -263,12 +265,14 @@ def checked_classical(max_order: int, max_k: int) -> tuple[int, int]:
 
 
 def classical_flexes(model_or_path: Model | str | Path, max_order: int = 8, max_k: int = 3,
-                     timeout: float = 120.0) -> "ClassicalResult":
+                     timeout: float = 120.0, system: PolySystem | None = None
+                     ) -> "ClassicalResult":
     """The classical power-series analysis of the configuration: for k = 1..max_k the largest
     n (up to ``max_order``) of a real (k, n)-flex, its irreducibility where the count decides
     it, the classical order (k = 1), Gáspár–Tarnai's (from k = 2) and Stachel's sequence
     (``docs/background.md``, "Classical higher-order flexes"); exact, by real radicals in
-    Singular within ``timeout`` seconds in all.
+    Singular within ``timeout`` seconds in all.  ``system``: the model's polynomial system if
+    it was already built.
 
     >>> from pipeline import framework, classical_flexes
     >>> flat = framework([(0, 1), (1, 2)], {0: [0, 0], 1: [1, 0], 2: [2, 0]}, pinned=[0, 2])
@@ -280,23 +284,26 @@ def classical_flexes(model_or_path: Model | str | Path, max_order: int = 8, max_
     max_order, max_k = checked_classical(max_order, max_k)
     timeout = checked_timeout(timeout)
     model = _model(model_or_path)
-    return classical_analysis(polynomial_system(model), max_order, max_k, timeout,
+    return classical_analysis(system or polynomial_system(model), max_order, max_k, timeout,
                               model.file, model.name)
 
 
 def compare_definitions(model_or_path: Model | str | Path, max_order: int = 8, max_k: int = 3,
-                        methods: str | Sequence[str] = "local", timeout: float = 120.0
-                        ) -> "Comparison":
+                        methods: str | Sequence[str] = "local", timeout: float = 120.0,
+                        system: PolySystem | None = None) -> "Comparison":
     """The definitions side by side: first and second order (frameworks), classical,
     Gáspár–Tarnai, Stachel's sequence, and the global flexion order by ``methods``, with a
-    plain-language verdict and the disagreements between definitions stated."""
+    plain-language verdict and the disagreements between definitions stated.  The model's
+    polynomial system (``system``, if already built) is built once for all three."""
     from pipeline.rigidity.compare import Comparison
+    from pipeline.rigidity.matrix import rigidity_matrix
 
     model = _model(model_or_path)
-    infinitesimal = infinitesimal_rigidity(model, timeout) if isinstance(model, Framework) \
-        else None
-    classical = classical_flexes(model, max_order, max_k, timeout)
-    order = flexion_order(model, methods, timeout)
+    system = system or polynomial_system(model)
+    infinitesimal = infinitesimal_rigidity(model, timeout, rigidity_matrix(model, system)) \
+        if isinstance(model, Framework) else None
+    classical = classical_flexes(model, max_order, max_k, timeout, system)
+    order = flexion_order(model, methods, timeout, system=system)
     return Comparison(model.file, model.name, infinitesimal, classical, order)
 
 

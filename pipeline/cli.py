@@ -210,23 +210,23 @@ def _command(argv: list[str] | None) -> int:
 
 
 def _each_file(files: list[str], validate: Callable[[Any], Any],
-               analyse: Callable[[Any], Any]) -> list[Any] | None:
+               analyse: Callable[[Any, Any], Any]) -> list[Any] | None:
     """Every file is read and validated (``validate(model)``) before any is analysed, so no
     CAS runs unless all are valid; at the first bad one: one message on stderr and None.
-    Then ``analyse(model)`` for each."""
+    Then ``analyse(model, checked)`` for each, ``checked`` being what ``validate`` returned
+    (the system or matrix it built, so that the analysis does not build it again)."""
     models = []
     for f in files:
         try:
             model = load(f)
-            validate(model)
+            models.append((model, validate(model)))
         except DefinitionError as e:
             print(f"flexion: {e}", file=sys.stderr)
             return None
-        models.append(model)
     results = []
-    for m in models:
+    for m, checked in models:
         try:
-            results.append(analyse(m))
+            results.append(analyse(m, checked))
         except DefinitionError as e:  # a problem only the analysis finds
             print(f"flexion: {e}", file=sys.stderr)
             return None
@@ -235,14 +235,11 @@ def _each_file(files: list[str], validate: Callable[[Any], Any],
 
 def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: bool,
            manipulator_model: str = "bar-plate") -> int:
-    systems: dict[int, Any] = {}  # id(model) -> its system, built once by the validation
+    def validate(m: Any) -> Any:
+        return polynomial_system(m if manipulator_model == "bar-plate" else bar_joint_model(m))
 
-    def validate(m: Any) -> None:
-        systems[id(m)] = polynomial_system(m if manipulator_model == "bar-plate" else
-                                           bar_joint_model(m))
-
-    results = _each_file(files, validate, lambda m: flexion_order(
-        m, methods, timeout, manipulator_model, systems[id(m)]))
+    results = _each_file(files, validate, lambda m, system: flexion_order(
+        m, methods, timeout, manipulator_model, system))
     if results is None:
         return 2
     for res in results:
@@ -257,7 +254,8 @@ def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: 
 def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int:
     from pipeline.reports.text import linkage_text
 
-    results = _each_file(files, kinematic_model, lambda m: kinematic_analysis(m, order, timeout))
+    results = _each_file(files, kinematic_model,
+                         lambda m, _: kinematic_analysis(m, order, timeout))
     if results is None:
         return 2
     for res in results:
@@ -270,13 +268,14 @@ def _infinitesimal(files: list[str], timeout: float, as_json: bool) -> int:
     from pipeline.reports.infinitesimal_text import infinitesimal_text
     from pipeline.rigidity.matrix import rigidity_matrix
 
-    def validate(model: Any) -> None:
+    def validate(model: Any) -> Any:
         if not isinstance(model, Framework):
             raise DefinitionError(model.file, "points", "flexion infinitesimal needs a framework "
                                   "file (points and bars)")
-        rigidity_matrix(model)
+        return rigidity_matrix(model)
 
-    results = _each_file(files, validate, lambda m: infinitesimal_rigidity(m, timeout))
+    results = _each_file(files, validate,
+                         lambda m, matrix: infinitesimal_rigidity(m, timeout, matrix))
     if results is None:
         return 2
     for res in results:
@@ -290,16 +289,16 @@ def _classical(args: argparse.Namespace) -> int:
     from pipeline.reports.classical_text import classical_text, comparison_text
 
     if args.command == "classical":
-        results = _each_file(args.files, polynomial_system, lambda m: classical_flexes(
-            m, args.max_order, args.max_k, args.timeout))
+        results = _each_file(args.files, polynomial_system, lambda m, system: classical_flexes(
+            m, args.max_order, args.max_k, args.timeout, system))
         if results is None:
             return 2
         for res in results:
             print(json.dumps(res.to_json()) if args.json else classical_text(res))
         return 0 if all(r.status == "ok" for r in results) else 3
     methods = METHOD_CHOICES[args.method]
-    results = _each_file(args.files, polynomial_system, lambda m: compare_definitions(
-        m, args.max_order, args.max_k, methods, args.timeout))
+    results = _each_file(args.files, polynomial_system, lambda m, system: compare_definitions(
+        m, args.max_order, args.max_k, methods, args.timeout, system))
     if results is None:
         return 2
     for res in results:
@@ -312,7 +311,7 @@ def _classical(args: argparse.Namespace) -> int:
 def _hierarchy(args: argparse.Namespace) -> int:
     from pipeline.reports.hierarchy_text import hierarchy_text
 
-    results = _each_file([args.file], hierarchy_model, lambda m: shakiness_hierarchy(
+    results = _each_file([args.file], hierarchy_model, lambda m, _: shakiness_hierarchy(
         m, args.levels, args.timeout, args.methods.split(","), not args.no_check))
     if results is None:
         return 2
@@ -326,7 +325,7 @@ def _hierarchy(args: argparse.Namespace) -> int:
 def _bar_joint(args: argparse.Namespace) -> int:
     from pipeline.reports.bar_joint_text import bar_joint_text
 
-    models = _each_file(args.files, bar_joint_manipulator, lambda m: m)
+    models = _each_file(args.files, bar_joint_manipulator, lambda m, _: m)
     if models is None:
         return 2
     res = bar_joint_rigidity(models, args.methods.split(","), args.timeout)

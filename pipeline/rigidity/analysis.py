@@ -103,14 +103,16 @@ def _format(x: Poly | float) -> str:
     return x.format(["a"])
 
 
-def infinitesimal_analysis(fw: Framework, timeout: float = 60.0) -> InfinitesimalResult:
+def infinitesimal_analysis(fw: Framework, timeout: float = 60.0,
+                           matrix: RigidityMatrix | None = None) -> InfinitesimalResult:
     """Rigidity matrix rank, nontrivial flexes, self-stresses, infinitesimal rigidity,
     prestress stability and second-order rigidity of ``fw`` at X (exact over the field of the
     coordinates; by the SVD within a stated tolerance for approximate coordinates), and the
     generic rigidity of its graph.  ``timeout`` bounds the one CAS call (the common zeros
-    of the stress energies in the general second-order case)."""
+    of the stress energies in the general second-order case); ``matrix``: R(X) of ``fw`` if
+    it was already built."""
     start = time.perf_counter()
-    matrix = rigidity_matrix(fw)
+    matrix = matrix or rigidity_matrix(fw)
     notes = []
     if fw.accuracy is None:
         fs = flexes_and_stresses(matrix)

@@ -35,6 +35,7 @@ from pipeline.algebra.linalg import independent_rows
 from pipeline.algebra.poly import Poly
 from pipeline.frameworks.model import Framework
 from pipeline.frameworks.system import framework_system, invariant_motions, trivial_motions
+from pipeline.systems.polysystem import PolySystem
 
 Vector = list[Poly]
 
@@ -99,9 +100,10 @@ class RigidityMatrix:
         return f.reduce(total)
 
 
-def rigidity_matrix(fw: Framework) -> RigidityMatrix:
+def rigidity_matrix(fw: Framework, system: PolySystem | None = None) -> RigidityMatrix:
     """R(X) of ``fw`` (module docstring).  A file with equations or pinned points is checked
-    as for ``flexion order`` (X satisfies the equations; the pins fix the rigid motions)."""
+    as for ``flexion order`` (X satisfies the equations; the pins fix the rigid motions);
+    ``system``: ``framework_system(fw)`` if it was already built (the guidance rows use it)."""
     free = [p for p in fw.points if fw.pinned is None or p not in fw.pinned]
     index = {p: i for i, p in enumerate(free)}
     d = fw.dimension
@@ -129,9 +131,8 @@ def rigidity_matrix(fw: Framework) -> RigidityMatrix:
         weights_list.append(weights)
         hessians.append(None)
     guidance: list[Poly] = []
-    system = None
     if fw.equations or fw.pinned is not None:
-        system = framework_system(fw)  # checks the equations at X and the pinning
+        system = system or framework_system(fw)  # checks the equations at X and the pinning
         nb = len(fw.bars)
         guidance = list(system.equations[nb:nb + len(fw.equations)])
         for (text, _), g in zip(fw.equations, guidance):
