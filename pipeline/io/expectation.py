@@ -17,11 +17,7 @@ def read_expectation(file: str, raw: Any, key: str = "expect") -> Expectation | 
     (``source``, required)."""
     if raw is None:
         return None
-    if not isinstance(raw, dict):
-        raise DefinitionError(file, key, "must be a table")
-    unknown = sorted(set(raw) - EXPECT_KEYS)
-    if unknown:
-        raise DefinitionError(file, f"{key}.{unknown[0]}", f"unknown key (allowed: {', '.join(sorted(EXPECT_KEYS))})")
+    _check_table(file, raw, key, EXPECT_KEYS)
     order = raw.get("flexion_order")
     if order is not None and not (order == "inf" or (isinstance(order, int) and not isinstance(order, bool) and order >= 0)):
         raise DefinitionError(file, f"{key}.flexion_order", f'must be a non-negative integer or "inf", got {order!r}')
@@ -34,9 +30,7 @@ def read_expectation(file: str, raw: Any, key: str = "expect") -> Expectation | 
         raise DefinitionError(file, key, 'a multiplicity cannot go with flexion_order "inf"')
     if order is None and mult is not None:
         order = mult - 1
-    source = raw.get("source")
-    if not isinstance(source, str) or not source.strip():
-        raise DefinitionError(file, f"{key}.source", "published values need a citation")
+    source = _source(file, raw, key)
     limit = raw.get("timeout")
     if limit is not None and (isinstance(limit, bool) or not isinstance(limit, (int, float))
                               or not 0 < limit <= 3600):
@@ -56,22 +50,14 @@ def read_rigidity_expectation(file: str, raw: Any) -> RigidityExpectation | None
     key = "expect_rigidity"
     if raw is None:
         return None
-    if not isinstance(raw, dict):
-        raise DefinitionError(file, key, "must be a table")
-    unknown = sorted(set(raw) - RIGIDITY_KEYS)
-    if unknown:
-        raise DefinitionError(file, f"{key}.{unknown[0]}",
-                              f"unknown key (allowed: {', '.join(sorted(RIGIDITY_KEYS))})")
+    _check_table(file, raw, key, RIGIDITY_KEYS)
     values = {}
     for name in ("infinitesimally_rigid", "prestress_stable", "second_order_rigid"):
         v = raw.get(name)
         if v is not None and not isinstance(v, bool):
             raise DefinitionError(file, f"{key}.{name}", f"must be true or false, got {v!r}")
         values[name] = v
-    source = raw.get("source")
-    if not isinstance(source, str) or not source.strip():
-        raise DefinitionError(file, f"{key}.source", "published values need a citation")
-    return RigidityExpectation(source=source, **values)
+    return RigidityExpectation(source=_source(file, raw, key), **values)
 
 
 def read_classical_expectation(file: str, raw: Any) -> ClassicalExpectation | None:
@@ -80,11 +66,7 @@ def read_classical_expectation(file: str, raw: Any) -> ClassicalExpectation | No
     key = "expect_classical"
     if raw is None:
         return None
-    if not isinstance(raw, dict):
-        raise DefinitionError(file, key, "must be a table")
-    unknown = sorted(set(raw) - {"sequence", "source", "note"})
-    if unknown:
-        raise DefinitionError(file, f"{key}.{unknown[0]}", "unknown key (allowed: note, sequence, source)")
+    _check_table(file, raw, key, {"sequence", "source", "note"})
     seq = raw.get("sequence")
     if not isinstance(seq, list) or not seq:
         raise DefinitionError(file, f"{key}.sequence", "must be a list of pairs [k, n]")
@@ -98,7 +80,22 @@ def read_classical_expectation(file: str, raw: Any) -> ClassicalExpectation | No
             raise DefinitionError(file, f"{key}.sequence[{i}]",
                                   f'must be [k, n] with 1 <= k <= n or n = "inf", got {pair!r}')
         pairs.append((pair[0], pair[1]))
+    return ClassicalExpectation(tuple(pairs), _source(file, raw, key))
+
+
+def _check_table(file: str, raw: Any, key: str, allowed: set[str]) -> None:
+    """``raw`` must be a table (TOML) whose keys are all in ``allowed``."""
+    if not isinstance(raw, dict):
+        raise DefinitionError(file, key, "must be a table")
+    unknown = sorted(set(raw) - allowed)
+    if unknown:
+        raise DefinitionError(file, f"{key}.{unknown[0]}",
+                              f"unknown key (allowed: {', '.join(sorted(allowed))})")
+
+
+def _source(file: str, raw: dict, key: str) -> str:
+    """The required citation ``source`` of an expectation table."""
     source = raw.get("source")
     if not isinstance(source, str) or not source.strip():
         raise DefinitionError(file, f"{key}.source", "published values need a citation")
-    return ClassicalExpectation(tuple(pairs), source)
+    return source
