@@ -30,6 +30,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from dataclasses import field as dataclass_field
+from typing import Callable
 
 from pipeline.rigidity.jets import JetConditions, jet_conditions
 from pipeline.systems.polysystem import PolySystem
@@ -74,28 +75,14 @@ class ClassicalResult:
     @property
     def classical(self) -> str:
         """The classical verdict: flexible up to order N(1), rigid of order N(1) + 1."""
-        one = self.of(1)
-        if one is None:
-            return "not computed"
-        if one.largest is None:
-            return ("not decided" if one.at_least else
-                    "rigid of order 1 (no nontrivial first-order flex)")
-        if one.at_least:
-            return f"flexible of every order up to {one.largest} (the search stopped)"
-        return f"flexible of order {one.largest}, rigid of order {one.largest + 1}"
+        return _order_verdict(self.of(1), lambda n: n,
+                              "rigid of order 1 (no nontrivial first-order flex)")
 
     @property
     def gaspar_tarnai(self) -> str:
         """Gáspár–Tarnai: n-th order flexible iff a (2, 2n)-flex in s = sqrt(t) exists."""
-        two = self.of(2)
-        if two is None:
-            return "not computed"
-        if two.largest is None:
-            return "not decided" if two.at_least else "no flex with exponents 1, 3/2, 2, ..."
-        n = two.largest // 2
-        if two.at_least:
-            return f"flexible of every order up to {n} (the search stopped)"
-        return f"flexible of order {n}, rigid of order {n + 1}"
+        return _order_verdict(self.of(2), lambda n: n // 2,
+                              "no flex with exponents 1, 3/2, 2, ...")
 
     @property
     def sequence(self) -> str:
@@ -119,6 +106,19 @@ class ClassicalResult:
                 "classical": self.classical, "gaspar_tarnai": self.gaspar_tarnai,
                 "stachel_sequence": self.sequence, "evidence": self.evidence,
                 "seconds": round(self.seconds, 4)}
+
+
+def _order_verdict(orders: FlexOrders | None, order: Callable[[int], int], none: str) -> str:
+    """"flexible of order n, rigid of order n + 1" with ``n = order(N(k))``, or what is known
+    when the search stopped (``at_least``), or ``none`` when there is no (k, k)-flex."""
+    if orders is None:
+        return "not computed"
+    if orders.largest is None:
+        return "not decided" if orders.at_least else none
+    n = order(orders.largest)
+    if orders.at_least:
+        return f"flexible of every order up to {n} (the search stopped)"
+    return f"flexible of order {n}, rigid of order {n + 1}"
 
 
 def reducible_bound(k: int, largest: dict[int, int | None], unbounded: set[int]) -> int | None:
