@@ -107,6 +107,7 @@ def _components(n: int, accepted: list[tuple[int, int]], l: int, pebbles: list[i
     the vertices that cannot reach a free pebble (other than those on u and v) form the
     component of uv."""
     found: list[frozenset[int]] = []
+    touched = {x for e in accepted for x in e}
     for u, v in accepted:
         if any(u in c and v in c for c in found):
             continue
@@ -124,7 +125,6 @@ def _components(n: int, accepted: list[tuple[int, int]], l: int, pebbles: list[i
                 if x not in reaches and x not in (u, v):
                     reaches.add(x)
                     stack.append(x)
-        touched = {x for e in accepted for x in e}
         found.append(frozenset(x for x in touched if x not in reaches))
     return sorted(sorted(c) for c in set(found))
 
