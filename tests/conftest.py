@@ -17,6 +17,18 @@ needs_singular = pytest.mark.skipif(shutil.which("Singular") is None, reason="Si
 needs_m2 = pytest.mark.skipif(shutil.which("M2") is None, reason="Macaulay2 not installed")
 
 
+def validate_json(obj, command: str) -> None:
+    """``obj`` must be valid against the schema of ``flexion COMMAND --json`` (itself a valid
+    Draft 2020-12 schema)."""
+    import jsonschema
+
+    from pipeline.reports.json_schema import json_schema
+
+    schema = json_schema(command)
+    jsonschema.Draft202012Validator.check_schema(schema)
+    jsonschema.validate(obj, schema, cls=jsonschema.Draft202012Validator)
+
+
 @pytest.fixture
 def write_toml(tmp_path):
     def write(text: str, name: str = "case.toml") -> Path:

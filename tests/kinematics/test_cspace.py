@@ -9,7 +9,7 @@ import pytest
 
 from pipeline.io.cspace_file import cspace_from_dict, load_cspace
 from pipeline.kinematics.cspace import cspace_analysis
-from tests.conftest import REPO, needs_singular
+from tests.conftest import REPO, needs_singular, validate_json
 
 CSPACES = REPO / "data" / "cspaces"
 
@@ -165,11 +165,8 @@ def test_cusp_leaves_rank_deficiency_open():
 def test_a_contradiction_between_cones_and_proof_is_shown_not_chosen():
     # K^kappa contains C^K V, so a proof giving a larger delta_loc than the cones contradicts
     # them: delta_loc is left undecided and the contradiction is listed (no CAS needed)
-    import jsonschema
-
     from pipeline.kinematics.cspace import _set_proven
     from pipeline.kinematics.results import LinkageResult, Verdict
-    from pipeline.reports.json_schema import json_schema
     from pipeline.reports.text import linkage_text
 
     res = LinkageResult("f.toml", "t", "Q", 2, [], 1, 1, {}, kind="constraints")
@@ -180,5 +177,5 @@ def test_a_contradiction_between_cones_and_proof_is_shown_not_chosen():
     assert res.c_space_singularity.value is None
     assert res.c_space_singularity.reason.startswith("disagree: c_space_singularity")
     assert len(res.disagreements) == 2 and res.disagreements[0].startswith("delta_loc: the cones give 0")
-    jsonschema.validate(res.to_json(), json_schema("linkage"))
+    validate_json(res.to_json(), "linkage")
     assert "!! DISAGREEMENT: delta_loc" in linkage_text(res)

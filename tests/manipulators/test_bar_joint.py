@@ -16,8 +16,7 @@ from pipeline.api import bar_joint_model, load
 from pipeline.frameworks.system import framework_system
 from pipeline.manipulators.bar_joint import platform_in_fixed_frame
 from pipeline.manipulators.regions import N_STAR, SEED_FACTORS, bar_joint_region
-from pipeline.reports.json_schema import json_schema
-from tests.conftest import REPO, needs_singular
+from tests.conftest import REPO, needs_singular, validate_json
 
 REGIONS = sorted((REPO / "data" / "manipulators" / "bar_joint_regions").glob("*.toml"))
 FLEXION23 = REPO / "data" / "manipulators" / "flexion23_bar_plate.toml"
@@ -130,13 +129,11 @@ def test_each_region_example_reaches_the_seeds_bound(path):
 
 @needs_singular
 def test_the_command_and_its_json(run_cli):
-    import jsonschema
-
     files = [REGIONS[0], REGIONS[-1]]
     code, out, _ = run_cli("rpr", "bar-joint", *files, "--json")
     assert code == 0
     obj = json.loads(out)
-    jsonschema.validate(obj, json_schema("rpr-bar-joint"), cls=jsonschema.Draft202012Validator)
+    validate_json(obj, "rpr-bar-joint")
     assert obj["determinant"]["agrees_with_seed"] and len(obj["configurations"]) == 2
     code, out, _ = run_cli("rpr", "bar-joint", files[0])
     assert code == 0 and "agrees with the seed" in out and "reached" in out

@@ -11,9 +11,8 @@ import pytest
 
 from pipeline.api import flexion_order, framework, load
 from pipeline.io.values import read_toml
-from pipeline.reports.json_schema import json_schema
 from pipeline.reports.regression import reference_files
-from tests.conftest import DATA
+from tests.conftest import DATA, validate_json
 
 FILES = sorted(reference_files(DATA))
 
@@ -50,14 +49,12 @@ def test_approximate_input_is_not_applicable():
 
 
 def test_not_in_all_and_in_the_json(run_cli):
-    import jsonschema
-
     from pipeline.methods.registry import METHOD_CHOICES
 
     assert "first-order" not in METHOD_CHOICES["all"] + METHOD_CHOICES["exact"]
     code, out, _ = run_cli("order", DATA / "triangle.toml", "--method", "first-order", "--json")
     obj = json.loads(out)
-    jsonschema.validate(obj, json_schema("order"), cls=jsonschema.Draft202012Validator)
+    validate_json(obj, "order")
     assert code == 0 and obj["methods"]["first-order"]["multiplicity"] == 1
 
 

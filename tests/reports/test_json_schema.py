@@ -11,16 +11,14 @@ import jsonschema
 import pytest
 
 from pipeline.reports.json_schema import COMMANDS, json_schema, schema_path
-from tests.conftest import DATA, REPO, needs_singular
+from tests.conftest import DATA, REPO, needs_singular, validate_json
 
 LINKAGE_FILES = sorted((REPO / "data" / "linkages").glob("*.toml")) + \
     sorted((REPO / "data" / "cspaces").glob("*.toml"))
 COMMON = {"schema", "kind", "file", "name", "status", "field", "unknowns"}
 
 
-def _validate(obj, command):
-    jsonschema.Draft202012Validator.check_schema(json_schema(command))
-    jsonschema.validate(obj, json_schema(command), cls=jsonschema.Draft202012Validator)
+_validate = validate_json
 
 
 def test_every_command_has_a_schema_file():

@@ -15,7 +15,7 @@ from pipeline.api import (
     polynomial_system,
 )
 from pipeline.rigidity.classical import largest_order
-from tests.conftest import DATA, needs_singular
+from tests.conftest import DATA, needs_singular, validate_json
 
 FILES = sorted(p for p in DATA.glob("*.toml") if "[expect_classical]" in p.read_text())
 INF_SEARCH = 6  # for a published "inf": flexible at every order up to here (7 costs 2 minutes)
@@ -109,21 +109,14 @@ def test_compare_shows_the_cusp_dilemma(run_cli):
 def test_json_of_classical_and_compare_is_valid(run_cli):
     import json
 
-    import jsonschema
-
-    from pipeline.reports.json_schema import json_schema
-
-    def valid(obj, command):
-        jsonschema.validate(obj, json_schema(command), cls=jsonschema.Draft202012Validator)
-
     for command in ("classical", "compare"):
         code, out, err = run_cli(command, "--json", "--max-order", "4", "--max-k", "2",
                                  DATA / "double_watt_guided.toml", DATA / "triangle.toml")
         assert code == 0, err
         for line in out.splitlines():
             obj = json.loads(line)
-            valid(obj, command)
+            validate_json(obj, command)
             if command == "compare":  # the three analyses inside, each by its own schema
-                valid(obj["classical"], "classical")
-                valid(obj["order"], "order")
-                valid(obj["infinitesimal"], "infinitesimal")
+                validate_json(obj["classical"], "classical")
+                validate_json(obj["order"], "order")
+                validate_json(obj["infinitesimal"], "infinitesimal")

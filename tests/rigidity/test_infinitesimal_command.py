@@ -5,10 +5,7 @@ from __future__ import annotations
 
 import json
 
-import jsonschema
-
-from pipeline.reports.json_schema import json_schema
-from tests.conftest import DATA, REPO
+from tests.conftest import DATA, REPO, validate_json
 
 
 def test_json_is_valid_on_every_framework_file(run_cli):
@@ -17,10 +14,9 @@ def test_json_is_valid_on_every_framework_file(run_cli):
     assert code == 0, err
     lines = out.splitlines()
     assert len(lines) == len(files)
-    schema = json_schema("infinitesimal")
     for line in lines:
         obj = json.loads(line)
-        jsonschema.validate(obj, schema, cls=jsonschema.Draft202012Validator)
+        validate_json(obj, "infinitesimal")
         assert obj["nontrivial_flexes"] == len(obj["flexes"])
         assert obj["rank"] + obj["nontrivial_flexes"] + obj["trivial_flexes"] == len(obj["columns"])
         assert obj["self_stresses"] == len(obj["rows"]) - obj["rank"]

@@ -10,8 +10,7 @@ from fractions import Fraction
 import pytest
 
 from pipeline.io.values import read_toml
-from pipeline.reports.json_schema import json_schema
-from tests.conftest import REPO, needs_singular
+from tests.conftest import REPO, needs_singular, validate_json
 
 SEED = REPO / "data" / "manipulators" / "seed001_design.toml"
 PUBLISHED = read_toml(SEED)["expect_hierarchy"]
@@ -32,10 +31,8 @@ def seed_hierarchy():
 
 @needs_singular
 def test_the_json_follows_its_schema(seed_hierarchy):
-    import jsonschema
-
     code, obj = seed_hierarchy
-    jsonschema.validate(obj, json_schema("rpr-hierarchy"), cls=jsonschema.Draft202012Validator)
+    validate_json(obj, "rpr-hierarchy")
     assert code == 0 and obj["status"] == "ok" and obj["disagreements"] == []
 
 
@@ -129,11 +126,9 @@ def test_the_last_level_computed_is_not_judged(run_cli):
     # --levels 3 stops before V_4: whether a real pose of V_3 lies on V_4 is not known, so it
     # gets no expected multiplicity and no engine check (a design with a pose on V_4 would
     # otherwise be reported as a disagreement)
-    import jsonschema
-
     code, out, _ = run_cli("rpr", "hierarchy", SEED, "--levels", "3", "--json")
     obj = json.loads(out)
-    jsonschema.validate(obj, json_schema("rpr-hierarchy"), cls=jsonschema.Draft202012Validator)
+    validate_json(obj, "rpr-hierarchy")
     poses = [p for c in obj["levels"][2]["charts"] for p in c["real_poses"]]
     assert code == 0 and len(poses) == PUBLISHED["v3_real_points"]
     assert all(p["on_next_level"] is None and p["expected_multiplicity"] is None
