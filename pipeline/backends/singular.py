@@ -97,19 +97,20 @@ def _global_ring(system: PolySystem) -> str:
     """Ring over Q with the field generator ``a`` as a variable; ideal I includes minpoly(a)."""
     q = system.over_q()
     return (f"ring R = 0,({','.join(q.names)}),dp;\n"
-            f"ideal I = {_ideal(q.equations)};\n"
-            f"ideal mX = {_ideal(q.maximal_ideal)};\n"
-            f"ideal ev = {_ideal(q.point)};\n")
+            f"ideal I = {ideal_text(q.equations)};\n"
+            f"ideal mX = {ideal_text(q.maximal_ideal)};\n"
+            f"ideal ev = {ideal_text(q.point)};\n")
 
 
 def _local_ring(system: PolySystem) -> str:
     """Ring over Q or over (0,a) with minpoly; global order (localGerm switches to ds)."""
     ring = ring_lines("R", ",".join(system.unknown_names()), system.field)
-    return (ring + f"ideal I = {_ideal(system.equation_texts())};\n"
-            f"ideal pt = {_ideal(system.point_texts())};\n")
+    return (ring + f"ideal I = {ideal_text(system.equation_texts())};\n"
+            f"ideal pt = {ideal_text(system.point_texts())};\n")
 
 
-def _ideal(gens: list[str]) -> str:
+def ideal_text(gens: list[str]) -> str:
+    """Generators in CAS syntax as the body of ``ideal I = ...;`` ("0" for none)."""
     return ",\n  ".join(gens) if gens else "0"
 
 

@@ -9,7 +9,7 @@ from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
 from pipeline.algebra.ring import PolyRing
 from pipeline.backends.runner import reads_cas_output
-from pipeline.backends.singular import NAME, library_line, ring_lines, run
+from pipeline.backends.singular import NAME, ideal_text, library_line, ring_lines, run
 
 
 def forms_text(forms: list[list[list[Poly]]], k: int) -> list[str]:
@@ -27,31 +27,26 @@ def forms_text(forms: list[list[list[Poly]]], k: int) -> list[str]:
 
 
 @reads_cas_output(NAME)
-def common_zero_dimension(forms: list[list[list[Poly]]], k: int, field: Field,
-                          timeout: float) -> int:
-    """The Krull dimension of the ideal of the forms in ``field[x(1..k)]``; 0 iff their only
-    common zero over the algebraic closure is the origin."""
+def common_zeros(forms: list[list[list[Poly]]], k: int, field: Field,
+                 timeout: float) -> tuple[int, list[str]]:
+    """In one Singular run: the Krull dimension of the ideal of the forms in
+    ``field[x(1..k)]`` (0 iff their only common zero over the algebraic closure is the origin,
+    ``commonZeroDimension``) and, when it is positive, the linear subspaces over the field
+    among the components of the common zeros (``linearCommonZeros``), each as Singular prints
+    its ideal."""
     script = (library_line("flexion_rigidity.lib") + ring_lines("R", f"x(1..{k})", field)
-              + "ideal Q = " + ",\n  ".join(forms_text(forms, k)) + ";\n"
-              + 'print("@@dimension " + string(commonZeroDimension(Q)));\n')
-    return int(run(script, timeout).one("dimension"))
-
-
-@reads_cas_output(NAME)
-def linear_common_zeros(forms: list[list[list[Poly]]], k: int, field: Field,
-                        timeout: float) -> list[str]:
-    """The linear subspaces (over the field) among the components of the forms' common zero
-    set, each as Singular prints its ideal; empty if there is none."""
-    script = (library_line("flexion_rigidity.lib") + ring_lines("R", f"x(1..{k})", field)
-              + "ideal Q = " + ",\n  ".join(forms_text(forms, k)) + ";\n"
-              + "list L = linearCommonZeros(Q);\nint i;\n"
+              + f"ideal Q = {ideal_text(forms_text(forms, k))};\n"
+              + "int d = commonZeroDimension(Q);\n"
+              + 'print("@@dimension " + string(d));\n'
+              + "list L;\nint i;\n"
+              + "if (d > 0) { L = linearCommonZeros(Q); }\n"
               + 'for (i = 1; i <= size(L); i++) { print("@@linear " + string(L[i])); }\n'
               + 'print("@@count " + string(size(L)));\n')
     out = run(script, timeout)
     lines = out.tags.get("linear", [])
     if int(out.one("count")) != len(lines):
         raise ValueError("the printed components do not match their count")
-    return lines
+    return int(out.one("dimension")), lines
 
 
 @reads_cas_output(NAME)
@@ -60,7 +55,7 @@ def real_jet_flexible(ring: PolyRing, conditions: list[Poly], d: int, timeout: f
     (``realJetFlexible``)?  ``ring`` names the variables ``y(1..)``."""
     script = (library_line("flexion_rigidity.lib")
               + ring_lines("R", f"y(1..{ring.m})", ring.field)
-              + "ideal C = " + ",\n  ".join(ring.format(c) for c in conditions) + ";\n"
+              + f"ideal C = {ideal_text([ring.format(c) for c in conditions])};\n"
               + f'print("@@flexible " + string(realJetFlexible(C, {d})));\n')
     answer = run(script, timeout).one("flexible")
     if answer not in ("0", "1"):

@@ -174,19 +174,19 @@ def _orthogonal_forms(basis: list[FormMatrix], k: int, field: Field) -> list[For
 def _common_zeros(basis: list[FormMatrix], k: int, field: Field, timeout: float
                   ) -> tuple[bool | None, str]:
     """Second-order rigid if the energies have no common zero but 0 even over C (Singular,
-    ``commonZeroDimension``); otherwise not decided, with the reason."""
+    ``commonZeroDimension``); flexible if a component of their common zeros is a linear
+    subspace over the field (``linearCommonZeros``); otherwise not decided, with the reason."""
     from pipeline.backends.runner import CasError
-    from pipeline.backends.singular_forms import common_zero_dimension, linear_common_zeros
+    from pipeline.backends.singular_forms import common_zeros
 
     try:
-        dim = common_zero_dimension(basis, k, field, timeout)
-        if dim == 0:
-            return True, ("the energies have no common zero but 0 even over C (Singular: the "
-                          "ideal of the forms has dimension 0), so second-order rigid")
-        linear = linear_common_zeros(basis, k, field, timeout)
+        dim, linear = common_zeros(basis, k, field, timeout)
     except CasError as e:
         return None, (f"the common-zero test did not answer ({e}), so second-order rigidity is "
                       "not decided")
+    if dim == 0:
+        return True, ("the energies have no common zero but 0 even over C (Singular: the "
+                      "ideal of the forms has dimension 0), so second-order rigid")
     if linear:
         return False, (f"the energies vanish together on the linear subspace {linear[0]} of the "
                        "flex coordinates x(1..k), defined over the field and so containing real "
