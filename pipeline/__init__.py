@@ -17,6 +17,8 @@ The public API (``docs/architecture.md``; the README has a worked example):
   its graph (the pebble game);
 - :func:`classical_flexes`: the classical power-series analysis ((k, n)-flexes, Stachel's
   sequence, Gáspár–Tarnai), and :func:`compare_definitions`: every definition side by side;
+- :func:`framework_shakiness`: the shakiness variety of a framework with symbolic
+  coordinates, the levels V_2, V_3, ... of seed 001, and where X lies on them;
 - :func:`from_pyrigi` and :func:`to_pyrigi`: frameworks to and from PyRigi, when installed;
 - :func:`polynomial_system`: the exact polynomial system the methods receive.
 
@@ -38,7 +40,8 @@ _API = {
     "kinematic_analysis": "pipeline.api", "shakiness_hierarchy": "pipeline.api",
     "bar_joint_model": "pipeline.api", "bar_joint_rigidity": "pipeline.api",
     "infinitesimal_rigidity": "pipeline.api", "classical_flexes": "pipeline.api",
-    "compare_definitions": "pipeline.api",
+    "compare_definitions": "pipeline.api", "framework_shakiness": "pipeline.api",
+    "ShakinessResult": "pipeline.shakiness.framework_levels",
     "from_pyrigi": "pipeline.pyrigi_bridge", "to_pyrigi": "pipeline.pyrigi_bridge",
     "InfinitesimalResult": "pipeline.rigidity.analysis",
     "DefinitionError": "pipeline.errors",

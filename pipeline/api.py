@@ -42,11 +42,13 @@ if TYPE_CHECKING:
     from pipeline.rigidity.compare import Comparison
     from pipeline.rigidity.matrix import RigidityMatrix
     from pipeline.shakiness.bar_joint import BarJointResult
+    from pipeline.shakiness.framework_levels import ShakinessResult
     from pipeline.shakiness.hierarchy import HierarchyResult
 
 __all__ = ["load", "from_dict", "framework", "polynomial_system", "flexion_order",
            "kinematic_analysis", "shakiness_hierarchy", "bar_joint_model", "bar_joint_rigidity",
-           "infinitesimal_rigidity", "classical_flexes", "compare_definitions"]
+           "infinitesimal_rigidity", "classical_flexes", "compare_definitions",
+           "framework_shakiness"]
 
 Number = int | Fraction | str
 MAX_TIMEOUT = 7 * 24 * 3600.0  # seconds: a longer time limit is no limit
@@ -249,6 +251,38 @@ def infinitesimal_rigidity(model_or_path: Framework | str | Path, timeout: float
         raise DefinitionError(model.file, "", "flexion infinitesimal needs a framework file "
                               "(points and bars)")
     return infinitesimal_analysis(model, timeout, matrix)
+
+
+def framework_shakiness(model_or_path: Framework | str | Path, levels: int = 3,
+                        timeout: float = 120.0, check: bool = True, all_levels: bool = False,
+                        system: PolySystem | None = None) -> "ShakinessResult":
+    """The shakiness variety V_1 of a framework whose free coordinates are symbolic (the
+    zero set of the r x r minors of its rigidity matrix, r the generic rank), the levels
+    V_2 ⊃ V_3 ⊃ ... of seed 001 (a nontrivial flex tangent to the level before), at most
+    ``levels`` of them, where the configuration X lies on them, seed 001's prediction of its
+    multiplicity, and (``check``) the multiplicity from the ``local`` method beside it.
+    Returns a :class:`~pipeline.shakiness.framework_levels.ShakinessResult`
+    (``docs/background.md``, "The shakiness variety of a framework").
+
+    >>> from pipeline import framework, framework_shakiness
+    >>> flat = framework([(0, 1), (1, 2), (0, 2)], {0: [-1, 0], 1: [0, 0], 2: [1, 0]})
+    >>> res = framework_shakiness(flat)
+    >>> [f.polynomial for f in res.factors]   # twice the signed area: collinear points
+    ['y_v0*x_v1-x_v0*y_v1-y_v0*x_v2+y_v1*x_v2+x_v0*y_v2-x_v1*y_v2']
+    >>> res.point_level, res.predicted_multiplicity, res.engine_multiplicity, res.agree
+    (1, 2, 2, True)
+    """
+    from pipeline.shakiness.framework_levels import framework_shakiness as run
+
+    levels, timeout = checked_levels(levels), checked_timeout(timeout)
+    model = _model(model_or_path)
+    if not isinstance(model, Framework):
+        raise DefinitionError(model.file, "", "flexion shakiness needs a framework file "
+                              "(points and bars)")
+    if model.accuracy is not None:
+        raise DefinitionError(model.file, "accuracy", "the shakiness variety needs exact "
+                              "coordinates (leave out 'accuracy')")
+    return run(model, levels, timeout, check, all_levels, system)
 
 
 MAX_CLASSICAL_ORDER = 30  # jets beyond this are far past what a real radical finishes

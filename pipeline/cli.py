@@ -7,7 +7,9 @@ hierarchy``: a real pose whose multiplicity is not level + 1, or two real-root c
 4 ``regress`` could not write its report (the table was printed); 128 + N ended by signal N
 (130 SIGINT, 143 SIGTERM), after stopping the CAS.  For ``infinitesimal``: 3 when second-order
 rigidity is not decided for some file; for ``classical``: 3 when a file is not applicable
-(approximate coordinates); for ``compare``: 1 and 3 as for ``order``.
+(approximate coordinates); for ``compare``: 1 and 3 as for ``order``; for ``shakiness``: 1
+when the multiplicity of X differs from the one seed 001's theorem predicts, 3 when the levels
+were not computed as asked (time-out, too many minors, CAS error).
 """
 
 from __future__ import annotations
@@ -93,6 +95,22 @@ def _parser() -> argparse.ArgumentParser:
     inf.add_argument("--timeout", type=float, default=60.0, metavar="S",
                      help="wall-clock limit per file for the CAS call of the general "
                           "second-order case, in seconds (default 60)")
+
+    shk = sub.add_parser("shakiness", help="the shakiness variety V1 of the framework with "
+                                           "symbolic coordinates, the levels V2, V3, ... of "
+                                           "seed 001, where X lies on them, and what that "
+                                           "predicts for its multiplicity")
+    shk.add_argument("files", nargs="+", metavar="FILE", help="framework definition file (TOML)")
+    shk.add_argument("--levels", type=int, default=3, metavar="N",
+                     help="compute at most V_1 .. V_N (default 3)")
+    shk.add_argument("--all-levels", action="store_true",
+                     help="compute every level up to N, also past the one where X is decided")
+    shk.add_argument("--no-check", action="store_true",
+                     help="do not run the local method for the multiplicity of X")
+    shk.add_argument("--json", action="store_true", help="print one JSON object per file")
+    shk.add_argument("--timeout", type=float, default=120.0, metavar="S",
+                     help="wall-clock limit per file for the Singular run and for the local "
+                          "method, each, in seconds (default 120)")
 
     for command, helptext in (
             ("classical", "the classical power-series analysis: for k = 1..K the largest n of "
@@ -192,6 +210,8 @@ def _command(argv: list[str] | None) -> int:
             if args.rpr_command == "hierarchy":
                 checked_levels(args.levels)
             methods_named(args.methods.split(","))
+        if args.command == "shakiness":
+            checked_levels(args.levels)
     except ValueError as e:
         print(f"flexion: --{e}", file=sys.stderr)
         return 2
@@ -203,6 +223,8 @@ def _command(argv: list[str] | None) -> int:
         return _infinitesimal(args.files, args.timeout, args.json)
     if args.command in ("classical", "compare"):
         return _classical(args)
+    if args.command == "shakiness":
+        return _shakiness(args)
     methods = METHOD_CHOICES[args.method]
     if args.command == "order":
         return _order(args.files, methods, args.timeout, args.json, args.model)
@@ -282,6 +304,30 @@ def _infinitesimal(files: list[str], timeout: float, as_json: bool) -> int:
         print(json.dumps(res.to_json()) if as_json else infinitesimal_text(res))
     decided = all(r.second_order.second_order_rigid is not None for r in results)
     return 0 if decided else 3
+
+
+def _shakiness(args: argparse.Namespace) -> int:
+    from pipeline.api import framework_shakiness
+    from pipeline.reports.shakiness_text import shakiness_text
+
+    def validate(model: Any) -> Any:
+        if not isinstance(model, Framework):
+            raise DefinitionError(model.file, "points", "flexion shakiness needs a framework "
+                                  "file (points and bars)")
+        if model.accuracy is not None:
+            raise DefinitionError(model.file, "accuracy", "the shakiness variety needs exact "
+                                  "coordinates (leave out 'accuracy')")
+        return polynomial_system(model)
+
+    results = _each_file(args.files, validate, lambda m, system: framework_shakiness(
+        m, args.levels, args.timeout, not args.no_check, args.all_levels, system))
+    if results is None:
+        return 2
+    for res in results:
+        print(json.dumps(res.to_json()) if args.json else shakiness_text(res))
+    if any(r.agree is False for r in results):
+        return 1
+    return 0 if all(r.decided for r in results) else 3
 
 
 def _classical(args: argparse.Namespace) -> int:
