@@ -9,7 +9,9 @@ hierarchy``: a real pose whose multiplicity is not level + 1, or two real-root c
 rigidity is not decided for some file; for ``classical``: 3 when a file is not applicable
 (approximate coordinates); for ``compare``: 1 and 3 as for ``order``; for ``shakiness``: 1
 when the multiplicity of X differs from the one seed 001's theorem predicts, 3 when the levels
-were not computed as asked (time-out, too many minors, CAS error).
+were not computed as asked (time-out, too many minors, CAS error); for ``batch``: 1 when a
+row of the store is a disagreement, 3 when a row failed (bad input, CAS error, a lost
+worker), 2 also for a store that already holds results without ``--resume``.
 """
 
 from __future__ import annotations
@@ -112,6 +114,24 @@ def _parser() -> argparse.ArgumentParser:
                      help="wall-clock limit per file for the Singular run and for the local "
                           "method, each, in seconds (default 120)")
 
+    bt = sub.add_parser("batch", help="run a job file (definitions, sweeps, analyses) or every "
+                                      "definition under a folder, in parallel on Dask, into an "
+                                      "SQLite store that --resume continues")
+    bt.add_argument("job", metavar="JOBFILE|DIR", help="job file (TOML) or folder of definitions")
+    bt.add_argument("--workers", type=int, default=None, metavar="N",
+                    help="local worker processes (default: one per core)")
+    bt.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                    help="a running Dask scheduler (tcp://host:8786) instead of local workers")
+    bt.add_argument("--resume", action="store_true",
+                    help="continue the store: compute only the (case, analysis) pairs missing")
+    bt.add_argument("--out", default="flexion-results", metavar="DIR",
+                    help="output folder; the store is DIR/results.sqlite (default flexion-results)")
+    bt.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
+    bt.add_argument("--json", action="store_true", help="print the run's summary as JSON")
+    bt.add_argument("--timeout", type=float, default=120.0, metavar="S",
+                    help="time limit per case and analysis for a folder (a job file sets its "
+                         "own 'timeout'; default 120)")
+
     for command, helptext in (
             ("classical", "the classical power-series analysis: for k = 1..K the largest n of "
                           "a real (k, n)-flex, irreducibility, the classical order, "
@@ -212,6 +232,8 @@ def _command(argv: list[str] | None) -> int:
             methods_named(args.methods.split(","))
         if args.command == "shakiness":
             checked_levels(args.levels)
+        if args.command == "batch" and args.workers is not None and args.workers < 1:
+            raise ValueError(f"workers: must be at least 1, got {args.workers}")
     except ValueError as e:
         print(f"flexion: --{e}", file=sys.stderr)
         return 2
@@ -225,6 +247,8 @@ def _command(argv: list[str] | None) -> int:
         return _classical(args)
     if args.command == "shakiness":
         return _shakiness(args)
+    if args.command == "batch":
+        return _batch(args)
     methods = METHOD_CHOICES[args.method]
     if args.command == "order":
         return _order(args.files, methods, args.timeout, args.json, args.model)
@@ -328,6 +352,38 @@ def _shakiness(args: argparse.Namespace) -> int:
     if any(r.agree is False for r in results):
         return 1
     return 0 if all(r.decided for r in results) else 3
+
+
+def _batch(args: argparse.Namespace) -> int:
+    from pipeline.batch.jobfile import directory_job, read_job
+    from pipeline.batch.progress import BatchProgress, progress_mode
+    from pipeline.batch.run import run_batch
+    from pipeline.batch.store import ResultStore
+
+    try:
+        job = (directory_job(args.job, args.timeout) if Path(args.job).is_dir()
+               else read_job(args.job))
+    except DefinitionError as e:
+        print(f"flexion: {e}", file=sys.stderr)
+        return 2
+    path = Path(args.out) / "results.sqlite"
+    with ResultStore(path) as store:
+        if store.count() and not args.resume:
+            print(f"flexion: {path}: holds {store.count()} results already; --resume continues "
+                  "it, or choose another --out", file=sys.stderr)
+            return 2
+        summary = run_batch(job, store, args.workers, args.scheduler, args.resume,
+                            BatchProgress(progress_mode(args.quiet)))
+        statuses = {r["status"] for r in store.rows(["status"])}
+    if args.json:
+        print(json.dumps(summary.to_json()))
+    else:
+        print(f"{summary.job}: {summary.done} computed, {summary.skipped} already in the store, "
+              f"{summary.failed} failed; statuses {summary.by_status}; {summary.seconds:.1f} s; "
+              f"store {summary.store}")
+    if "disagree" in statuses:
+        return 1
+    return 3 if statuses & {"bad-input", "cas-error", "error"} else 0
 
 
 def _classical(args: argparse.Namespace) -> int:

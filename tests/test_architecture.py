@@ -20,7 +20,7 @@ LAYERS = [
     {"backends"},
     {"methods", "kinematics", "shakiness", "rigidity"},
     {"api", "__init__", "pyrigi_bridge"},
-    {"reports"},
+    {"reports", "batch"},
     {"cli", "__main__"},
 ]
 

@@ -1,0 +1,107 @@
+"""One case and one analysis, as a worker runs it: the answer in a few keys, the whole
+evidence (the command's ``--json`` object), the CAS versions, the status and the time.
+
+Everything here is plain data (picklable), so that a Dask worker on another machine can run
+it; nothing raises: bad input, a CAS that failed and an unexpected error each become a row
+with their status and message.
+"""
+
+from __future__ import annotations
+
+import time
+import traceback
+from typing import Any
+
+from pipeline.backends.runner import CasError
+from pipeline.batch.jobfile import Analysis, Case
+from pipeline.errors import DefinitionError
+
+STATUSES = ("ok", "disagree", "no-answer", "not-decided", "bad-input", "cas-error", "error")
+
+
+def _backends(obj: Any) -> set[str]:
+    """Every ``backend`` string in a result's JSON object (nested)."""
+    found: set[str] = set()
+    if isinstance(obj, dict):
+        for k, v in obj.items():
+            if k == "backend" and isinstance(v, str) and v:
+                found.add(v)
+            else:
+                found |= _backends(v)
+    elif isinstance(obj, list):
+        for v in obj:
+            found |= _backends(v)
+    return found
+
+
+def _order(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dict, dict]:
+    from pipeline.api import flexion_order
+
+    res = flexion_order(model, analysis.methods, timeout)
+    return res.status, {"flexion_order": res.flexion_order, "multiplicity": res.multiplicity,
+                        "agree": res.agree}, res.to_json()
+
+
+def _infinitesimal(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dict, dict]:
+    from pipeline.api import infinitesimal_rigidity
+
+    res = infinitesimal_rigidity(model, timeout)
+    evidence = res.to_json()
+    decided = res.second_order.second_order_rigid is not None
+    return ("ok" if decided else "not-decided",
+            {"rank": res.rank, "infinitesimally_rigid": res.infinitesimally_rigid,
+             "prestress_stable": res.second_order.prestress_stable,
+             "second_order_rigid": res.second_order.second_order_rigid,
+             "verdict": evidence["verdict"]}, evidence)
+
+
+def _shakiness(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dict, dict]:
+    from pipeline.api import framework_shakiness
+
+    res = framework_shakiness(model, timeout=timeout)
+    status = ("disagree" if res.agree is False else "ok" if res.decided else "not-decided")
+    return status, {"point_level": res.point_level,
+                    "predicted_multiplicity": res.predicted_multiplicity,
+                    "engine_multiplicity": res.engine_multiplicity, "agree": res.agree}, \
+        res.to_json()
+
+
+def _linkage(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dict, dict]:
+    from pipeline.api import kinematic_analysis
+
+    res = kinematic_analysis(model, timeout=timeout)
+    evidence = res.to_json()
+    return res.status, {k: evidence.get(k) for k in ("delta_diff", "delta_loc", "shaky_order",
+                                                     "kappa")}, evidence
+
+
+RUNNERS = {"order": _order, "infinitesimal": _infinitesimal, "shakiness": _shakiness,
+           "linkage": _linkage}
+
+
+def run_case(case: Case, analysis: Analysis, timeout: float) -> dict[str, Any]:
+    """The row of the store for ``case`` under ``analysis`` (keys as
+    :data:`pipeline.batch.store.COLUMNS` minus the bookkeeping ones)."""
+    import socket
+
+    from pipeline import __version__
+    from pipeline.api import from_dict
+
+    started = time.perf_counter()
+    row: dict[str, Any] = {"case_id": case.case_id, "analysis": analysis.key,
+                           "input_hash": case.input_hash(analysis, timeout),
+                           "flexion_version": __version__, "cas_versions": [], "answer": {},
+                           "evidence": None, "error": "", "worker": socket.gethostname()}
+    try:
+        model = from_dict(case.data, case.case_id)
+        status, answer, evidence = RUNNERS[analysis.kind](model, analysis, timeout)
+        row.update(status=status, answer=answer, evidence=evidence,
+                   cas_versions=sorted(_backends(evidence)))
+    except DefinitionError as e:
+        row.update(status="bad-input", error=str(e))
+    except CasError as e:
+        row.update(status="cas-error", error=str(e))
+    except Exception as e:  # noqa: BLE001 - the batch goes on; the row keeps the traceback
+        row.update(status="error", error=f"{type(e).__name__}: {e}\n{traceback.format_exc(limit=8)}")
+    row["seconds"] = time.perf_counter() - started
+    return row

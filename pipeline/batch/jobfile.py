@@ -1,0 +1,228 @@
+"""Job files of ``flexion batch``: which definitions (paths, globs, sweeps of perturbed
+copies of a template) and which analyses, with their time limit.
+
+A job file (TOML)::
+
+    name = "perturbed flat triangles"
+    timeout = 60                           # seconds, per case and analysis
+
+    [[analyses]]
+    kind = "order"                         # order | infinitesimal | shakiness | linkage
+    methods = ["local", "dual"]            # for kind = "order" (default ["local"])
+
+    [inputs]
+    files = ["../data/frameworks/*.toml"]  # paths and globs, relative to the job file
+
+    [[sweeps]]
+    template = "../data/frameworks/flat_triangle.toml"
+    copies = 500
+    seed = 1
+    perturb = "1/100"                      # each coordinate moves by at most this
+    points = ["B"]                         # which points move (default: every free point)
+
+A sweep's copy k adds to each moved coordinate an independent random rational in
+[-perturb, perturb] with denominator 1000 * den(perturb), drawn from ``random.Random`` seeded
+with (seed, k): the same job gives the same cases on every machine.  A bar's length is read
+from the configuration, so each copy is a new configuration of the same graph; a copy that
+violates the template's guidance equations is recorded as bad input, and the batch goes on.
+``flexion batch DIR`` is the job "every ``*.toml`` under DIR, kind order, method local".
+"""
+
+from __future__ import annotations
+
+import copy
+import glob
+import hashlib
+import json
+import random
+from dataclasses import dataclass
+from fractions import Fraction
+from pathlib import Path
+from typing import Any
+
+from pipeline.errors import DefinitionError
+from pipeline.io.values import read_toml
+
+KINDS = ("order", "infinitesimal", "shakiness", "linkage")
+TOP_KEYS = {"name", "timeout", "analyses", "inputs", "sweeps", "description"}
+MAX_COPIES = 1_000_000
+DEFAULT_TIMEOUT = 120.0
+
+
+@dataclass(frozen=True)
+class Analysis:
+    """One analysis of every case: ``kind`` and, for ``order``, its methods."""
+
+    kind: str
+    methods: tuple[str, ...] = ()
+
+    @property
+    def key(self) -> str:
+        """The analysis column of the store: ``order[local,dual]``, ``infinitesimal``."""
+        return f"{self.kind}[{','.join(self.methods)}]" if self.methods else self.kind
+
+
+@dataclass(frozen=True)
+class Case:
+    """One definition to analyse: ``data`` is what its TOML file parses to (a sweep's copy
+    already perturbed), ``case_id`` names it in the store (``path`` or ``path#k``)."""
+
+    case_id: str
+    data: dict[str, Any]
+
+    def input_hash(self, analysis: Analysis, timeout: float) -> str:
+        """SHA-256 of the case data, the analysis and the time limit: a row of the store is
+        reused by ``--resume`` only for the same question."""
+        text = json.dumps([self.data, analysis.kind, list(analysis.methods), timeout],
+                          sort_keys=True, default=str)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+
+@dataclass(frozen=True)
+class Job:
+    """A parsed job: its name, the cases, the analyses and the time limit per analysis."""
+
+    file: str
+    name: str
+    cases: tuple[Case, ...]
+    analyses: tuple[Analysis, ...]
+    timeout: float
+
+
+def _fail(file: str, field: str, problem: str) -> DefinitionError:
+    return DefinitionError(file, field, problem)
+
+
+def _analyses(file: str, raw: Any) -> tuple[Analysis, ...]:
+    from pipeline.methods.registry import METHODS
+
+    if raw is None:
+        return (Analysis("order", ("local",)),)
+    if not isinstance(raw, list) or not raw:
+        raise _fail(file, "analyses", "must be a non-empty list of tables [[analyses]]")
+    out = []
+    for i, a in enumerate(raw):
+        where = f"analyses[{i}]"
+        if not isinstance(a, dict) or a.get("kind") not in KINDS:
+            raise _fail(file, f"{where}.kind", f"must be one of {', '.join(KINDS)}")
+        unknown = set(a) - {"kind", "methods"}
+        if unknown:
+            raise _fail(file, where, f"unknown key {sorted(unknown)[0]!r}")
+        methods: tuple[str, ...] = ()
+        if a["kind"] == "order":
+            m = a.get("methods", ["local"])
+            if not isinstance(m, list) or not m or any(x not in METHODS for x in m):
+                raise _fail(file, f"{where}.methods",
+                            f"must be a non-empty list of methods from {', '.join(METHODS)}")
+            methods = tuple(m)
+        elif "methods" in a:
+            raise _fail(file, f"{where}.methods", "only kind 'order' takes methods")
+        out.append(Analysis(a["kind"], methods))
+    return tuple(out)
+
+
+def _files(file: str, base: Path, raw: Any) -> list[Case]:
+    if raw is None:
+        return []
+    if not isinstance(raw, dict) or set(raw) - {"files"}:
+        raise _fail(file, "inputs", "must be a table with the key 'files'")
+    patterns = raw.get("files", [])
+    if not isinstance(patterns, list) or not all(isinstance(p, str) for p in patterns):
+        raise _fail(file, "inputs.files", "must be a list of paths or globs (strings)")
+    cases = []
+    for i, pattern in enumerate(patterns):
+        full = pattern if Path(pattern).is_absolute() else str(base / pattern)
+        found = sorted(glob.glob(full, recursive=True))
+        if not found:
+            raise _fail(file, f"inputs.files[{i}]", f"{pattern!r} matches no file")
+        cases += [Case(p, read_toml(p)) for p in found]
+    return cases
+
+
+def _fraction(file: str, where: str, value: Any) -> Fraction:
+    try:
+        f = Fraction(str(value)) if isinstance(value, (int, str)) else None
+    except (ValueError, ZeroDivisionError):
+        f = None
+    if f is None or f < 0:
+        raise _fail(file, where, "must be a non-negative exact number such as \"1/100\"")
+    return f
+
+
+def _sweep(file: str, base: Path, i: int, raw: Any) -> list[Case]:
+    where = f"sweeps[{i}]"
+    if not isinstance(raw, dict):
+        raise _fail(file, where, "must be a table [[sweeps]]")
+    unknown = set(raw) - {"template", "copies", "seed", "perturb", "points"}
+    if unknown:
+        raise _fail(file, where, f"unknown key {sorted(unknown)[0]!r}")
+    template = raw.get("template")
+    if not isinstance(template, str):
+        raise _fail(file, f"{where}.template", "must be the path of a framework file")
+    path = template if Path(template).is_absolute() else str(base / template)
+    if not Path(path).is_file():
+        raise _fail(file, f"{where}.template", f"{template!r} is not a file")
+    data = read_toml(path)
+    copies, seed = raw.get("copies"), raw.get("seed", 0)
+    if isinstance(copies, bool) or not isinstance(copies, int) or not 1 <= copies <= MAX_COPIES:
+        raise _fail(file, f"{where}.copies", f"must be an integer from 1 to {MAX_COPIES}")
+    if isinstance(seed, bool) or not isinstance(seed, int):
+        raise _fail(file, f"{where}.seed", "must be an integer")
+    perturb = _fraction(file, f"{where}.perturb", raw.get("perturb", "0"))
+    points = data.get("points")
+    if not isinstance(points, dict):
+        raise _fail(file, f"{where}.template", "must be a framework file (a [points] table)")
+    pinned = set(data.get("pinned") or [])
+    moved = raw.get("points", [p for p in points if p not in pinned])
+    if not isinstance(moved, list) or any(p not in points for p in moved):
+        raise _fail(file, f"{where}.points", "must be a list of point names of the template")
+    den = 1000 * perturb.denominator
+    steps = int(perturb * den)
+    cases = []
+    for k in range(copies):
+        rng = random.Random(f"{seed}:{k}")
+        copy_data = copy.deepcopy(data)
+        for p in moved:
+            copy_data["points"][p] = [str(Fraction(str(x)) + Fraction(rng.randint(-steps, steps),
+                                                                      den))
+                                      for x in data["points"][p]]
+        copy_data["name"] = f"{data.get('name', template)} (copy {k} of sweep {i})"
+        copy_data.pop("expect", None)  # a published value is about the template itself
+        cases.append(Case(f"{template}#{k}", copy_data))
+    return cases
+
+
+def read_job(path: str | Path) -> Job:
+    """The job in a job file (module docstring); bad input raises
+    :class:`~pipeline.errors.DefinitionError` naming the file, the field and the problem."""
+    file = str(path)
+    data = read_toml(path)
+    unknown = set(data) - TOP_KEYS
+    if unknown:
+        raise _fail(file, sorted(unknown)[0], f"unknown key (allowed: {', '.join(sorted(TOP_KEYS))})")
+    timeout = data.get("timeout", DEFAULT_TIMEOUT)
+    if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not 0 < timeout <= 7 * 24 * 3600:
+        raise _fail(file, "timeout", "must be a number of seconds, positive and at most a week")
+    base = Path(file).resolve().parent
+    cases = _files(file, base, data.get("inputs"))
+    sweeps = data.get("sweeps", [])
+    if not isinstance(sweeps, list):
+        raise _fail(file, "sweeps", "must be a list of tables [[sweeps]]")
+    for i, s in enumerate(sweeps):
+        cases += _sweep(file, base, i, s)
+    if not cases:
+        raise _fail(file, "inputs", "the job names no definition (give inputs.files or sweeps)")
+    ids = [c.case_id for c in cases]
+    if len(set(ids)) != len(ids):
+        raise _fail(file, "inputs", "a definition is named twice")
+    return Job(file, str(data.get("name", Path(file).stem)), tuple(cases),
+               _analyses(file, data.get("analyses")), float(timeout))
+
+
+def directory_job(directory: str | Path, timeout: float = DEFAULT_TIMEOUT) -> Job:
+    """``flexion batch DIR``: every ``*.toml`` under DIR, analysis order with method local."""
+    found = sorted(str(p) for p in Path(directory).rglob("*.toml"))
+    if not found:
+        raise _fail(str(directory), "", "holds no .toml definition file")
+    return Job(str(directory), Path(directory).name, tuple(Case(p, read_toml(p)) for p in found),
+               (Analysis("order", ("local",)),), float(timeout))

@@ -1,0 +1,143 @@
+"""Running a job: every (case, analysis) not yet in the store goes to a Dask cluster (a
+``LocalCluster`` of single-threaded worker processes by default, a real one with
+``scheduler``), each result into the store as soon as it arrives, with progress.
+
+The same code path serves both: only how the ``Client`` is made differs.  A worker that
+dies (a CAS that took its process down) is retried by Dask on another worker, then recorded
+as an error row; the batch goes on.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import time
+from collections import Counter
+from dataclasses import dataclass, field
+from typing import Any
+
+from pipeline.batch.analyses import run_case
+from pipeline.batch.jobfile import Analysis, Case, Job
+from pipeline.batch.progress import BatchProgress
+from pipeline.batch.store import ResultStore
+
+SCHEMA = "flexion-batch/1"
+FAILED = {"bad-input", "cas-error", "error"}
+
+
+@dataclass
+class BatchSummary:
+    """What one run did: ``done`` rows computed now, ``skipped`` found in the store
+    (``--resume``), ``by_status`` the statuses of the rows computed now."""
+
+    job: str
+    store: str
+    cases: int
+    analyses: list[str]
+    done: int = 0
+    skipped: int = 0
+    by_status: dict[str, int] = field(default_factory=dict)
+    workers: int | None = None
+    scheduler: str | None = None
+    seconds: float = 0.0
+
+    @property
+    def failed(self) -> int:
+        return sum(n for s, n in self.by_status.items() if s in FAILED)
+
+    def to_json(self) -> dict[str, Any]:
+        from pipeline import __version__
+
+        return {"schema": SCHEMA, "version": __version__, "job": self.job, "store": self.store,
+                "cases": self.cases, "analyses": self.analyses, "done": self.done,
+                "skipped": self.skipped, "failed": self.failed, "by_status": self.by_status,
+                "workers": self.workers, "scheduler": self.scheduler,
+                "seconds": round(self.seconds, 3),
+                "cases_per_second": (round(self.done / self.seconds, 3)
+                                     if self.seconds > 0 and self.done else None)}
+
+
+def pending_tasks(job: Job, store: ResultStore, resume: bool
+                  ) -> tuple[list[tuple[Case, Analysis]], int]:
+    """The (case, analysis) pairs to compute, and how many the store already holds with the
+    same input hash (skipped when resuming)."""
+    done = store.done_hashes() if resume else {}
+    todo, skipped = [], 0
+    for case in job.cases:
+        for analysis in job.analyses:
+            if done.get((case.case_id, analysis.key)) == case.input_hash(analysis, job.timeout):
+                skipped += 1
+            else:
+                todo.append((case, analysis))
+    return todo, skipped
+
+
+def default_workers() -> int:
+    """One worker per core (each runs one CAS at a time)."""
+    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity")
+               else os.cpu_count() or 1)
+
+
+def _client(workers: int, scheduler: str | None):
+    from distributed import Client, LocalCluster
+
+    if scheduler:
+        return Client(scheduler), None
+    cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
+                           dashboard_address=None, silence_logs=logging.ERROR)
+    return Client(cluster), cluster
+
+
+def _lost_row(case: Case, analysis: Analysis, timeout: float, error: BaseException) -> dict:
+    from pipeline import __version__
+
+    return {"case_id": case.case_id, "analysis": analysis.key,
+            "input_hash": case.input_hash(analysis, timeout), "flexion_version": __version__,
+            "cas_versions": [], "status": "error", "answer": {}, "evidence": None,
+            "seconds": 0.0, "error": f"the worker was lost ({type(error).__name__}: {error})",
+            "worker": ""}
+
+
+def run_batch(job: Job, store: ResultStore, workers: int | None = None,
+              scheduler: str | None = None, resume: bool = False,
+              progress: BatchProgress | None = None) -> BatchSummary:
+    """Compute what is missing from ``store`` (module docstring) and return the summary."""
+    from distributed import as_completed
+
+    started = time.perf_counter()
+    todo, skipped = pending_tasks(job, store, resume)
+    if workers is None and scheduler is None:
+        workers = default_workers()
+    summary = BatchSummary(job.file, str(store.path), len(job.cases),
+                           [a.key for a in job.analyses], skipped=skipped, workers=workers,
+                           scheduler=scheduler)
+    run_id = store.start_run(job.file, workers, scheduler, len(job.cases))
+    progress = progress or BatchProgress("quiet")
+    counts: Counter[str] = Counter()
+    progress.start(len(todo), skipped)
+    if todo:
+        client, cluster = _client(workers or 1, scheduler)
+        try:
+            futures = {}
+            for case, analysis in todo:
+                fut = client.submit(run_case, case, analysis, job.timeout, pure=False)
+                futures[fut] = (case, analysis)
+            for fut in as_completed(futures):
+                case, analysis = futures.pop(fut)
+                try:
+                    row = fut.result()
+                except Exception as e:  # noqa: BLE001 - KilledWorker and the like
+                    row = _lost_row(case, analysis, job.timeout, e)
+                store.put(row)
+                counts[row["status"]] += 1
+                progress.advance(row, row["status"] in FAILED)
+        finally:
+            client.close()
+            if cluster is not None:
+                cluster.close()
+    progress.stop()
+    summary.done = sum(counts.values())
+    summary.by_status = dict(sorted(counts.items()))
+    summary.seconds = time.perf_counter() - started
+    store.finish_run(run_id, summary.done, skipped, summary.failed)
+    return summary

@@ -1,0 +1,192 @@
+"""``flexion batch``: job files, the SQLite store, a LocalCluster with two workers, resume
+after a kill, progress lines.
+
+Expected values: the multiplicity of a perturbed flat triangle is 2 exactly when B stays on
+the line through A and C (the flat triangle, seed 001's Leonardo structure for mu = 1) and
+1 otherwise (a proper triangle is infinitesimally rigid); the test computes which copies are
+flat from the coordinates the job drew.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import textwrap
+import time
+from fractions import Fraction
+
+import pytest
+
+from pipeline.batch.jobfile import read_job
+from pipeline.batch.progress import BatchProgress
+from pipeline.batch.run import run_batch
+from pipeline.batch.store import CONTENT_COLUMNS, ResultStore
+from tests.conftest import REPO, needs_singular, validate_json
+
+FLAT = REPO / "data" / "frameworks" / "flat_triangle.toml"
+
+
+def _job(tmp_path, copies: int, methods: str = '"local", "dual"', extra: str = "") -> str:
+    path = tmp_path / "job.toml"
+    path.write_text(textwrap.dedent(f"""
+        name = "perturbed flat triangles"
+        timeout = 60
+        [[analyses]]
+        kind = "order"
+        methods = [{methods}]
+        [inputs]
+        files = ["{FLAT}"]
+        [[sweeps]]
+        template = "{FLAT}"
+        copies = {copies}
+        seed = 7
+        perturb = "1/100"
+        points = ["B"]
+        """) + extra)
+    return str(path)
+
+
+def _flat(data) -> bool:
+    (ax, ay), (bx, by), (cx, cy) = ([Fraction(str(v)) for v in data["points"][p]] for p in "ABC")
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax) == 0
+
+
+def test_sweep_copies_are_reproducible_and_move_only_the_named_points(tmp_path):
+    job = read_job(_job(tmp_path, 30))
+    again = read_job(_job(tmp_path, 30))
+    assert [c.data for c in job.cases] == [c.data for c in again.cases]
+    assert len(job.cases) == 31 and job.cases[0].case_id == str(FLAT)
+    for case in job.cases[1:]:
+        assert case.data["points"]["A"] == [-1, 0] and case.data["points"]["C"] == [1, 0]
+        assert all(abs(Fraction(x)) <= Fraction(1, 100) for x in case.data["points"]["B"])
+        assert "expect" not in case.data
+
+
+@pytest.mark.parametrize("text, field", [
+    ('[[analyses]]\nkind = "ordr"\n[inputs]\nfiles = ["{flat}"]', "analyses[0].kind"),
+    ('[[analyses]]\nkind = "order"\nmethods = ["fast"]\n[inputs]\nfiles = ["{flat}"]',
+     "analyses[0].methods"),
+    ('[inputs]\nfiles = ["nothing/*.toml"]', "inputs.files[0]"),
+    ('[[sweeps]]\ntemplate = "{flat}"\ncopies = 0', "sweeps[0].copies"),
+    ('[[sweeps]]\ntemplate = "{flat}"\ncopies = 2\nperturb = 0.01', "sweeps[0].perturb"),
+    ('[[sweeps]]\ntemplate = "{flat}"\ncopies = 2\npoints = ["Z"]', "sweeps[0].points"),
+    ('timeout = -1\n[inputs]\nfiles = ["{flat}"]', "timeout"),
+    ('colour = 1\n[inputs]\nfiles = ["{flat}"]', "colour"),
+])
+def test_bad_job_file_one_message_and_status_2(tmp_path, run_cli, text, field):
+    path = tmp_path / "bad.toml"
+    path.write_text(text.format(flat=FLAT))
+    code, _, err = run_cli("batch", path, "--out", tmp_path / "out")
+    assert code == 2
+    assert err.count("\n") == 1 and f"{path}: {field}:" in err
+
+
+@needs_singular
+def test_local_cluster_with_two_workers_and_the_store(tmp_path):
+    job = read_job(_job(tmp_path, 12))
+    with ResultStore(tmp_path / "out" / "results.sqlite") as store:
+        summary = run_batch(job, store, workers=2)
+        rows = {r["case_id"]: r for r in store.rows()}
+    assert summary.done == 13 and summary.failed == 0 and summary.workers == 2
+    validate_json(summary.to_json(), "batch")
+    by_id = {c.case_id: c for c in job.cases}
+    for case_id, row in rows.items():
+        expected = 2 if _flat(by_id[case_id].data) else 1
+        assert row["status"] == "ok" and row["answer"]["multiplicity"] == expected
+        assert row["input_hash"] == by_id[case_id].input_hash(job.analyses[0], job.timeout)
+        assert any(v.startswith("Singular") for v in row["cas_versions"])
+        validate_json(row["evidence"], "order")
+    assert rows[str(FLAT)]["answer"]["multiplicity"] == 2
+
+
+@needs_singular
+def test_bad_case_is_recorded_and_the_batch_goes_on(tmp_path, write_toml):
+    broken = write_toml("""
+        name = "guided point off its line"
+        dimension = 2
+        bars = [["A", "B"]]
+        equations = ["y_B - 1"]
+        [points]
+        A = [0, 0]
+        B = [1, 0]
+        """, "broken.toml")
+    path = tmp_path / "job.toml"
+    path.write_text(f'[inputs]\nfiles = ["{broken}", "{FLAT}"]\n')
+    with ResultStore(tmp_path / "out.sqlite") as store:
+        summary = run_batch(read_job(path), store, workers=1)
+        statuses = {r["case_id"]: (r["status"], r["error"]) for r in store.rows()}
+    assert summary.done == 2 and summary.failed == 1
+    status, error = statuses[str(broken)]
+    assert status == "bad-input" and "equations[0]" in error
+    assert statuses[str(FLAT)][0] == "ok"
+
+
+def _contents(path) -> list[tuple]:
+    db = sqlite3.connect(str(path))
+    try:
+        return db.execute(f"SELECT {', '.join(CONTENT_COLUMNS)} FROM results "
+                          "ORDER BY case_id, analysis").fetchall()
+    finally:
+        db.close()
+
+
+@needs_singular
+def test_killed_halfway_and_resumed_equals_an_uninterrupted_run(tmp_path):
+    job = _job(tmp_path, 80, '"local", "dual", "global"')
+    whole = tmp_path / "whole"
+    cli = [sys.executable, "-m", "pipeline", "batch", job, "--workers", "2", "-q"]
+    subprocess.run(cli + ["--out", str(whole)], check=True, cwd=REPO, timeout=600)
+    part = tmp_path / "part"
+    proc = subprocess.Popen(cli + ["--out", str(part)], cwd=REPO, start_new_session=True)
+    store = part / "results.sqlite"
+    deadline = time.monotonic() + 300
+    killed_at = 0
+    while time.monotonic() < deadline and proc.poll() is None:
+        if store.exists():
+            killed_at = len(_contents(store))
+            if killed_at >= 10:
+                os.killpg(proc.pid, signal.SIGKILL)
+                break
+        time.sleep(0.02)
+    proc.wait(timeout=60)
+    assert 10 <= killed_at < 81, f"the run was not interrupted halfway ({killed_at} rows)"
+    assert len(_contents(store)) < 81
+    subprocess.run(cli + ["--out", str(part), "--resume"], check=True, cwd=REPO, timeout=600)
+    assert _contents(store) == _contents(whole / "results.sqlite")
+    assert len(_contents(store)) == 81
+
+
+@needs_singular
+def test_command_refuses_a_used_store_and_prints_lines_and_json(tmp_path, run_cli):
+    job = _job(tmp_path, 2)
+    out = tmp_path / "out"
+    code, stdout, err = run_cli("batch", job, "--workers", "1", "--out", out, "--json")
+    assert code == 0
+    summary = json.loads(stdout)
+    validate_json(summary, "batch")
+    assert summary["done"] == 3 and summary["skipped"] == 0
+    assert err.startswith("batch: 3 to compute, 0 already in the store")
+    assert sum(line.startswith("[") for line in err.splitlines()) == 3  # one per case
+    code, _, err = run_cli("batch", job, "--out", out)
+    assert code == 2 and "--resume" in err
+    code, stdout, _ = run_cli("batch", job, "--out", out, "--resume", "--json", "-q")
+    assert code == 0 and json.loads(stdout)["skipped"] == 3
+
+
+def test_progress_lines_and_estimate():
+    import io
+
+    stream = io.StringIO()
+    p = BatchProgress("lines", stream)
+    p.start(4, 1)
+    p.advance({"case_id": "a", "analysis": "order[local]", "status": "ok", "seconds": 0.5}, False)
+    p.advance({"case_id": "b", "analysis": "order[local]", "status": "error", "seconds": 0.1},
+              True)
+    lines = stream.getvalue().splitlines()
+    assert lines[0] == "batch: 4 to compute, 1 already in the store"
+    assert lines[2].startswith("[2/4] b order[local]: error (0.10 s); failed 1")
+    assert p.eta() is not None and p.eta() >= 0
