@@ -86,13 +86,17 @@ class Poly:
     def __pow__(self, k: int) -> "Poly":
         if not isinstance(k, int) or k < 0:
             raise ValueError("exponent must be a non-negative integer")
-        result, base = Poly.const(self.nvars, 1), self
-        while k:
+        if k == 0:
+            return Poly.const(self.nvars, 1)
+        result: Poly | None = None
+        base = self
+        while True:  # square-and-multiply without the final squaring or a product with 1
             if k & 1:
-                result = result * base
-            base = base * base
+                result = base if result is None else result * base
             k >>= 1
-        return result
+            if not k:
+                return result
+            base = base * base
 
     def scale(self, c: Number) -> "Poly":
         return Poly(self.nvars, {e: c * v for e, v in self.terms.items()})

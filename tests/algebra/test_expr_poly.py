@@ -56,6 +56,14 @@ def test_ring_operations_agree_with_sympy():
         assert sympy.expand(got - expected) == 0
 
 
+def test_powers_agree_with_sympy():
+    rng = random.Random(2)
+    syms = sympy.symbols("v0:3")
+    for k in range(8):
+        p = _random_poly(rng, 3)
+        assert sympy.expand(_to_sympy(p ** k, syms) - _to_sympy(p, syms) ** k) == 0
+
+
 def test_reduction_modulo_minpoly_agrees_with_sympy_rem():
     a = sympy.Symbol("a")
     mp = [Fraction(-3), Fraction(0), Fraction(2), Fraction(0), Fraction(1)]  # a^4 + 2a^2 - 3
