@@ -34,6 +34,7 @@ import copy
 import glob
 import hashlib
 import json
+import os
 import random
 from dataclasses import dataclass
 from fractions import Fraction
@@ -121,6 +122,12 @@ def _analyses(file: str, raw: Any) -> tuple[Analysis, ...]:
     return tuple(out)
 
 
+def _case_id(path: str, base: Path) -> str:
+    """A definition's name in the store: its path relative to the job file's folder (as the
+    job names it, so that a moved checkout resumes the same store), normalised."""
+    return os.path.normpath(os.path.relpath(path, base))
+
+
 def _files(file: str, base: Path, raw: Any) -> list[Case]:
     if raw is None:
         return []
@@ -135,7 +142,7 @@ def _files(file: str, base: Path, raw: Any) -> list[Case]:
         found = sorted(glob.glob(full, recursive=True))
         if not found:
             raise _fail(file, f"inputs.files[{i}]", f"{pattern!r} matches no file")
-        cases += [Case(p, read_toml(p)) for p in found]
+        cases += [Case(_case_id(p, base), read_toml(p)) for p in found]
     return cases
 
 
@@ -188,7 +195,7 @@ def _sweep(file: str, base: Path, i: int, raw: Any) -> list[Case]:
                                       for x in data["points"][p]]
         copy_data["name"] = f"{data.get('name', template)} (copy {k} of sweep {i})"
         copy_data.pop("expect", None)  # a published value is about the template itself
-        cases.append(Case(f"{template}#{k}", copy_data))
+        cases.append(Case(f"{_case_id(path, base)}#{k}", copy_data))
     return cases
 
 

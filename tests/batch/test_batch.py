@@ -59,7 +59,7 @@ def test_sweep_copies_are_reproducible_and_move_only_the_named_points(tmp_path):
     job = read_job(_job(tmp_path, 30))
     again = read_job(_job(tmp_path, 30))
     assert [c.data for c in job.cases] == [c.data for c in again.cases]
-    assert len(job.cases) == 31 and job.cases[0].case_id == str(FLAT)
+    assert len(job.cases) == 31 and job.cases[0].case_id == os.path.relpath(FLAT, tmp_path)
     for case in job.cases[1:]:
         assert case.data["points"]["A"] == [-1, 0] and case.data["points"]["C"] == [1, 0]
         assert all(abs(Fraction(x)) <= Fraction(1, 100) for x in case.data["points"]["B"])
@@ -100,7 +100,7 @@ def test_local_cluster_with_two_workers_and_the_store(tmp_path):
         assert row["input_hash"] == by_id[case_id].input_hash(job.analyses[0], job.timeout)
         assert any(v.startswith("Singular") for v in row["cas_versions"])
         validate_json(row["evidence"], "order")
-    assert rows[str(FLAT)]["answer"]["multiplicity"] == 2
+    assert rows[os.path.relpath(FLAT, tmp_path)]["answer"]["multiplicity"] == 2
 
 
 @needs_singular
@@ -120,9 +120,9 @@ def test_bad_case_is_recorded_and_the_batch_goes_on(tmp_path, write_toml):
         summary = run_batch(read_job(path), store, workers=1)
         statuses = {r["case_id"]: (r["status"], r["error"]) for r in store.rows()}
     assert summary.done == 2 and summary.failed == 1
-    status, error = statuses[str(broken)]
+    status, error = statuses["broken.toml"]
     assert status == "bad-input" and "equations[0]" in error
-    assert statuses[str(FLAT)][0] == "ok"
+    assert statuses[os.path.relpath(FLAT, tmp_path)][0] == "ok"
 
 
 def _contents(path) -> list[tuple]:
@@ -146,11 +146,13 @@ def test_killed_halfway_and_resumed_equals_an_uninterrupted_run(tmp_path):
     deadline = time.monotonic() + 300
     killed_at = 0
     while time.monotonic() < deadline and proc.poll() is None:
-        if store.exists():
-            killed_at = len(_contents(store))
-            if killed_at >= 10:
-                os.killpg(proc.pid, signal.SIGKILL)
-                break
+        try:
+            killed_at = len(_contents(store)) if store.exists() else 0
+        except sqlite3.OperationalError:  # the file exists, its tables not yet
+            killed_at = 0
+        if killed_at >= 10:
+            os.killpg(proc.pid, signal.SIGKILL)
+            break
         time.sleep(0.02)
     proc.wait(timeout=60)
     assert 10 <= killed_at < 81, f"the run was not interrupted halfway ({killed_at} rows)"
