@@ -2,6 +2,10 @@
 # Install what the flexion pipeline needs, and nothing twice.
 #
 #   scripts/setup.sh            Debian packages (if missing) + .venv (if missing or stale)
+#   scripts/setup.sh --debian   only the Debian packages (the Dockerfile's first layer)
+#   scripts/setup.sh --deps     the Debian packages and .venv with the dependencies of
+#                               pyproject.toml, without the package (the second layer: the
+#                               code can change without reinstalling them)
 #
 # Debian packages: the CAS back-ends and their Python glue (docs/backends.md).
 # The virtual environment .venv at the repository root holds the package (editable) and
@@ -24,6 +28,9 @@ if [ ${#missing[@]} -gt 0 ]; then
     DEBIAN_FRONTEND=noninteractive "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 fi
 
+mode=${1:-all}
+[ "$mode" = "--debian" ] && exit 0
+
 python=${PYTHON:-python3}
 stamp=.venv/.flexion-setup-stamp
 want=$(cat pyproject.toml | sha256sum | cut -d' ' -f1)
@@ -32,8 +39,13 @@ if [ ! -x .venv/bin/python ] || [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wa
     rm -rf .venv
     "$python" -m venv .venv
     .venv/bin/pip install -q --upgrade pip >&2
-    .venv/bin/pip install -q -e ".[test]" >&2
+    # the dependencies and test extras listed in pyproject.toml, then the package alone
+    mapfile -t deps < <(.venv/bin/python -c 'import tomllib; p = tomllib.load(open("pyproject.toml", "rb"))["project"]; print("\n".join(p["dependencies"] + p["optional-dependencies"]["test"]))')
+    .venv/bin/pip install -q "${deps[@]}" >&2
     echo "$want" > "$stamp"
+fi
+if [ "$mode" != "--deps" ] && [ ! -x .venv/bin/flexion ]; then
+    .venv/bin/pip install -q --no-deps -e . >&2
 fi
 
 # phcpy is not on PyPI for us: Debian's package (built for python3.11) is made visible to the
