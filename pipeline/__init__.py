@@ -19,6 +19,7 @@ The public API (``docs/architecture.md``; the README has a worked example):
   sequence, Gáspár–Tarnai), and :func:`compare_definitions`: every definition side by side;
 - :func:`framework_shakiness`: the shakiness variety of a framework with symbolic
   coordinates, the levels V_2, V_3, ... of seed 001, and where X lies on them;
+- :func:`draw_framework`: a picture of a framework at X with its infinitesimal flexes;
 - :func:`from_pyrigi` and :func:`to_pyrigi`: frameworks to and from PyRigi, when installed;
 - :func:`polynomial_system`: the exact polynomial system the methods receive.
 
@@ -42,6 +43,7 @@ _API = {
     "infinitesimal_rigidity": "pipeline.api", "classical_flexes": "pipeline.api",
     "compare_definitions": "pipeline.api", "framework_shakiness": "pipeline.api",
     "ShakinessResult": "pipeline.shakiness.framework_levels",
+    "draw_framework": "pipeline.reports.drawing",
     "from_pyrigi": "pipeline.pyrigi_bridge", "to_pyrigi": "pipeline.pyrigi_bridge",
     "InfinitesimalResult": "pipeline.rigidity.analysis",
     "DefinitionError": "pipeline.errors",

@@ -114,6 +114,15 @@ def _parser() -> argparse.ArgumentParser:
                      help="wall-clock limit per file for the Singular run and for the local "
                           "method, each, in seconds (default 120)")
 
+    dr = sub.add_parser("draw", help="a picture of the framework at X (points, bars, pinned and "
+                                     "derived points, guidance curves) with its infinitesimal "
+                                     "flexes as arrows")
+    dr.add_argument("file", metavar="FILE", help="framework definition file (TOML)")
+    dr.add_argument("-o", "--output", default=None, metavar="OUT",
+                    help="the picture: .svg, .png or .pdf (default: FILE's name with .svg)")
+    dr.add_argument("--no-flexes", action="store_true", help="do not draw the flexes")
+    dr.add_argument("--json", action="store_true", help="print what was drawn as JSON")
+
     bt = sub.add_parser("batch", help="run a job file (definitions, sweeps, analyses) or every "
                                       "definition under a folder, in parallel on Dask, into an "
                                       "SQLite store that --resume continues")
@@ -221,7 +230,8 @@ def main(argv: list[str] | None = None) -> int:
 def _command(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     try:
-        checked_timeout(args.timeout)
+        if args.command != "draw":  # the only command without a CAS, hence without --timeout
+            checked_timeout(args.timeout)
         if args.command == "linkage":
             checked_order(args.order)
         if args.command in ("classical", "compare"):
@@ -249,6 +259,8 @@ def _command(argv: list[str] | None) -> int:
         return _shakiness(args)
     if args.command == "batch":
         return _batch(args)
+    if args.command == "draw":
+        return _draw(args)
     methods = METHOD_CHOICES[args.method]
     if args.command == "order":
         return _order(args.files, methods, args.timeout, args.json, args.model)
@@ -352,6 +364,37 @@ def _shakiness(args: argparse.Namespace) -> int:
     if any(r.agree is False for r in results):
         return 1
     return 0 if all(r.decided for r in results) else 3
+
+
+def _draw(args: argparse.Namespace) -> int:
+    from pipeline.reports.drawing import FORMATS, draw_framework
+
+    output = Path(args.output) if args.output else Path(Path(args.file).stem + ".svg")
+    if output.suffix.lower() not in FORMATS:
+        print(f"flexion: --output: the picture's suffix must be one of {', '.join(FORMATS)}, "
+              f"got {output.suffix or 'none'!r}", file=sys.stderr)
+        return 2
+
+    def validate(model: Any) -> Any:
+        if not isinstance(model, Framework):
+            raise DefinitionError(model.file, "points", "flexion draw needs a framework file "
+                                  "(points and bars)")
+        return None
+
+    results = _each_file([args.file], validate,
+                         lambda m, _: draw_framework(m, output, not args.no_flexes))
+    if results is None:
+        return 2
+    info = results[0]
+    if args.json:
+        print(json.dumps(info.to_json()))
+    else:
+        flexes = (f"; {info.flexes} nontrivial flexes, {info.flexes_drawn} drawn"
+                  if not args.no_flexes else "")
+        print(f"{info.output}: {len(info.points)} points, {info.bars} bars{flexes}"
+              + (f"; guidance not drawn: {', '.join(info.guidance_not_drawn)}"
+                 if info.guidance_not_drawn else ""))
+    return 0
 
 
 def _batch(args: argparse.Namespace) -> int:

@@ -1,0 +1,47 @@
+"""``flexion draw``: the picture holds what the framework has.  Expected counts come from the
+frameworks themselves: the flat triangle has one nontrivial flex (the middle point moves off
+the line: 6 coordinates - 3 trivial motions - rank 2), the cube 24 - 6 - 12 = 6 (12 independent
+bars), the guided cusp point one (R(X) has rank 1 on 2 coordinates)."""
+
+from __future__ import annotations
+
+import json
+
+from tests.conftest import REPO, validate_json
+
+FRAMEWORKS = REPO / "data" / "frameworks"
+
+
+def test_flat_triangle_svg_has_its_labels_and_flex(tmp_path, run_cli):
+    out = tmp_path / "flat.svg"
+    code, stdout, _ = run_cli("draw", FRAMEWORKS / "flat_triangle.toml", "-o", out, "--json")
+    assert code == 0
+    info = json.loads(stdout)
+    validate_json(info, "draw")
+    assert (info["flexes"], info["flexes_drawn"], info["bars"]) == (1, 1, 3)
+    svg = out.read_text()
+    assert svg.lstrip().startswith("<?xml") and "<svg" in svg
+    for label in (">A<", ">B<", ">C<", "infinitesimal flex 1"):
+        assert label in svg
+
+
+def test_cube_in_space_and_guided_point(tmp_path, run_cli):
+    out = tmp_path / "cube.png"
+    code, stdout, _ = run_cli("draw", FRAMEWORKS / "pyrigi" / "cube.toml", "-o", out, "--json")
+    assert code == 0
+    info = json.loads(stdout)
+    assert info["dimension"] == 3 and info["flexes"] == 6 and info["flexes_drawn"] == 2
+    assert out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    code, stdout, _ = run_cli("draw", FRAMEWORKS / "guided_point_cusp.toml", "-o",
+                              tmp_path / "cusp.pdf", "--json")
+    info = json.loads(stdout)
+    assert code == 0 and info["flexes"] == 1 and info["pinned"] == ["A", "B"]
+    assert info["guidance_curves"] == ["y_P + x_P*y_P - x_P^2/2 - x_P^3"]
+
+
+def test_bad_output_or_input(tmp_path, run_cli):
+    code, _, err = run_cli("draw", FRAMEWORKS / "flat_triangle.toml", "-o", tmp_path / "x.gif")
+    assert code == 2 and "--output" in err and ".svg" in err
+    code, _, err = run_cli("draw", REPO / "data" / "manipulators" / "seed001_design.toml",
+                           "-o", tmp_path / "x.svg")
+    assert code == 2 and "needs a framework file" in err
