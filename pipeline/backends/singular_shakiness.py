@@ -79,7 +79,7 @@ for (lv = 1; lv <= maxLevel; lv++)
         + string(P[4]));
   print(tag + "ms " + string(rtimer - started));
   if (dim(SI) == -1) { break; }
-  if (!allLevels && (P[1] == 0 || P[4] == r)) { break; }
+  if (!allLevels && (P[1] == 0 || P[4] >= pointRank)) { break; }
 }
 """
 
@@ -113,17 +113,19 @@ class LevelsData:
     timed_out: str = ""
 
 
-def levels_script(system: PolySystem, rank: int, max_level: int, check_above: bool,
-                  all_levels: bool) -> str:
+def levels_script(system: PolySystem, rank: int, point_rank: int, max_level: int,
+                  check_above: bool, all_levels: bool) -> str:
     """The script for the constraints of ``system`` (its equations before the slice); it
     stops after the first level that does not contain X or whose ranks at X show X off the
-    next one, unless ``all_levels``."""
+    next one (the rank with the gradients appended reaching ``point_rank``), unless
+    ``all_levels``."""
     constraints = system.equation_texts()[:system.constraint_count]
     return (library_line("flexion_shakiness.lib")
             + ring_lines("R", ",".join(system.unknown_names()), system.field)
             + f"ideal C = {ideal_text(constraints)};\n"
             + f"ideal pt = {ideal_text(system.point_texts())};\n"
-            + f"int r = {int(rank)};\nint maxLevel = {int(max_level)};\n"
+            + f"int r = {int(rank)};\nint pointRank = {int(point_rank)};\n"
+            + f"int maxLevel = {int(max_level)};\n"
             + f"int checkAbove = {int(bool(check_above))};\n"
             + f"int allLevels = {int(bool(all_levels))};\n" + _LEVEL_LOOP)
 
@@ -153,12 +155,13 @@ def parse_levels(out: CasOutput) -> LevelsData:
 
 
 @reads_cas_output(NAME)
-def shakiness_levels_data(system: PolySystem, rank: int, max_level: int, check_above: bool,
-                          all_levels: bool, timeout: float) -> LevelsData:
+def shakiness_levels_data(system: PolySystem, rank: int, point_rank: int, max_level: int,
+                          check_above: bool, all_levels: bool, timeout: float) -> LevelsData:
     """Run the script (module docstring).  A run stopped by its time limit after V_1 gives
     the levels it finished, with ``timed_out`` set; before V_1 it raises the time-out."""
     try:
-        return parse_levels(run(levels_script(system, rank, max_level, check_above, all_levels), timeout))
+        return parse_levels(run(levels_script(system, rank, point_rank, max_level, check_above, all_levels),
+                                timeout))
     except CasTimeout as e:
         tags = parse_tags(e.output)
         if "1:ms" not in tags:

@@ -39,10 +39,13 @@ def _standard_motions(d: int, points: list[Sequence[Poly]], one: Poly, zero: Pol
     return motions
 
 
-def trivial_motions(fw: Framework, names: list[str]) -> list[list[Poly]]:
-    """The standard trivial infinitesimal motions at X, restricted to the points ``names``:
-    each a flat list of velocity components (field elements), translations first."""
-    return _standard_motions(fw.dimension, [fw.points[p] for p in names], Poly.const(1, 1),
+def trivial_motions(fw: Framework, names: list[str],
+                    at: dict[str, Sequence[Poly]] | None = None) -> list[list[Poly]]:
+    """The standard trivial infinitesimal motions at X (or at the positions ``at``),
+    restricted to the points ``names``: each a flat list of velocity components (field
+    elements), translations first."""
+    where = at if at is not None else fw.points
+    return _standard_motions(fw.dimension, [where[p] for p in names], Poly.const(1, 1),
                              Poly(1))
 
 
@@ -55,14 +58,16 @@ def _motion_fields(d: int, free: list[str], ring: PolyRing) -> list[list[Poly]]:
 
 
 def invariant_motions(fw: Framework, free: list[str], ring: PolyRing,
-                      guidance: list[Poly]) -> list[list[Poly]]:
+                      guidance: list[Poly],
+                      at: dict[str, Sequence[Poly]] | None = None) -> list[list[Poly]]:
     """A basis of the trivial motions of the free points (values at X) under which every
     guidance equation is invariant: the combinations ``t = sum c_j t_j`` of the standard
     motions whose Lie derivative ``sum_i (dg/dz_i) t_i(z)`` vanishes identically for each g.
     Distance equations are invariant under every rigid motion; a guidance equation (a point
     on a line, a fixed coordinate) may break some, and those are then genuine motions of the
-    system, not trivial ones.  Without guidance equations: the standard motions."""
-    motions = trivial_motions(fw, free)
+    system, not trivial ones.  Without guidance equations: the standard motions.  ``at``: the
+    positions of the points where the motions are evaluated (default X)."""
+    motions = trivial_motions(fw, free, at)
     if not guidance:
         return motions
     fields = _motion_fields(fw.dimension, free, ring)

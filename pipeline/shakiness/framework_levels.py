@@ -41,12 +41,12 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from pipeline import __version__
-from pipeline.algebra.linalg import sparse_rank
+from pipeline.algebra.linalg import independent_rows, sparse_rank
 from pipeline.algebra.poly import Poly
 from pipeline.backends.runner import CasError
 from pipeline.backends.singular_shakiness import LevelData, LevelsData, shakiness_levels_data
 from pipeline.frameworks.model import Framework
-from pipeline.frameworks.system import framework_system
+from pipeline.frameworks.system import framework_system, invariant_motions
 from pipeline.methods.registry import flexion_order_of_system
 from pipeline.methods.results import INF, FlexionResult
 from pipeline.systems.polysystem import PolySystem
@@ -56,9 +56,9 @@ DEFAULT_LEVELS = 3
 RANDOM_SEED = 20261215      # the random point of the generic rank (reproducible runs)
 RANDOM_RANGE = 10 ** 6      # its integer coordinates: |z_i| <= this
 CHECK_METHOD = "local"      # the engine's method beside the theorem's prediction
-MAX_MINORS = 20_000         # V_1 from more r x r minors than this is not attempted: measured,
-                            # 18,564 minors of size 12 (frustum3, 18 coordinates) take 16 s,
-                            # 134,596 of size 18 (the cube) exhaust the memory
+MAX_MINORS = 20_000         # V_1 from more minors than this is not attempted (a guard, not a
+                            # measured threshold: the cube's 2,704,156 minors of size 12 were
+                            # killed for memory after 113 s); below it --timeout bounds the run
 
 
 @dataclass
@@ -123,6 +123,7 @@ class ShakinessResult:
     generic_rank: int
     rank_proof: str
     rank_at_point: int
+    trivial_at_point: int = 0   # independent trivial motions at X (fewer than T on a line in space)
     factors: list[ShakinessFactor] = field(default_factory=list)
     residual: tuple[int, bool] | None = None
     levels: list[ShakinessLevel] = field(default_factory=list)
@@ -147,8 +148,14 @@ class ShakinessResult:
 
     @property
     def nontrivial_flexes(self) -> int:
-        """Nontrivial infinitesimal flexes at X: r - rank R(X)."""
-        return self.generic_rank - self.rank_at_point
+        """Nontrivial infinitesimal flexes at X: m - rank R(X) - (trivial motions at X)."""
+        return self.m - self.rank_at_point - self.trivial_at_point
+
+    @property
+    def point_threshold(self) -> int:
+        """X is on the next level iff the rank at X of R with the level's gradients appended
+        is below this (a nontrivial flex orthogonal to them): m - (trivial motions at X)."""
+        return self.m - self.trivial_at_point
 
     @property
     def engine_multiplicity(self) -> int | None:
@@ -184,6 +191,7 @@ class ShakinessResult:
                 "stable_from": self.stable_from,
                 "point": {"rank": self.rank_at_point,
                           "nontrivial_flexes": self.nontrivial_flexes,
+                          "trivial_motions": self.trivial_at_point,
                           "level": self.point_level, "level_exact": self.point_level_exact},
                 "predicted_multiplicity": self.predicted_multiplicity,
                 "prediction": self.prediction,
@@ -201,18 +209,38 @@ def constraint_jacobian_rank(system: PolySystem, point: list[Poly]) -> int:
     return sparse_rank(rows, system.m, system.field)
 
 
-def generic_rank_of(system: PolySystem) -> tuple[int, int, str]:
-    """(r, bound, proof): r the rank at a random integer point, ``bound`` = min(l, m - T)
-    (module docstring); ``proof`` says why r is the generic rank when r = bound, and is
-    empty when the minors must still show it."""
+def random_point(system: PolySystem) -> list[Poly]:
+    """The random integer point of the generic rank (seeded: the same on every run)."""
     rng = random.Random(RANDOM_SEED)
-    point = [Poly.const(1, rng.randint(-RANDOM_RANGE, RANDOM_RANGE)) for _ in range(system.m)]
+    return [Poly.const(1, rng.randint(-RANDOM_RANGE, RANDOM_RANGE)) for _ in range(system.m)]
+
+
+def generic_trivial_motions(fw: Framework, system: PolySystem, point: list[Poly]) -> int:
+    """T: the number of independent trivial motions that keep every constraint, at the
+    random point (at X they may be fewer: the rotation about a line through collinear points
+    in space moves none of them).  The motions are vector fields in the kernel of R
+    everywhere, so rank R <= m - T everywhere.  0 when points are pinned."""
+    if fw.pinned is not None:
+        return 0
+    d, free = fw.dimension, list(fw.points)
+    at = {p: point[d * i:d * i + d] for i, p in enumerate(free)}
+    nb = len(fw.bars)
+    guidance = list(system.equations[nb:nb + len(fw.equations)])
+    return len(independent_rows(invariant_motions(fw, free, system.ring, guidance, at),
+                                system.field))
+
+
+def generic_rank_of(system: PolySystem, trivial: int, point: list[Poly]
+                    ) -> tuple[int, int, str]:
+    """(r, bound, proof): r the rank at the random integer ``point``, ``bound`` =
+    min(l, m - T) with T = ``trivial`` (module docstring); ``proof`` says why r is the
+    generic rank when r = bound, and is empty when the minors must still show it."""
     r = constraint_jacobian_rank(system, point)
-    bound = min(system.constraint_count, system.m - system.slice_equations)
+    bound = min(system.constraint_count, system.m - trivial)
     if r == bound:
         return r, bound, (f"rank {r} at a random integer point, and at most "
                           f"min(constraints {system.constraint_count}, coordinates {system.m}"
-                          f" - trivial motions {system.slice_equations}) = {bound} everywhere")
+                          f" - trivial motions {trivial}) = {bound} everywhere")
     return r, bound, ""
 
 
@@ -221,7 +249,7 @@ def _named(text: str, labels: tuple[str, ...]) -> str:
     return re.sub(r"\bz(\d+)\b", lambda m: labels[int(m.group(1)) - 1], text)
 
 
-def _point_level(levels: list[ShakinessLevel], r: int) -> tuple[int, bool]:
+def _point_level(levels: list[ShakinessLevel], threshold: int) -> tuple[int, bool]:
     """The deepest level known to contain X, and whether X is known not to be on the next
     (by the rank with the gradients appended, valid at a point with one nontrivial flex)."""
     n = 0
@@ -229,7 +257,7 @@ def _point_level(levels: list[ShakinessLevel], r: int) -> tuple[int, bool]:
         if not lv.contains_point:
             return n, True
         n = lv.level
-        if lv.next_rank == r:
+        if lv.next_rank >= threshold:
             return n, True
     return n + 1 if levels else 0, False
 
@@ -240,6 +268,10 @@ def _prediction(res: ShakinessResult) -> tuple[int | None, str]:
         return None, (f"the framework is generically flexible (generic rank {res.generic_rank} "
                       f"< {res.m - res.trivial_motions}): the levels and the theorem are for "
                       "generically rigid frameworks")
+    if res.trivial_at_point < res.trivial_motions:
+        return None, (f"the trivial motions are dependent at X ({res.trivial_at_point} of "
+                      f"{res.trivial_motions}: the points lie on a line in space), where the "
+                      "levels do not predict the multiplicity")
     if res.nontrivial_flexes == 0:
         return 1, "X is not on V1 (infinitesimally rigid): a regular solution, multiplicity 1"
     if res.nontrivial_flexes >= 2:
@@ -274,21 +306,28 @@ def framework_shakiness(fw: Framework, max_level: int = DEFAULT_LEVELS,
     separately."""
     if system is None:
         system = framework_system(fw)
-    r, bound, proof = generic_rank_of(system)
+    point = random_point(system)
+    trivial = generic_trivial_motions(fw, system, point)
+    r, bound, proof = generic_rank_of(system, trivial, point)
     res = ShakinessResult(fw.file, fw.name, tuple(system.unknown_labels),
-                          system.constraint_count, system.slice_equations, r, proof,
-                          constraint_jacobian_rank(system, list(system.point)))
+                          system.constraint_count, trivial, r, proof,
+                          constraint_jacobian_rank(system, list(system.point)),
+                          system.slice_equations)
     minors = math.comb(res.constraints, r) * math.comb(res.m, r)
+    if not proof:   # the (r + 1)-minors of the rank proof count too
+        minors += math.comb(res.constraints, r + 1) * math.comb(res.m, r + 1)
     if minors > MAX_MINORS:
-        res.error = (f"too large for the symbolic shakiness variety: {minors} minors of size "
-                     f"{r} (at most {MAX_MINORS}); pin points to fix some coordinates")
+        res.error = (f"too large for the symbolic shakiness variety: {minors} minors (of size "
+                     f"{r}{'' if proof else ' and ' + str(r + 1)}; at most {MAX_MINORS}); pin "
+                     "points to fix some coordinates")
         res.prediction = "the levels were not computed"
         return res
     levels = max_level if res.generically_rigid else 1
     if not all_levels and res.nontrivial_flexes >= 2:
         levels = 1
     try:
-        data = shakiness_levels_data(system, r, levels, not proof, all_levels, timeout)
+        data = shakiness_levels_data(system, r, res.point_threshold, levels, not proof,
+                                     all_levels, timeout)
     except CasError as e:
         res.error = str(e)
         res.prediction = "the levels were not computed"
@@ -318,8 +357,8 @@ def _fill(res: ShakinessResult, data: LevelsData, bound: int) -> None:
         previous = lv.milliseconds
     if data.timed_out:
         res.error = f"{data.timed_out} after V{len(data.levels)}"
-    res.point_level, res.point_level_exact = _point_level(res.levels, res.generic_rank)
-    if res.nontrivial_flexes >= 2 and res.point_level > 1:
+    res.point_level, res.point_level_exact = _point_level(res.levels, res.point_threshold)
+    if (res.nontrivial_flexes >= 2 or not res.generically_rigid) and res.point_level > 1:
         res.point_level = 1     # the ranks at X decide the next level only with one flex
     res.predicted_multiplicity, res.prediction = _prediction(res)
 

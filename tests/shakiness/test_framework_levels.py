@@ -128,7 +128,45 @@ def test_generic_rank_below_the_bound_is_proven_by_the_minors():
 
 def test_too_many_minors_is_refused_without_running_singular():
     res = framework_shakiness(FRAMEWORKS / "pyrigi" / "cube.toml")
-    assert not res.decided and "too large" in res.error and res.seconds == 0.0
+    assert not res.decided and "too large" in res.error
+    assert res.levels == [] and res.backend == "" and res.engine is None
+
+
+@needs_singular
+def test_collinear_triangle_in_space_is_generically_rigid():
+    # at X the rotation about the line moves no point (5 trivial motions there), but a
+    # triangle in space has 6 everywhere else and generic rank 3 = 9 - 6.  At X the middle
+    # point has two flexes (both directions off the line), a singular point of V1; the two
+    # spheres about the ends touch there: x = 0, y^2 + z^2 = 0, two complex lines, so the
+    # flexion order is infinite over C (real: only X)
+    fw = framework([(0, 1), (1, 2), (0, 2)], {0: [-1, 0, 0], 1: [0, 0, 0], 2: [1, 0, 0]})
+    res = framework_shakiness(fw)
+    assert res.trivial_motions == 6 and res.generic_rank == 3 and res.generically_rigid
+    assert res.nontrivial_flexes == 2 and res.trivial_at_point == 5
+    assert res.predicted_multiplicity is None and "dependent at X" in res.prediction
+    assert res.point_level == 1 and res.engine.flexion_order == "inf"
+
+
+@needs_singular
+def test_a_crossing_of_v1_is_not_shown_regular(write_toml):
+    # the guidance y = x^2/2 + x^3 of the cusp file's description: V1 = {x (3xy - 3x + y) = 0}
+    # crosses itself at X, so the theorem does not apply (multiplicity 3 by the same hand
+    # computation: y^2 - 2x^3 = -2x^3 + O(x^4))
+    path = write_toml("""
+        name = "crossing"
+        dimension = 2
+        pinned = ["A", "B"]
+        bars = [["A", "P"]]
+        equations = ["y_P - x_P^2/2 - x_P^3"]
+        [points]
+        A = [0, 1]
+        B = [1, 1]
+        P = [0, 0]
+        """)
+    res = framework_shakiness(path)
+    assert res.levels[0].regular_at_point(res.m) is False
+    assert res.predicted_multiplicity is None and "theorem does not apply" in res.prediction
+    assert res.engine_multiplicity == 3 and res.agree is None
 
 
 @needs_singular
