@@ -192,6 +192,7 @@ def _run(backend: str, argv: list[str], cwd: str, timeout: float) -> tuple[str, 
     except OSError as e:  # not executable, not a program, ...
         raise CasNotFound(backend, f"{argv[0]} cannot be run ({e.strerror or e}); check PATH") \
             from None
+    _limit_cpu(proc.pid, timeout)
     try:
         out, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
@@ -203,6 +204,21 @@ def _run(backend: str, argv: list[str], cwd: str, timeout: float) -> tuple[str, 
         _collect(proc)
         raise
     return out, err, proc.returncode, time.perf_counter() - start
+
+
+def _limit_cpu(pid: int, timeout: float) -> None:
+    """A CPU-time limit on the CAS as a second line of defence: if the process that waits
+    for it dies (a batch worker killed with SIGKILL), nothing is left to enforce the
+    wall-clock limit, and the CAS, in its own session, would run on.  The limit (the
+    wall-clock limit times the number of cores, plus 10 s) cannot stop a run that the
+    wall-clock limit lets finish: CPU time is at most cores times wall time."""
+    try:
+        import resource
+
+        seconds = int(timeout * (os.cpu_count() or 1)) + 10
+        resource.prlimit(pid, resource.RLIMIT_CPU, (seconds, seconds + 5))
+    except (ImportError, AttributeError, OSError, ValueError):
+        pass  # not Linux, or the process is already gone: the wall-clock limit still holds
 
 
 def _collect(proc: subprocess.Popen) -> tuple[str, str]:

@@ -122,3 +122,17 @@ def test_an_end_marker_without_results_is_a_cas_error(tmp_path, monkeypatch, run
     assert all("\n" not in methods[m]["message"] for m in methods)
     code, out, err = run_cli("linkage", REPO / "data" / "linkages" / "planar_4bar.toml", "--json")
     assert code == 3 and json.loads(out)["status"] == "cas-error"
+
+
+def test_cas_has_a_cpu_limit_that_outlives_its_parent():
+    # the limit an orphaned CAS would die by: wall-clock limit x cores + 10 s (runner._limit_cpu)
+    import os
+    import sys
+
+    from pipeline.backends.runner import run_script
+
+    script = ("import resource\nprint('@@cpu', *resource.getrlimit(resource.RLIMIT_CPU))\n"
+              "print('@@done')\n")
+    out = run_script("python", [sys.executable], script, ".py", 3.0)
+    soft, hard = (int(x) for x in out.one("cpu").split())
+    assert soft == int(3.0 * (os.cpu_count() or 1)) + 10 and hard == soft + 5
