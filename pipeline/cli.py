@@ -381,8 +381,13 @@ def _draw(args: argparse.Namespace) -> int:
                                   "(points and bars)")
         return None
 
-    results = _each_file([args.file], validate,
-                         lambda m, _: draw_framework(m, output, not args.no_flexes))
+    try:
+        results = _each_file([args.file], validate,
+                             lambda m, _: draw_framework(m, output, not args.no_flexes))
+    except OSError as e:
+        print(f"flexion: --output: {output} cannot be written ({e.strerror or e})",
+              file=sys.stderr)
+        return 2
     if results is None:
         return 2
     info = results[0]
@@ -398,6 +403,8 @@ def _draw(args: argparse.Namespace) -> int:
 
 
 def _batch(args: argparse.Namespace) -> int:
+    import sqlite3
+
     from pipeline.batch.jobfile import directory_job, read_job
     from pipeline.batch.progress import BatchProgress, progress_mode
     from pipeline.batch.run import run_batch
@@ -410,14 +417,27 @@ def _batch(args: argparse.Namespace) -> int:
         print(f"flexion: {e}", file=sys.stderr)
         return 2
     path = Path(args.out) / "results.sqlite"
-    with ResultStore(path) as store:
-        if store.count() and not args.resume:
-            print(f"flexion: {path}: holds {store.count()} results already; --resume continues "
-                  "it, or choose another --out", file=sys.stderr)
+    try:
+        store = ResultStore(path)
+        held = store.count()
+    except (OSError, sqlite3.Error) as e:
+        print(f"flexion: --out: {path} cannot be used as the store ({e})", file=sys.stderr)
+        return 2
+    with store:
+        if held and not args.resume:
+            print(f"flexion: {path}: holds {held} results already; --resume continues it, or "
+                  "choose another --out", file=sys.stderr)
             return 2
-        summary = run_batch(job, store, args.workers, args.scheduler, args.resume,
-                            BatchProgress(progress_mode(args.quiet)))
-        statuses = {r["status"] for r in store.rows(["status"])}
+        try:
+            summary = run_batch(job, store, args.workers, args.scheduler, args.resume,
+                                BatchProgress(progress_mode(args.quiet)))
+        except (OSError, TimeoutError) as e:  # a scheduler that cannot be reached
+            if not args.scheduler:
+                raise
+            print(f"flexion: --scheduler: {args.scheduler}: no cluster to run on ({e})",
+                  file=sys.stderr)
+            return 2
+        statuses = store.statuses({(c.case_id, a.key) for c in job.cases for a in job.analyses})
     if args.json:
         print(json.dumps(summary.to_json()))
     else:

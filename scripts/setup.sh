@@ -29,7 +29,11 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 
 mode=${1:-all}
-[ "$mode" = "--debian" ] && exit 0
+case "$mode" in
+    all|--deps) ;;
+    --debian) exit 0 ;;
+    *) echo "setup: unknown argument $mode (use --debian, --deps or nothing)" >&2; exit 2 ;;
+esac
 
 python=${PYTHON:-python3}
 stamp=.venv/.flexion-setup-stamp
@@ -41,6 +45,7 @@ if [ ! -x .venv/bin/python ] || [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wa
     .venv/bin/pip install -q --upgrade pip >&2
     # the dependencies and test extras listed in pyproject.toml, then the package alone
     mapfile -t deps < <(.venv/bin/python -c 'import tomllib; p = tomllib.load(open("pyproject.toml", "rb"))["project"]; print("\n".join(p["dependencies"] + p["optional-dependencies"]["test"]))')
+    [ ${#deps[@]} -gt 0 ] || { echo "setup: no dependencies read from pyproject.toml" >&2; exit 1; }
     .venv/bin/pip install -q "${deps[@]}" >&2
     echo "$want" > "$stamp"
 fi

@@ -20,7 +20,7 @@ A job file (TOML)::
     perturb = "1/100"                      # each coordinate moves by at most this
     points = ["B"]                         # which points move (default: every free point)
 
-A sweep's copy k adds to each moved coordinate an independent random rational in
+A sweep's copy k (case ``template#i.k`` for sweep i) adds to each moved coordinate an independent random rational in
 [-perturb, perturb] with denominator 1000 * den(perturb), drawn from ``random.Random`` seeded
 with (seed, k): the same job gives the same cases on every machine.  A bar's length is read
 from the configuration, so each copy is a new configuration of the same graph; a copy that
@@ -72,10 +72,13 @@ class Case:
     data: dict[str, Any]
 
     def input_hash(self, analysis: Analysis, timeout: float) -> str:
-        """SHA-256 of the case data, the analysis and the time limit: a row of the store is
-        reused by ``--resume`` only for the same question."""
-        text = json.dumps([self.data, analysis.kind, list(analysis.methods), timeout],
-                          sort_keys=True, default=str)
+        """SHA-256 of the case data, the analysis, the time limit and the tool's version: a
+        row of the store is reused by ``--resume`` only for the same question asked of the
+        same code."""
+        from pipeline import __version__
+
+        text = json.dumps([self.data, analysis.kind, list(analysis.methods), timeout,
+                           __version__], sort_keys=True, default=str)
         return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -176,13 +179,25 @@ def _sweep(file: str, base: Path, i: int, raw: Any) -> list[Case]:
     if isinstance(seed, bool) or not isinstance(seed, int):
         raise _fail(file, f"{where}.seed", "must be an integer")
     perturb = _fraction(file, f"{where}.perturb", raw.get("perturb", "0"))
-    points = data.get("points")
-    if not isinstance(points, dict):
-        raise _fail(file, f"{where}.template", "must be a framework file (a [points] table)")
+    from pipeline.api import from_dict
+    from pipeline.frameworks.model import Framework
+
+    if not isinstance(from_dict(data, path), Framework):  # a bad template: its own message
+        raise _fail(file, f"{where}.template", "must be a framework file (points and bars)")
+    points = data["points"]
     pinned = set(data.get("pinned") or [])
     moved = raw.get("points", [p for p in points if p not in pinned])
-    if not isinstance(moved, list) or any(p not in points for p in moved):
+    if not isinstance(moved, list) or any(not isinstance(p, str) or p not in points
+                                          for p in moved):
         raise _fail(file, f"{where}.points", "must be a list of point names of the template")
+    for p in moved:
+        for x in points[p]:
+            try:
+                Fraction(str(x))
+            except (ValueError, ZeroDivisionError):
+                raise _fail(file, f"{where}.points", f"point {p} of the template has the "
+                            f"coordinate {x!r}, not a rational number: only rational "
+                            "coordinates can be perturbed") from None
     den = 1000 * perturb.denominator
     steps = int(perturb * den)
     cases = []
@@ -195,7 +210,7 @@ def _sweep(file: str, base: Path, i: int, raw: Any) -> list[Case]:
                                       for x in data["points"][p]]
         copy_data["name"] = f"{data.get('name', template)} (copy {k} of sweep {i})"
         copy_data.pop("expect", None)  # a published value is about the template itself
-        cases.append(Case(f"{_case_id(path, base)}#{k}", copy_data))
+        cases.append(Case(f"{_case_id(path, base)}#{i}.{k}", copy_data))
     return cases
 
 
@@ -227,9 +242,12 @@ def read_job(path: str | Path) -> Job:
 
 
 def directory_job(directory: str | Path, timeout: float = DEFAULT_TIMEOUT) -> Job:
-    """``flexion batch DIR``: every ``*.toml`` under DIR, analysis order with method local."""
-    found = sorted(str(p) for p in Path(directory).rglob("*.toml"))
+    """``flexion batch DIR``: every ``*.toml`` under DIR (named relative to DIR), analysis
+    order with method local."""
+    base = Path(directory).resolve()
+    found = sorted(str(p) for p in base.rglob("*.toml"))
     if not found:
         raise _fail(str(directory), "", "holds no .toml definition file")
-    return Job(str(directory), Path(directory).name, tuple(Case(p, read_toml(p)) for p in found),
+    return Job(str(directory), base.name, tuple(Case(_case_id(p, base), read_toml(p))
+                                                for p in found),
                (Analysis("order", ("local",)),), float(timeout))

@@ -60,8 +60,9 @@ class BatchSummary:
 def pending_tasks(job: Job, store: ResultStore, resume: bool
                   ) -> tuple[list[tuple[Case, Analysis]], int]:
     """The (case, analysis) pairs to compute, and how many the store already holds with the
-    same input hash (skipped when resuming)."""
-    done = store.done_hashes() if resume else {}
+    same input hash and an outcome (skipped when resuming; a row of status ``error``, an
+    unexpected failure or a lost worker, is computed again)."""
+    done = store.done_hashes(exclude_status="error") if resume else {}
     todo, skipped = [], 0
     for case in job.cases:
         for analysis in job.analyses:
@@ -78,11 +79,20 @@ def default_workers() -> int:
                else os.cpu_count() or 1)
 
 
+WORKER_WAIT = 60.0  # seconds to wait for a first worker of a given scheduler
+
+
 def _client(workers: int, scheduler: str | None):
     from distributed import Client, LocalCluster
 
     if scheduler:
-        return Client(scheduler), None
+        client = Client(scheduler, timeout=WORKER_WAIT)
+        try:
+            client.wait_for_workers(1, timeout=WORKER_WAIT)
+        except BaseException:
+            client.close()
+            raise
+        return client, None
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
                            dashboard_address=None, silence_logs=logging.ERROR)
     return Client(cluster), cluster
@@ -102,8 +112,6 @@ def run_batch(job: Job, store: ResultStore, workers: int | None = None,
               scheduler: str | None = None, resume: bool = False,
               progress: BatchProgress | None = None) -> BatchSummary:
     """Compute what is missing from ``store`` (module docstring) and return the summary."""
-    from distributed import as_completed
-
     started = time.perf_counter()
     todo, skipped = pending_tasks(job, store, resume)
     if workers is None and scheduler is None:
@@ -115,29 +123,39 @@ def run_batch(job: Job, store: ResultStore, workers: int | None = None,
     progress = progress or BatchProgress("quiet")
     counts: Counter[str] = Counter()
     progress.start(len(todo), skipped)
-    if todo:
-        client, cluster = _client(workers or 1, scheduler)
-        try:
-            futures = {}
-            for case, analysis in todo:
-                fut = client.submit(run_case, case, analysis, job.timeout, pure=False)
-                futures[fut] = (case, analysis)
-            for fut in as_completed(futures):
-                case, analysis = futures.pop(fut)
-                try:
-                    row = fut.result()
-                except Exception as e:  # noqa: BLE001 - KilledWorker and the like
-                    row = _lost_row(case, analysis, job.timeout, e)
-                store.put(row)
-                counts[row["status"]] += 1
-                progress.advance(row, row["status"] in FAILED)
-        finally:
-            client.close()
-            if cluster is not None:
-                cluster.close()
-    progress.stop()
-    summary.done = sum(counts.values())
-    summary.by_status = dict(sorted(counts.items()))
-    summary.seconds = time.perf_counter() - started
-    store.finish_run(run_id, summary.done, skipped, summary.failed)
+    try:
+        if todo:
+            _compute(job, todo, store, workers or 1, scheduler, progress, counts)
+    finally:
+        progress.stop()
+        summary.done = sum(counts.values())
+        summary.by_status = dict(sorted(counts.items()))
+        summary.seconds = time.perf_counter() - started
+        store.finish_run(run_id, summary.done, skipped, summary.failed)
     return summary
+
+
+def _compute(job: Job, todo: list[tuple[Case, Analysis]], store: ResultStore, workers: int,
+             scheduler: str | None, progress: BatchProgress, counts: Counter) -> None:
+    """Submit every pair, store each result as it arrives."""
+    from distributed import as_completed
+
+    client, cluster = _client(workers, scheduler)
+    try:
+        futures = {}
+        for case, analysis in todo:
+            fut = client.submit(run_case, case, analysis, job.timeout, pure=False)
+            futures[fut] = (case, analysis)
+        for fut in as_completed(futures):
+            case, analysis = futures.pop(fut)
+            try:
+                row = fut.result()
+            except Exception as e:  # noqa: BLE001 - KilledWorker and the like
+                row = _lost_row(case, analysis, job.timeout, e)
+            store.put(row)
+            counts[row["status"]] += 1
+            progress.advance(row, row["status"] in FAILED)
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()

@@ -66,10 +66,17 @@ class ResultStore:
     def count(self) -> int:
         return self._db.execute("SELECT COUNT(*) FROM results").fetchone()[0]
 
-    def done_hashes(self) -> dict[tuple[str, str], str]:
-        """(case_id, analysis) -> input hash of every stored row."""
+    def done_hashes(self, exclude_status: str = "") -> dict[tuple[str, str], str]:
+        """(case_id, analysis) -> input hash of every stored row (but those of status
+        ``exclude_status``)."""
         return {(c, a): h for c, a, h in
-                self._db.execute("SELECT case_id, analysis, input_hash FROM results")}
+                self._db.execute("SELECT case_id, analysis, input_hash FROM results "
+                                 "WHERE status != ?", (exclude_status,))}
+
+    def statuses(self, keys: set[tuple[str, str]]) -> set[str]:
+        """The statuses of the rows of these (case_id, analysis) pairs."""
+        return {s for c, a, s in self._db.execute(
+            "SELECT case_id, analysis, status FROM results") if (c, a) in keys}
 
     def put(self, row: dict[str, Any]) -> None:
         """Write one result (replacing an older row of the same case and analysis) in its

@@ -75,11 +75,13 @@ def test_sweep_copies_are_reproducible_and_move_only_the_named_points(tmp_path):
     ('[[sweeps]]\ntemplate = "{flat}"\ncopies = 2\nperturb = 0.01', "sweeps[0].perturb"),
     ('[[sweeps]]\ntemplate = "{flat}"\ncopies = 2\npoints = ["Z"]', "sweeps[0].points"),
     ('timeout = -1\n[inputs]\nfiles = ["{flat}"]', "timeout"),
+    ('[[sweeps]]\ntemplate = "{sqrt2}"\ncopies = 2\npoints = ["A"]', "sweeps[0].points"),
+    ('[[sweeps]]\ntemplate = "{flat}"\ncopies = 2\npoints = [["A"]]', "sweeps[0].points"),
     ('colour = 1\n[inputs]\nfiles = ["{flat}"]', "colour"),
 ])
 def test_bad_job_file_one_message_and_status_2(tmp_path, run_cli, text, field):
     path = tmp_path / "bad.toml"
-    path.write_text(text.format(flat=FLAT))
+    path.write_text(text.format(flat=FLAT, sqrt2=FLAT.with_name("flat_triangle_sqrt2.toml")))
     code, _, err = run_cli("batch", path, "--out", tmp_path / "out")
     assert code == 2
     assert err.count("\n") == 1 and f"{path}: {field}:" in err
@@ -154,7 +156,11 @@ def test_killed_halfway_and_resumed_equals_an_uninterrupted_run(tmp_path):
             os.killpg(proc.pid, signal.SIGKILL)
             break
         time.sleep(0.02)
-    proc.wait(timeout=60)
+    try:
+        proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
     assert 10 <= killed_at < 81, f"the run was not interrupted halfway ({killed_at} rows)"
     assert len(_contents(store)) < 81
     subprocess.run(cli + ["--out", str(part), "--resume"], check=True, cwd=REPO, timeout=600)
@@ -177,6 +183,42 @@ def test_command_refuses_a_used_store_and_prints_lines_and_json(tmp_path, run_cl
     assert code == 2 and "--resume" in err
     code, stdout, _ = run_cli("batch", job, "--out", out, "--resume", "--json", "-q")
     assert code == 0 and json.loads(stdout)["skipped"] == 3
+
+
+def test_two_sweeps_of_one_template_and_resume_rules(tmp_path, monkeypatch):
+    from pipeline.batch.run import pending_tasks
+
+    extra = f'[[sweeps]]\ntemplate = "{FLAT}"\ncopies = 3\nseed = 8\n'
+    job = read_job(_job(tmp_path, 2, extra=extra))
+    ids = [c.case_id for c in job.cases]
+    assert len(ids) == 6 and len(set(ids)) == 6 and ids[1].endswith("#0.0")
+    assert ids[-1].endswith("#1.2")
+    with ResultStore(tmp_path / "s.sqlite") as store:
+        a = job.analyses[0]
+        for case, status in zip(job.cases[:2], ("ok", "error")):
+            store.put({"case_id": case.case_id, "analysis": a.key,
+                       "input_hash": case.input_hash(a, job.timeout), "flexion_version": "x",
+                       "cas_versions": [], "status": status, "answer": {}, "evidence": None,
+                       "seconds": 0.0, "error": "", "worker": ""})
+        todo, skipped = pending_tasks(job, store, resume=True)
+        assert skipped == 1 and len(todo) == 5     # the error row is computed again
+        monkeypatch.setattr("pipeline.__version__", "another version")
+        todo, skipped = pending_tasks(job, store, resume=True)
+        assert skipped == 0 and len(todo) == 6     # results of other code are not reused
+
+
+def test_unusable_out_and_draw_paths(tmp_path, run_cli):
+    job = _job(tmp_path, 1)
+    blocker = tmp_path / "file"
+    blocker.write_text("not a folder")
+    code, _, err = run_cli("batch", job, "--out", blocker)
+    assert code == 2 and "--out" in err and err.count("\n") == 1
+    (tmp_path / "junk").mkdir()
+    (tmp_path / "junk" / "results.sqlite").write_text("not a database" * 100)
+    code, _, err = run_cli("batch", job, "--out", tmp_path / "junk")
+    assert code == 2 and "--out" in err
+    code, _, err = run_cli("draw", FLAT, "-o", tmp_path / "no" / "such" / "x.svg")
+    assert code == 2 and "--output" in err and "cannot be written" in err
 
 
 def test_progress_lines_and_estimate():
