@@ -170,10 +170,10 @@ def draw_framework(fw: Framework, output: str | Path, show_flexes: bool = True) 
                     ys.append(tip[1])
             ax.plot([], [], color=FLEX_COLOURS[j], label=f"infinitesimal flex {j + 1}")
         info.flexes_drawn = len(vectors)
-        if vectors:
-            ax.legend(loc="best", fontsize=9)
         if info.flexes > len(vectors):
             info.note = f"{info.flexes} nontrivial flexes; the first {len(vectors)} are drawn"
+    if ax.get_legend_handles_labels()[0]:   # flexes or guidance curves
+        ax.legend(loc="best", fontsize=9)
     pad = 0.15 * max(max(xs) - min(xs), max(ys) - min(ys), 1e-9)
     ax.set_xlim(min(xs) - pad, max(xs) + pad)
     ax.set_ylim(min(ys) - pad, max(ys) + pad)
