@@ -123,6 +123,14 @@ def _parser() -> argparse.ArgumentParser:
     dr.add_argument("--no-flexes", action="store_true", help="do not draw the flexes")
     dr.add_argument("--json", action="store_true", help="print what was drawn as JSON")
 
+    rp = sub.add_parser("report", help="one self-contained HTML page of a batch store: published "
+                                       "versus computed, a summary with plots, every case with "
+                                       "its drawing and each method's answer")
+    rp.add_argument("store", metavar="STORE", help="the store: a results.sqlite or its folder")
+    rp.add_argument("--html", default=None, metavar="FILE",
+                    help="the page to write (default: report.html beside the store)")
+    rp.add_argument("--json", action="store_true", help="print the page's summary as JSON")
+
     bt = sub.add_parser("batch", help="run a job file (definitions, sweeps, analyses) or every "
                                       "definition under a folder, in parallel on Dask, into an "
                                       "SQLite store that --resume continues")
@@ -230,7 +238,7 @@ def main(argv: list[str] | None = None) -> int:
 def _command(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     try:
-        if args.command != "draw":  # the only command without a CAS, hence without --timeout
+        if args.command not in ("draw", "report"):  # no CAS, hence no --timeout
             checked_timeout(args.timeout)
         if args.command == "linkage":
             checked_order(args.order)
@@ -261,6 +269,8 @@ def _command(argv: list[str] | None) -> int:
         return _batch(args)
     if args.command == "draw":
         return _draw(args)
+    if args.command == "report":
+        return _report(args)
     methods = METHOD_CHOICES[args.method]
     if args.command == "order":
         return _order(args.files, methods, args.timeout, args.json, args.model)
@@ -400,6 +410,35 @@ def _draw(args: argparse.Namespace) -> int:
               + (f"; guidance not drawn: {', '.join(info.guidance_not_drawn)}"
                  if info.guidance_not_drawn else ""))
     return 0
+
+
+def _report(args: argparse.Namespace) -> int:
+    import sqlite3
+
+    from pipeline.reports.html_report import write_report
+
+    store = Path(args.store)
+    if store.is_dir():
+        store = store / "results.sqlite"
+    if not store.is_file():
+        print(f"flexion: {store}: no store there (flexion batch --out writes one)",
+              file=sys.stderr)
+        return 2
+    output = Path(args.html) if args.html else store.with_name("report.html")
+    try:
+        summary = write_report(store, output)
+    except sqlite3.Error as e:
+        print(f"flexion: {store}: not a results store ({e})", file=sys.stderr)
+        return 2
+    except OSError as e:
+        print(f"flexion: --html: {output} cannot be written ({e.strerror or e})", file=sys.stderr)
+        return 2
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(f"{output}: {summary['rows']} rows, {summary['agree']} of {summary['published']} "
+              f"agree with their published values, {summary['drawings']} drawings")
+    return 0 if summary["agree"] == summary["published"] else 1
 
 
 def _batch(args: argparse.Namespace) -> int:

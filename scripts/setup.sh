@@ -3,6 +3,8 @@
 #
 #   scripts/setup.sh            Debian packages (if missing) + .venv (if missing or stale)
 #   scripts/setup.sh --debian   only the Debian packages (the Dockerfile's first layer)
+#   scripts/setup.sh --test     also the Debian packages only the tests need (chromium, for the
+#                               test that looks at flexion report's page in a real browser)
 #   scripts/setup.sh --deps     the Debian packages and .venv with the dependencies of
 #                               pyproject.toml, without the package (the second layer: the
 #                               code can change without reinstalling them)
@@ -15,6 +17,7 @@ repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
 
 debian_packages=(singular macaulay2 phcpack python3-phcpy python3-venv)
+[ "${1:-}" = "--test" ] && debian_packages+=(chromium)
 
 missing=()
 for pkg in "${debian_packages[@]}"; do
@@ -30,7 +33,7 @@ fi
 
 mode=${1:-all}
 case "$mode" in
-    all|--deps) ;;
+    all|--deps|--test) ;;
     --debian) exit 0 ;;
     *) echo "setup: unknown argument $mode (use --debian, --deps or nothing)" >&2; exit 2 ;;
 esac

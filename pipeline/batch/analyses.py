@@ -75,6 +75,14 @@ def _linkage(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dict,
                                                      "kappa")}, evidence
 
 
+def _published(data: dict[str, Any]) -> dict[str, Any] | None:
+    """The definition's published values (its ``[expect]`` table without the citation)."""
+    expect = data.get("expect")
+    if not isinstance(expect, dict):
+        return None
+    return {k: v for k, v in expect.items() if k != "source"}
+
+
 RUNNERS = {"order": _order, "infinitesimal": _infinitesimal, "shakiness": _shakiness,
            "linkage": _linkage}
 
@@ -91,7 +99,8 @@ def run_case(case: Case, analysis: Analysis, timeout: float) -> dict[str, Any]:
     row: dict[str, Any] = {"case_id": case.case_id, "analysis": analysis.key,
                            "input_hash": case.input_hash(analysis, timeout),
                            "flexion_version": __version__, "cas_versions": [], "answer": {},
-                           "evidence": None, "error": "", "worker": socket.gethostname()}
+                           "evidence": None, "error": "", "worker": socket.gethostname(),
+                           "input": case.data, "published": _published(case.data)}
     try:
         model = from_dict(case.data, case.case_id)
         status, answer, evidence = RUNNERS[analysis.kind](model, analysis, timeout)

@@ -104,6 +104,7 @@ def _lost_row(case: Case, analysis: Analysis, timeout: float, error: BaseExcepti
     return {"case_id": case.case_id, "analysis": analysis.key,
             "input_hash": case.input_hash(analysis, timeout), "flexion_version": __version__,
             "cas_versions": [], "status": "error", "answer": {}, "evidence": None,
+            "input": case.data, "published": None,
             "seconds": 0.0, "error": f"the worker was lost ({type(error).__name__}: {error})",
             "worker": ""}
 

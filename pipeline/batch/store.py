@@ -7,7 +7,9 @@ its time limit), and redoes the rest.  Columns of ``results``:
 
 ``case_id``, ``analysis`` (the key), ``input_hash``, ``flexion_version``, ``cas_versions``
 (JSON list), ``status``, ``answer`` (JSON object: the few keys of the answer),
-``evidence`` (JSON: the command's ``--json`` object), ``seconds``, ``error``, ``worker``
+``published`` (JSON: the definition's ``[expect]`` values, or null), ``evidence`` (JSON: the
+command's ``--json`` object), ``input`` (JSON: the case's definition data, as analysed),
+``seconds``, ``error``, ``worker``
 (host name), ``finished_at`` (UTC, ISO 8601).  Table ``runs`` records each run of the
 command: when, how many workers, the scheduler, and its counts.
 """
@@ -21,16 +23,19 @@ from pathlib import Path
 from typing import Any, Iterable
 
 COLUMNS = ("case_id", "analysis", "input_hash", "flexion_version", "cas_versions", "status",
-           "answer", "evidence", "seconds", "error", "worker", "finished_at")
+           "answer", "published", "evidence", "input", "seconds", "error", "worker",
+           "finished_at")
 # the columns that do not depend on when or where a case ran (a resumed run and an
 # uninterrupted one agree on these)
-CONTENT_COLUMNS = ("case_id", "analysis", "input_hash", "flexion_version", "status", "answer")
+CONTENT_COLUMNS = ("case_id", "analysis", "input_hash", "flexion_version", "status", "answer",
+                   "published", "input")
 
 _SCHEMA = """
 CREATE TABLE IF NOT EXISTS results (
     case_id TEXT NOT NULL, analysis TEXT NOT NULL, input_hash TEXT NOT NULL,
     flexion_version TEXT NOT NULL, cas_versions TEXT NOT NULL, status TEXT NOT NULL,
-    answer TEXT NOT NULL, evidence TEXT, seconds REAL NOT NULL, error TEXT NOT NULL,
+    answer TEXT NOT NULL, published TEXT, evidence TEXT, input TEXT, seconds REAL NOT NULL,
+    error TEXT NOT NULL,
     worker TEXT NOT NULL, finished_at TEXT NOT NULL,
     PRIMARY KEY (case_id, analysis));
 CREATE TABLE IF NOT EXISTS runs (
@@ -38,6 +43,10 @@ CREATE TABLE IF NOT EXISTS runs (
     finished_at TEXT, workers INTEGER, scheduler TEXT, cases INTEGER, done INTEGER,
     skipped INTEGER, failed INTEGER);
 """
+
+
+def _json_or_none(value: Any) -> str | None:
+    return None if value is None else json.dumps(value, sort_keys=True, default=str)
 
 
 def _now() -> str:
@@ -84,7 +93,9 @@ class ResultStore:
         values = dict(row, finished_at=row.get("finished_at") or _now(),
                       cas_versions=json.dumps(row.get("cas_versions", [])),
                       answer=json.dumps(row.get("answer", {}), sort_keys=True),
-                      evidence=None if row.get("evidence") is None else json.dumps(row["evidence"]))
+                      published=_json_or_none(row.get("published")),
+                      evidence=_json_or_none(row.get("evidence")),
+                      input=_json_or_none(row.get("input")))
         with self._db:
             self._db.execute(f"INSERT OR REPLACE INTO results ({', '.join(COLUMNS)}) VALUES "
                              f"({', '.join('?' for _ in COLUMNS)})", [values[c] for c in COLUMNS])
@@ -108,7 +119,7 @@ class ResultStore:
         for values in self._db.execute(f"SELECT {', '.join(cols)} FROM results "
                                        "ORDER BY case_id, analysis"):
             row = dict(zip(cols, values))
-            for c in ("cas_versions", "answer", "evidence"):
+            for c in ("cas_versions", "answer", "published", "evidence", "input"):
                 if c in row and row[c] is not None:
                     row[c] = json.loads(row[c])
             out.append(row)
