@@ -153,25 +153,7 @@ def draw_framework(fw: Framework, output: str | Path, show_flexes: bool = True) 
     elif fw.equations:
         info.guidance_not_drawn = [text for text, _ in fw.equations]
     if show_flexes:
-        info.flexes, vectors = _flex_vectors(fw)
-        lengths = [math.hypot(*_project(v)[:2]) if len(v) == 3 else math.hypot(*v)
-                   for vel in vectors for v in vel.values()]
-        scale = ARROW_FRACTION * span * math.sqrt(2) / max(lengths) if lengths and max(lengths) else 0
-        for j, vel in enumerate(vectors):
-            for p, v in vel.items():
-                dx, dy = (_project(v)[:2] if len(v) == 3 else v)
-                if math.hypot(dx, dy) * scale > 1e-9 * span:
-                    tip = (proj[p][0] + scale * dx, proj[p][1] + scale * dy)
-                    ax.annotate("", xy=tip, xytext=(proj[p][0], proj[p][1]), zorder=4,
-                                annotation_clip=False,
-                                arrowprops={"arrowstyle": "->", "color": FLEX_COLOURS[j],
-                                            "linewidth": 2})
-                    xs.append(tip[0])      # the picture holds every arrow
-                    ys.append(tip[1])
-            ax.plot([], [], color=FLEX_COLOURS[j], label=f"infinitesimal flex {j + 1}")
-        info.flexes_drawn = len(vectors)
-        if info.flexes > len(vectors):
-            info.note = f"{info.flexes} nontrivial flexes; the first {len(vectors)} are drawn"
+        _flex_arrows(fw, ax, info, proj, xs, ys, span)
     if ax.get_legend_handles_labels()[0]:   # flexes or guidance curves
         ax.legend(loc="best", fontsize=9)
     pad = 0.15 * max(max(xs) - min(xs), max(ys) - min(ys), 1e-9)
@@ -186,6 +168,32 @@ def draw_framework(fw: Framework, output: str | Path, show_flexes: bool = True) 
     fig.savefig(out, bbox_inches="tight", metadata=metadata)
     plt.close(fig)
     return info
+
+
+def _flex_arrows(fw: Framework, ax: Any, info: Drawing, proj: dict, xs: list, ys: list,
+                 span: float) -> None:
+    """The first flexes as arrows to a common scale (module docstring); the arrow tips are
+    added to ``xs``, ``ys`` so that the picture holds them."""
+    info.flexes, vectors = _flex_vectors(fw)
+    lengths = [math.hypot(*_project(v)[:2]) if len(v) == 3 else math.hypot(*v)
+               for vel in vectors for v in vel.values()]
+    longest = max(lengths, default=0.0)
+    scale = ARROW_FRACTION * span * math.sqrt(2) / longest if longest else 0.0
+    for j, vel in enumerate(vectors):
+        for p, v in vel.items():
+            dx, dy = (_project(v)[:2] if len(v) == 3 else v)
+            if math.hypot(dx, dy) * scale > 1e-9 * span:
+                tip = (proj[p][0] + scale * dx, proj[p][1] + scale * dy)
+                ax.annotate("", xy=tip, xytext=(proj[p][0], proj[p][1]), zorder=4,
+                            annotation_clip=False,
+                            arrowprops={"arrowstyle": "->", "color": FLEX_COLOURS[j],
+                                        "linewidth": 2})
+                xs.append(tip[0])
+                ys.append(tip[1])
+        ax.plot([], [], color=FLEX_COLOURS[j], label=f"infinitesimal flex {j + 1}")
+    info.flexes_drawn = len(vectors)
+    if info.flexes > len(vectors):
+        info.note = f"{info.flexes} nontrivial flexes; the first {len(vectors)} are drawn"
 
 
 def _guidance(fw: Framework, ax: Any, info: Drawing, coords: dict, xs: list, ys: list,
