@@ -86,7 +86,8 @@ for (lv = 1; lv <= maxLevel; lv++)
 
 @dataclass(frozen=True)
 class LevelData:
-    """One level as the script printed it (``levelAtPoint`` for the point data)."""
+    """One level as the script printed it (``levelAtPoint`` for the point data) and the
+    seconds it took (from the ``ms`` lines of it and of the level before)."""
 
     level: int
     generators: int
@@ -95,7 +96,7 @@ class LevelData:
     jacobian_rank: int
     local_dimension: int
     next_rank: int
-    milliseconds: int
+    seconds: float
 
 
 @dataclass(frozen=True)
@@ -142,12 +143,13 @@ def parse_levels(out: CasOutput) -> LevelsData:
         d, v = out.one("residual").split()
         residual = (int(d), v == "1")
     levels = []
-    k = 1
+    k, previous_ms = 1, 0
     while f"{k}:ms" in out.tags:
         on, jr, ld, nr = (int(x) for x in out.one(f"{k}:point").split())
+        ms = out.integer(f"{k}:ms")
         levels.append(LevelData(k, out.integer(f"{k}:generators"), out.integer(f"{k}:dimension"),
-                                on == 1, jr, ld, nr, out.integer(f"{k}:ms")))
-        k += 1
+                                on == 1, jr, ld, nr, (ms - previous_ms) / 1000))
+        k, previous_ms = k + 1, ms
     above = out.integer("above") if "above" in out.tags else None
     stable = out.integer("stable") if "stable" in out.tags else None
     return LevelsData(tuple(factors), residual, tuple(levels), above, stable, out.seconds,

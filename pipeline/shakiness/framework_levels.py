@@ -37,7 +37,7 @@ from __future__ import annotations
 import math
 import random
 import re
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 from typing import Any
 
 from pipeline import __version__
@@ -61,21 +61,13 @@ MAX_MINORS = 20_000         # V_1 from more minors than this is not attempted (a
                             # killed for memory after 113 s); below it --timeout bounds the run
 
 
-@dataclass
-class ShakinessLevel:
-    """V_k and the point X on it: ``jacobian_rank`` is the rank at X of the Jacobian of the
-    level's generators, ``local_dimension`` the dimension of V_k at X (-1 if X is not on
-    it), ``next_rank`` the rank at X of R with those gradients appended (X is on V_(k+1)
-    iff it is below r, at a point with one nontrivial flex)."""
-
-    level: int
-    generators: int
-    dimension: int
-    contains_point: bool
-    jacobian_rank: int
-    local_dimension: int
-    next_rank: int
-    seconds: float
+@dataclass(frozen=True)
+class ShakinessLevel(LevelData):
+    """V_k and the point X on it, as the back-end read it: ``jacobian_rank`` is the rank at
+    X of the Jacobian of the level's generators, ``local_dimension`` the dimension of V_k at
+    X (-1 if X is not on it), ``next_rank`` the rank at X of R with those gradients appended
+    (X is on V_(k+1) iff it is below the point threshold, at a point with one nontrivial
+    flex)."""
 
     def regular_at_point(self, m: int) -> bool | None:
         """Is X a regular point of V_k (Jacobian criterion)?  None if X is not on V_k.
@@ -351,10 +343,7 @@ def _fill(res: ShakinessResult, data: LevelsData, bound: int) -> None:
                           "is zero (Singular)")
     res.factors = [ShakinessFactor(_named(t, res.coordinates), e, v) for e, v, t in data.factors]
     res.residual = data.residual
-    previous = 0
-    for lv in data.levels:
-        res.levels.append(_level(lv, previous))
-        previous = lv.milliseconds
+    res.levels = [ShakinessLevel(**asdict(lv)) for lv in data.levels]
     if data.timed_out:
         res.error = f"{data.timed_out} after V{len(data.levels)}"
     res.point_level, res.point_level_exact = _point_level(res.levels, res.point_threshold)
@@ -362,8 +351,3 @@ def _fill(res: ShakinessResult, data: LevelsData, bound: int) -> None:
         res.point_level = 1     # the ranks at X decide the next level only with one flex
     res.predicted_multiplicity, res.prediction = _prediction(res)
 
-
-def _level(lv: LevelData, previous_ms: int) -> ShakinessLevel:
-    return ShakinessLevel(lv.level, lv.generators, lv.dimension, lv.contains_point,
-                          lv.jacobian_rank, lv.local_dimension, lv.next_rank,
-                          (lv.milliseconds - previous_ms) / 1000)
