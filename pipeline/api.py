@@ -48,7 +48,7 @@ if TYPE_CHECKING:
 __all__ = ["load", "from_dict", "framework", "polynomial_system", "flexion_order",
            "kinematic_analysis", "shakiness_hierarchy", "bar_joint_model", "bar_joint_rigidity",
            "infinitesimal_rigidity", "classical_flexes", "compare_definitions",
-           "framework_shakiness"]
+           "framework_shakiness", "shakiness_model"]
 
 Number = int | Fraction | str
 MAX_TIMEOUT = 7 * 24 * 3600.0  # seconds: a longer time limit is no limit
@@ -275,14 +275,20 @@ def framework_shakiness(model_or_path: Framework | str | Path, levels: int = 3,
     from pipeline.shakiness.framework_levels import framework_shakiness as run
 
     levels, timeout = checked_levels(levels), checked_timeout(timeout)
+    return run(shakiness_model(model_or_path), levels, timeout, check, all_levels, system)
+
+
+def shakiness_model(model_or_path: Model | str | Path) -> Framework:
+    """The model, if the shakiness variety applies to it (a framework with exact
+    coordinates); anything else is a :class:`~pipeline.errors.DefinitionError`."""
     model = _model(model_or_path)
     if not isinstance(model, Framework):
-        raise DefinitionError(model.file, "", "flexion shakiness needs a framework file "
-                              "(points and bars)")
+        raise DefinitionError(model.file, "points", "flexion shakiness needs a framework "
+                              "file (points and bars)")
     if model.accuracy is not None:
         raise DefinitionError(model.file, "accuracy", "the shakiness variety needs exact "
                               "coordinates (leave out 'accuracy')")
-    return run(model, levels, timeout, check, all_levels, system)
+    return model
 
 
 MAX_CLASSICAL_ORDER = 30  # jets beyond this are far past what a real radical finishes

@@ -353,20 +353,13 @@ def _infinitesimal(files: list[str], timeout: float, as_json: bool) -> int:
 
 
 def _shakiness(args: argparse.Namespace) -> int:
-    from pipeline.api import framework_shakiness
+    from pipeline.api import framework_shakiness, shakiness_model
     from pipeline.reports.shakiness_text import shakiness_text
 
-    def validate(model: Any) -> Any:
-        if not isinstance(model, Framework):
-            raise DefinitionError(model.file, "points", "flexion shakiness needs a framework "
-                                  "file (points and bars)")
-        if model.accuracy is not None:
-            raise DefinitionError(model.file, "accuracy", "the shakiness variety needs exact "
-                                  "coordinates (leave out 'accuracy')")
-        return polynomial_system(model)
-
-    results = _each_file(args.files, validate, lambda m, system: framework_shakiness(
-        m, args.levels, args.timeout, not args.no_check, args.all_levels, system))
+    results = _each_file(args.files, lambda m: polynomial_system(shakiness_model(m)),
+                         lambda m, system: framework_shakiness(m, args.levels, args.timeout,
+                                                               not args.no_check,
+                                                               args.all_levels, system))
     if results is None:
         return 2
     for res in results:
