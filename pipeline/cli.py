@@ -55,6 +55,63 @@ from pipeline.reports.regression import (
 from pipeline.reports.text import flexion_text
 
 
+def _add_shakiness_and_draw(sub: Any) -> None:
+    """The subcommands ``shakiness`` and ``draw``."""
+    shk = sub.add_parser("shakiness", help="the shakiness variety V1 of the framework with "
+                                           "symbolic coordinates, the levels V2, V3, ... of "
+                                           "seed 001, where X lies on them, and what that "
+                                           "predicts for its multiplicity")
+    shk.add_argument("files", nargs="+", metavar="FILE", help="framework definition file (TOML)")
+    shk.add_argument("--levels", type=int, default=3, metavar="N",
+                     help="compute at most V_1 .. V_N (default 3)")
+    shk.add_argument("--all-levels", action="store_true",
+                     help="compute every level up to N, also past the one where X is decided")
+    shk.add_argument("--no-check", action="store_true",
+                     help="do not run the local method for the multiplicity of X")
+    shk.add_argument("--json", action="store_true", help="print one JSON object per file")
+    shk.add_argument("--timeout", type=float, default=120.0, metavar="S",
+                     help="wall-clock limit per file for the Singular run and for the local "
+                          "method, each, in seconds (default 120)")
+
+    dr = sub.add_parser("draw", help="a picture of the framework at X (points, bars, pinned and "
+                                     "derived points, guidance curves) with its infinitesimal "
+                                     "flexes as arrows")
+    dr.add_argument("file", metavar="FILE", help="framework definition file (TOML)")
+    dr.add_argument("-o", "--output", default=None, metavar="OUT",
+                    help="the picture: .svg, .png or .pdf (default: FILE's name with .svg)")
+    dr.add_argument("--no-flexes", action="store_true", help="do not draw the flexes")
+    dr.add_argument("--json", action="store_true", help="print what was drawn as JSON")
+
+
+def _add_batch_and_report(sub: Any) -> None:
+    """The subcommands ``report`` and ``batch``."""
+    rp = sub.add_parser("report", help="one self-contained HTML page of a batch store: published "
+                                       "versus computed, a summary with plots, every case with "
+                                       "its drawing and each method's answer")
+    rp.add_argument("store", metavar="STORE", help="the store: a results.sqlite or its folder")
+    rp.add_argument("--html", default=None, metavar="FILE",
+                    help="the page to write (default: report.html beside the store)")
+    rp.add_argument("--json", action="store_true", help="print the page's summary as JSON")
+
+    bt = sub.add_parser("batch", help="run a job file (definitions, sweeps, analyses) or every "
+                                      "definition under a folder, in parallel on Dask, into an "
+                                      "SQLite store that --resume continues")
+    bt.add_argument("job", metavar="JOBFILE|DIR", help="job file (TOML) or folder of definitions")
+    bt.add_argument("--workers", type=int, default=None, metavar="N",
+                    help="local worker processes (default: one per core)")
+    bt.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                    help="a running Dask scheduler (tcp://host:8786) instead of local workers")
+    bt.add_argument("--resume", action="store_true",
+                    help="continue the store: compute only the (case, analysis) pairs missing")
+    bt.add_argument("--out", default="flexion-results", metavar="DIR",
+                    help="output folder; the store is DIR/results.sqlite (default flexion-results)")
+    bt.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
+    bt.add_argument("--json", action="store_true", help="print the run's summary as JSON")
+    bt.add_argument("--timeout", type=float, default=120.0, metavar="S",
+                    help="time limit per case and analysis for a folder (a job file sets its "
+                         "own 'timeout'; default 120)")
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="flexion", description="Higher-order flexibility and "
                                 "rigidity of frameworks: the exact flexion order of a configuration.")
@@ -98,56 +155,8 @@ def _parser() -> argparse.ArgumentParser:
                      help="wall-clock limit per file for the CAS call of the general "
                           "second-order case, in seconds (default 60)")
 
-    shk = sub.add_parser("shakiness", help="the shakiness variety V1 of the framework with "
-                                           "symbolic coordinates, the levels V2, V3, ... of "
-                                           "seed 001, where X lies on them, and what that "
-                                           "predicts for its multiplicity")
-    shk.add_argument("files", nargs="+", metavar="FILE", help="framework definition file (TOML)")
-    shk.add_argument("--levels", type=int, default=3, metavar="N",
-                     help="compute at most V_1 .. V_N (default 3)")
-    shk.add_argument("--all-levels", action="store_true",
-                     help="compute every level up to N, also past the one where X is decided")
-    shk.add_argument("--no-check", action="store_true",
-                     help="do not run the local method for the multiplicity of X")
-    shk.add_argument("--json", action="store_true", help="print one JSON object per file")
-    shk.add_argument("--timeout", type=float, default=120.0, metavar="S",
-                     help="wall-clock limit per file for the Singular run and for the local "
-                          "method, each, in seconds (default 120)")
-
-    dr = sub.add_parser("draw", help="a picture of the framework at X (points, bars, pinned and "
-                                     "derived points, guidance curves) with its infinitesimal "
-                                     "flexes as arrows")
-    dr.add_argument("file", metavar="FILE", help="framework definition file (TOML)")
-    dr.add_argument("-o", "--output", default=None, metavar="OUT",
-                    help="the picture: .svg, .png or .pdf (default: FILE's name with .svg)")
-    dr.add_argument("--no-flexes", action="store_true", help="do not draw the flexes")
-    dr.add_argument("--json", action="store_true", help="print what was drawn as JSON")
-
-    rp = sub.add_parser("report", help="one self-contained HTML page of a batch store: published "
-                                       "versus computed, a summary with plots, every case with "
-                                       "its drawing and each method's answer")
-    rp.add_argument("store", metavar="STORE", help="the store: a results.sqlite or its folder")
-    rp.add_argument("--html", default=None, metavar="FILE",
-                    help="the page to write (default: report.html beside the store)")
-    rp.add_argument("--json", action="store_true", help="print the page's summary as JSON")
-
-    bt = sub.add_parser("batch", help="run a job file (definitions, sweeps, analyses) or every "
-                                      "definition under a folder, in parallel on Dask, into an "
-                                      "SQLite store that --resume continues")
-    bt.add_argument("job", metavar="JOBFILE|DIR", help="job file (TOML) or folder of definitions")
-    bt.add_argument("--workers", type=int, default=None, metavar="N",
-                    help="local worker processes (default: one per core)")
-    bt.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                    help="a running Dask scheduler (tcp://host:8786) instead of local workers")
-    bt.add_argument("--resume", action="store_true",
-                    help="continue the store: compute only the (case, analysis) pairs missing")
-    bt.add_argument("--out", default="flexion-results", metavar="DIR",
-                    help="output folder; the store is DIR/results.sqlite (default flexion-results)")
-    bt.add_argument("-q", "--quiet", action="store_true", help="no progress on stderr")
-    bt.add_argument("--json", action="store_true", help="print the run's summary as JSON")
-    bt.add_argument("--timeout", type=float, default=120.0, metavar="S",
-                    help="time limit per case and analysis for a folder (a job file sets its "
-                         "own 'timeout'; default 120)")
+    _add_shakiness_and_draw(sub)
+    _add_batch_and_report(sub)
 
     for command, helptext in (
             ("classical", "the classical power-series analysis: for k = 1..K the largest n of "
