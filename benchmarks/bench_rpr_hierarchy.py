@@ -13,19 +13,22 @@ script does the same steps with plain ``std`` and no library: the seed's determi
 degree, the line multiplicity over Q(t), the rest by saturation, the rank criterion for
 singular points (V_1, V_2), the chart eliminant of V_3 with its radical, real roots, factors
 and shape basis, and V_4 (whose chart part must be empty).  Measured on the seed's design
-(2 cores, Singular 4.3.1, with another Singular job running beside it):
+(2 cores, Singular 4.3.1, nothing else running):
 
     step      ours (s)   raw Singular (s)   ratio
-    V_1          0.105            0.002       52    (modStd's start-up; 0.1 s)
-    V_2          1.459            4.112       0.4   (modStd for the 60 minors of the rank criterion)
-    V_3          1.824            1.983       0.9
-    V_4          4.834            2.563       1.9   (ours also tests each new condition for
+    V_1          0.063            0.002       32    (modStd's start-up)
+    V_2          0.228            3.529       0.1   (modStd for the 60 minors of the rank criterion)
+    V_3          0.330            1.599       0.2   (no radical: the eliminant on the chart ideal
+                                                     is squarefree of degree 32)
+    V_4          4.453            2.113       2.1   (ours also tests each new condition for
                                                      membership and looks at both charts)
-    total        8.25             8.69        0.9
-    command     11.6  (without checks; sympy's exact isolation of the 10 real roots is most
-                       of the rest)
+    total        5.09             7.27        0.7
+    command      5.63  (without checks)
 
-Before the rank criterion used modStd, V_2 took 5.8 s (std of the 60 minors in the chart).
+On the design base (0,0), (4,-1), (2,5), platform (1,-2), (-1,1), (3,2): V_3 1.44 s against
+8.33 s raw.  Before finitePart skipped the radical of a radical chart ideal, V_3 took 1.82 s on
+the seed's design and 6.46 s on that one (the radical 5.3 s of it); before the rank criterion
+used modStd, V_2 took 5.8 s.
 """
 
 from __future__ import annotations
