@@ -75,16 +75,44 @@ def _linkage(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dict,
                                                      "kappa")}, evidence
 
 
-def _published(data: dict[str, Any]) -> dict[str, Any] | None:
-    """The definition's published values (its ``[expect]`` table without the citation)."""
-    expect = data.get("expect")
+def _hierarchy(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dict, dict]:
+    """``flexion rpr hierarchy``: the answer names the first finite level (the rest off the
+    line q0 = q1 = 0 is a set of points), its points and its real points by both exact
+    counts (Singular's Sturm-Habicht ``nrroots``, sympy's isolation; ``None`` where a chart
+    was not counted)."""
+    from pipeline.api import shakiness_hierarchy
+    from pipeline.manipulators.model import Manipulator
+
+    if not isinstance(model, Manipulator):
+        raise DefinitionError(model.file, "", "the hierarchy analysis needs a 3-RPR "
+                                              "manipulator file (base and platform)")
+    res = shakiness_hierarchy(model, analysis.levels, timeout, check_poses=analysis.check)
+    finite = next((lv for lv in res.levels if lv.rest[0] == 0), None)
+    parts = finite.parts if finite is not None else []
+    counted = bool(parts) and all(p.data.real_roots >= 0 for p in parts)
+    answer = {"degrees": [lv.degree for lv in res.levels],
+              "finite_level": finite.level if finite is not None else None,
+              "points": finite.points if finite is not None else None,
+              "points_with_multiplicity": sum(p.data.length for p in parts) if parts else None,
+              "real_points": sum(p.data.real_roots for p in parts) if counted else None,
+              "real_points_sympy": (sum(p.real_roots_sympy for p in parts) if counted
+                                    else None)}
+    status = ("disagree" if res.disagreements else "ok" if res.status == "ok"
+              else "no-answer" if res.status == "timeout" else "cas-error")
+    return status, answer, res.to_json()
+
+
+def _published(data: dict[str, Any], analysis: Analysis) -> dict[str, Any] | None:
+    """The definition's published values for the analysis, without the citation: its
+    ``[expect_hierarchy]`` table for the hierarchy, its ``[expect]`` table otherwise."""
+    expect = data.get("expect_hierarchy" if analysis.kind == "hierarchy" else "expect")
     if not isinstance(expect, dict):
         return None
     return {k: v for k, v in expect.items() if k != "source"}
 
 
 RUNNERS = {"order": _order, "infinitesimal": _infinitesimal, "shakiness": _shakiness,
-           "linkage": _linkage}
+           "linkage": _linkage, "hierarchy": _hierarchy}
 
 
 def run_case(case: Case, analysis: Analysis, timeout: float) -> dict[str, Any]:
@@ -100,7 +128,7 @@ def run_case(case: Case, analysis: Analysis, timeout: float) -> dict[str, Any]:
                            "input_hash": case.input_hash(analysis, timeout),
                            "flexion_version": __version__, "cas_versions": [], "answer": {},
                            "evidence": None, "error": "", "worker": socket.gethostname(),
-                           "input": case.data, "published": _published(case.data)}
+                           "input": case.data, "published": _published(case.data, analysis)}
     try:
         model = from_dict(case.data, case.case_id)
         status, answer, evidence = RUNNERS[analysis.kind](model, analysis, timeout)

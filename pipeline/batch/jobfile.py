@@ -7,8 +7,13 @@ A job file (TOML)::
     timeout = 60                           # seconds, per case and analysis
 
     [[analyses]]
-    kind = "order"                         # order | infinitesimal | shakiness | linkage
+    kind = "order"                         # order | infinitesimal | shakiness | linkage | hierarchy
     methods = ["local", "dual"]            # for kind = "order" (default ["local"])
+
+    [[analyses]]
+    kind = "hierarchy"                     # 3-RPR designs: flexion rpr hierarchy
+    levels = 3                             # V_1 .. V_levels (default 3)
+    check = false                          # check each real pose by the order methods
 
     [inputs]
     files = ["../data/frameworks/*.toml"]  # paths and globs, relative to the job file
@@ -18,13 +23,17 @@ A job file (TOML)::
     copies = 500
     seed = 1
     perturb = "1/100"                      # each coordinate moves by at most this
-    points = ["B"]                         # which points move (default: every free point)
+    denominator = 100000                   # offsets k/denominator (default 1000 * den(perturb))
+    points = ["B"]                         # which points move (default: every free point;
+                                           # of a 3-RPR template M1..M3, m1..m3, default all)
 
-A sweep's copy k (case ``template#i.k`` for sweep i) adds to each moved coordinate an independent random rational in
-[-perturb, perturb] with denominator 1000 * den(perturb), drawn from ``random.Random`` seeded
-with (seed, k): the same job gives the same cases on every machine.  A bar's length is read
-from the configuration, so each copy is a new configuration of the same graph; a copy that
-violates the template's guidance equations is recorded as bad input, and the batch goes on.
+A sweep's copy k (case ``template#i.k`` for sweep i) adds to each moved coordinate an
+independent random rational k/denominator in [-perturb, perturb], drawn from
+``random.Random`` seeded with (seed, k): the same job gives the same cases on every machine.
+A bar's length is read from the configuration, so each copy is a new configuration of the
+same graph; a copy that violates the template's guidance equations is recorded as bad input,
+and the batch goes on.  A copy of a 3-RPR design keeps the template's pose (its leg lengths
+follow from it).  A copy drops the template's published values (``[expect*]``).
 ``flexion batch DIR`` is the job "every ``*.toml`` under DIR, kind order, method local".
 """
 
@@ -44,22 +53,31 @@ from typing import Any
 from pipeline.errors import DefinitionError
 from pipeline.io.values import read_toml
 
-KINDS = ("order", "infinitesimal", "shakiness", "linkage")
+KINDS = ("order", "infinitesimal", "shakiness", "linkage", "hierarchy")
+EXPECT_KEYS = ("expect", "expect_bar_joint", "expect_hierarchy")
 TOP_KEYS = {"name", "timeout", "analyses", "inputs", "sweeps", "description"}
 MAX_COPIES = 1_000_000
+HIERARCHY_LEVELS = 3   # V_1 .. V_3: the 32 points of a generic design
 DEFAULT_TIMEOUT = 120.0
 
 
 @dataclass(frozen=True)
 class Analysis:
-    """One analysis of every case: ``kind`` and, for ``order``, its methods."""
+    """One analysis of every case: ``kind``; for ``order`` its methods, for ``hierarchy``
+    the number of levels and whether each real pose is checked by the flexion-order
+    methods (``flexion rpr hierarchy --levels N [--no-check]``)."""
 
     kind: str
     methods: tuple[str, ...] = ()
+    levels: int = 0
+    check: bool = False
 
     @property
     def key(self) -> str:
-        """The analysis column of the store: ``order[local,dual]``, ``infinitesimal``."""
+        """The analysis column of the store: ``order[local,dual]``, ``infinitesimal``,
+        ``hierarchy[levels=3]``, ``hierarchy[levels=4,check]``."""
+        if self.kind == "hierarchy":
+            return f"hierarchy[levels={self.levels}{',check' if self.check else ''}]"
         return f"{self.kind}[{','.join(self.methods)}]" if self.methods else self.kind
 
 
@@ -77,8 +95,8 @@ class Case:
         same code."""
         from pipeline import __version__
 
-        text = json.dumps([self.data, analysis.kind, list(analysis.methods), timeout,
-                           __version__], sort_keys=True, default=str)
+        text = json.dumps([self.data, analysis.key, timeout, __version__], sort_keys=True,
+                          default=str)
         return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -109,9 +127,11 @@ def _analyses(file: str, raw: Any) -> tuple[Analysis, ...]:
         where = f"analyses[{i}]"
         if not isinstance(a, dict) or a.get("kind") not in KINDS:
             raise _fail(file, f"{where}.kind", f"must be one of {', '.join(KINDS)}")
-        unknown = set(a) - {"kind", "methods"}
+        unknown = set(a) - {"kind", "methods", "levels", "check"}
         if unknown:
             raise _fail(file, where, f"unknown key {sorted(unknown)[0]!r}")
+        if a["kind"] != "hierarchy" and ({"levels", "check"} & set(a)):
+            raise _fail(file, where, "only kind 'hierarchy' takes levels and check")
         methods: tuple[str, ...] = ()
         if a["kind"] == "order":
             m = a.get("methods", ["local"])
@@ -121,6 +141,14 @@ def _analyses(file: str, raw: Any) -> tuple[Analysis, ...]:
             methods = tuple(m)
         elif "methods" in a:
             raise _fail(file, f"{where}.methods", "only kind 'order' takes methods")
+        if a["kind"] == "hierarchy":
+            levels, check = a.get("levels", HIERARCHY_LEVELS), a.get("check", False)
+            if isinstance(levels, bool) or not isinstance(levels, int) or not 1 <= levels <= 10:
+                raise _fail(file, f"{where}.levels", "must be an integer from 1 to 10")
+            if not isinstance(check, bool):
+                raise _fail(file, f"{where}.check", "must be true or false")
+            out.append(Analysis("hierarchy", (), levels, check))
+            continue
         out.append(Analysis(a["kind"], methods))
     return tuple(out)
 
@@ -159,16 +187,44 @@ def _fraction(file: str, where: str, value: Any) -> Fraction:
     return f
 
 
+MANIPULATOR_POINTS = {"M1": ("base", 0), "M2": ("base", 1), "M3": ("base", 2),
+                      "m1": ("platform", 0), "m2": ("platform", 1), "m3": ("platform", 2)}
+POSE_KEYS = ("pose", "rotation", "position")
+
+
+def _movable_points(file: str, where: str, template: str, path: str,
+                    data: dict[str, Any]) -> tuple[dict[str, tuple[str, Any]], list[str]]:
+    """The points a sweep of this template may move, as name -> (key, index) into the data,
+    and those it moves by default: a framework's points by name (not the pinned ones), a
+    3-RPR manipulator's base points M1..M3 and platform points m1..m3 (all six)."""
+    from pipeline.api import from_dict
+    from pipeline.frameworks.model import Framework
+    from pipeline.manipulators.model import Manipulator
+
+    model = from_dict(data, path)  # a bad template: its own message
+    if isinstance(model, Manipulator):
+        if model.parameters:
+            raise _fail(file, f"{where}.template", f"{template!r} has symbolic parameters: "
+                        "only a design with numbers can be perturbed")
+        return dict(MANIPULATOR_POINTS), list(MANIPULATOR_POINTS)
+    if not isinstance(model, Framework):
+        raise _fail(file, f"{where}.template",
+                    "must be a framework file (points and bars) or a 3-RPR manipulator file")
+    pinned = set(data.get("pinned") or [])
+    names = {p: ("points", p) for p in data["points"]}
+    return names, [p for p in names if p not in pinned]
+
+
 def _sweep(file: str, base: Path, i: int, raw: Any) -> list[Case]:
     where = f"sweeps[{i}]"
     if not isinstance(raw, dict):
         raise _fail(file, where, "must be a table [[sweeps]]")
-    unknown = set(raw) - {"template", "copies", "seed", "perturb", "points"}
+    unknown = set(raw) - {"template", "copies", "seed", "perturb", "points", "denominator"}
     if unknown:
         raise _fail(file, where, f"unknown key {sorted(unknown)[0]!r}")
     template = raw.get("template")
     if not isinstance(template, str):
-        raise _fail(file, f"{where}.template", "must be the path of a framework file")
+        raise _fail(file, f"{where}.template", "must be the path of a definition file")
     path = template if Path(template).is_absolute() else str(base / template)
     if not Path(path).is_file():
         raise _fail(file, f"{where}.template", f"{template!r} is not a file")
@@ -179,37 +235,39 @@ def _sweep(file: str, base: Path, i: int, raw: Any) -> list[Case]:
     if isinstance(seed, bool) or not isinstance(seed, int):
         raise _fail(file, f"{where}.seed", "must be an integer")
     perturb = _fraction(file, f"{where}.perturb", raw.get("perturb", "0"))
-    from pipeline.api import from_dict
-    from pipeline.frameworks.model import Framework
-
-    if not isinstance(from_dict(data, path), Framework):  # a bad template: its own message
-        raise _fail(file, f"{where}.template", "must be a framework file (points and bars)")
-    points = data["points"]
-    pinned = set(data.get("pinned") or [])
-    moved = raw.get("points", [p for p in points if p not in pinned])
-    if not isinstance(moved, list) or any(not isinstance(p, str) or p not in points
+    den = raw.get("denominator", 1000 * perturb.denominator)
+    if isinstance(den, bool) or not isinstance(den, int) or not 1 <= den <= 10 ** 12:
+        raise _fail(file, f"{where}.denominator", "must be an integer from 1 to 10^12")
+    movable, default = _movable_points(file, where, template, path, data)
+    moved = raw.get("points", default)
+    if not isinstance(moved, list) or any(not isinstance(p, str) or p not in movable
                                           for p in moved):
-        raise _fail(file, f"{where}.points", "must be a list of point names of the template")
+        raise _fail(file, f"{where}.points", "must be a list of point names of the template "
+                    f"({', '.join(movable)})")
     for p in moved:
-        for x in points[p]:
+        key, index = movable[p]
+        for x in data[key][index]:
             try:
                 Fraction(str(x))
             except (ValueError, ZeroDivisionError):
                 raise _fail(file, f"{where}.points", f"point {p} of the template has the "
                             f"coordinate {x!r}, not a rational number: only rational "
                             "coordinates can be perturbed") from None
-    den = 1000 * perturb.denominator
-    steps = int(perturb * den)
+    steps = int(perturb * den)  # offsets k/den with |k/den| <= perturb
     cases = []
     for k in range(copies):
         rng = random.Random(f"{seed}:{k}")
         copy_data = copy.deepcopy(data)
         for p in moved:
-            copy_data["points"][p] = [str(Fraction(str(x)) + Fraction(rng.randint(-steps, steps),
-                                                                      den))
-                                      for x in data["points"][p]]
+            key, index = movable[p]
+            copy_data[key][index] = [str(Fraction(str(x)) + Fraction(rng.randint(-steps, steps),
+                                                                     den))
+                                     for x in data[key][index]]
         copy_data["name"] = f"{data.get('name', template)} (copy {k} of sweep {i})"
-        copy_data.pop("expect", None)  # a published value is about the template itself
+        for key in EXPECT_KEYS:  # a published value is about the template itself
+            copy_data.pop(key, None)
+        if any(key in data for key in POSE_KEYS):
+            copy_data.pop("legs", None)  # the copy's leg lengths follow from its pose
         cases.append(Case(f"{_case_id(path, base)}#{i}.{k}", copy_data))
     return cases
 

@@ -1,8 +1,10 @@
 """``flexion report STORE``: one self-contained HTML page of a batch store.
 
 At the top the regression table: every row whose definition carries published values
-(``[expect]``) with the published and the computed flexion order and multiplicity and the
-verdict; then a summary (statuses, versions, histograms of the answers and of the times,
+(``[expect]``: flexion order and multiplicity; ``[expect_hierarchy]``: the points and real
+points of V_3) with the published and the computed values and the verdict; then a summary
+(statuses, versions, histograms of the answers (flexion orders, real points of 3-RPR
+designs) and of the times,
 drawn with matplotlib and embedded as images), then one section per case and analysis with
 the drawing of the framework (embedded SVG, for the first :data:`MAX_DRAWINGS` framework
 cases), each method's answer, the agreement, the evidence lines and the time.  Nothing is
@@ -84,6 +86,16 @@ def _histograms(rows: list[dict[str, Any]]) -> list[tuple[str, str]]:
         ax.set_ylabel("cases")
         out.append(("flexion orders of the cases", _png(fig)))
         plt.close(fig)
+    real = Counter(r["answer"]["real_points"] for r in rows
+                   if r["answer"].get("real_points") is not None)
+    if real:
+        fig, ax = plt.subplots(figsize=(5, 3))
+        keys = sorted(real)
+        ax.bar([str(k) for k in keys], [real[k] for k in keys], color="tab:purple")
+        ax.set_xlabel("real points of the first finite level (3-RPR hierarchy)")
+        ax.set_ylabel("designs")
+        out.append(("real points of the first finite level of the designs", _png(fig)))
+        plt.close(fig)
     seconds = [r["seconds"] for r in rows]
     if seconds:
         fig, ax = plt.subplots(figsize=(5, 3))
@@ -95,28 +107,49 @@ def _histograms(rows: list[dict[str, Any]]) -> list[tuple[str, str]]:
     return out
 
 
+# (published key, answer key, label) of the values a regression row compares, per analysis
+# kind: the definition's [expect] for the order, its [expect_hierarchy] for the hierarchy
+# (whose V_3 counts are compared when V_3 is the first finite level)
+COMPARED = {"order": (("flexion_order", "flexion_order", "order"),
+                      ("multiplicity", "multiplicity", "multiplicity")),
+            "hierarchy": (("v3_points", "points", "V_3 points"),
+                          ("v3_real_points", "real_points", "V_3 real points"))}
+
+
+def compared_values(row: dict[str, Any]) -> list[tuple[str, Any, Any]]:
+    """(label, published, computed) of every published value the row's analysis computes."""
+    pub, answer = row.get("published") or {}, row["answer"]
+    kind = row["analysis"].split("[")[0]
+    out = []
+    for key, answer_key, label in COMPARED.get(kind, ()):
+        if key not in pub:
+            continue
+        computed = answer.get(answer_key)
+        if kind == "hierarchy" and answer.get("finite_level") != 3:
+            computed = None
+        out.append((label, pub[key], computed))
+    return out
+
+
 def _regression(rows: list[dict[str, Any]]) -> tuple[str, int, int]:
     """The table of rows with published values: (html, agreeing, total)."""
     lines, agree, total = [], 0, 0
     for r in rows:
-        pub = r.get("published")
-        if not pub or "flexion_order" not in pub or "flexion_order" not in r["answer"]:
+        values = compared_values(r)
+        if not values:
             continue
         total += 1
-        computed = r["answer"]["flexion_order"]
-        same = str(computed) == str(pub["flexion_order"])
+        same = all(str(c) == str(p) for _, p, c in values)
         agree += same
         lines.append(f"<tr><td>{_e(r['case_id'])}</td><td>{_e(r['analysis'])}</td>"
-                     f"<td>{_e(pub['flexion_order'])}</td><td>{_e(computed)}</td>"
-                     f"<td>{_e(pub.get('multiplicity', ''))}</td>"
-                     f"<td>{_e(r['answer'].get('multiplicity'))}</td>"
+                     f"<td>{_e(', '.join(f'{lab} {p}' for lab, p, _ in values))}</td>"
+                     f"<td>{_e(', '.join(f'{lab} {c}' for lab, _, c in values))}</td>"
                      f"<td class=\"{'ok' if same else 'bad'}\">{'agrees' if same else 'DIFFERS'}"
                      "</td></tr>")
     if not lines:
         return "<p>No case of this store carries published values.</p>", 0, 0
     head = ("<table id=\"regression\"><tr><th>case</th><th>analysis</th>"
-            "<th>published order</th><th>computed order</th><th>published multiplicity</th>"
-            "<th>computed multiplicity</th><th>verdict</th></tr>")
+            "<th>published</th><th>computed</th><th>verdict</th></tr>")
     return head + "".join(lines) + "</table>", agree, total
 
 
