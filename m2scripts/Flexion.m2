@@ -15,11 +15,12 @@ newPackage("Flexion",
     Version => "0.1",
     Date => "December 2026",
     Headline => "flexion order of a configuration: multiplicity of X, U-resultants",
-    PackageImports => {"PrimaryDecomposition"},
+    PackageImports => {"PrimaryDecomposition", "RealRoots"},
     PackageExports => {"Resultants"},
     DebuggingMode => false)
 
-export {"isolatedBySaturation", "globalMultiplicity", "printTagged", "lowestPower", "uResultant"}
+export {"isolatedBySaturation", "globalMultiplicity", "printTagged", "lowestPower", "uResultant",
+    "rprLevelIdeal", "finitePoints", "rprFinitePoints"}
 
 -- isolatedBySaturation(I, mX)
 --   USAGE:   isolatedBySaturation(I, mX); I an ideal, mX the maximal ideal of the point X
@@ -149,10 +150,101 @@ uResultant = (G, U, S, c, seed) -> (
         "degree" => (if f == 0 then -1 else first degree f), "factors" => fact}
     )
 
+-- rprLevelIdeal(D, k)
+--   USAGE:   rprLevelIdeal(D, k); D a 3 x 4 matrix over QQ, row i = (A_i, B_i, a_i, b_i):
+--            base point M_i = (A_i, B_i), platform point m_i = (a_i, b_i) of a 3-RPR design;
+--            k >= 1 a level
+--   RETURN:  the ideal I_k of the level V_k of the design's shakiness hierarchy, in
+--            QQ[q0,q1,q2,q3] (seed 001, '3-RPR manipulator as bar-plate framework'): the rows
+--            of G are the gradients of c_1, c_2, c_3 (the leg conditions with r_i = 0; the
+--            gradients do not depend on r_i) and of c_4 = q0^2 + q1^2 - 1; I_1 = <det G>;
+--            the new generators of level k + 1 are every det G with row j replaced by the
+--            gradient of a new generator of level k (j = 1..4), I_(k+1) = I_k + those.
+--   NOTE:    written apart from flexion_rpr.lib (Singular), which drops the new generators
+--            already in I_k; a generator of I_k has, on V(I_k), a gradient that is a
+--            combination of the others', so both give the same varieties.
+--   EXAMPLE: I = rprLevelIdeal(matrix(QQ, {{0,0,0,0},{3,0,1,0},{1,3,2,1}}), 1)  -- <s>, degree 4
+rprLevelIdeal = (D, k) -> (
+    R := QQ[getSymbol "q0", getSymbol "q1", getSymbol "q2", getSymbol "q3"];
+    (q0, q1, q2, q3) := toSequence gens R;
+    C := apply(3, i -> (
+        A := D_(i,0); B := D_(i,1); a := D_(i,2); b := D_(i,3);
+        2*A*a*q1^2 - 2*A*a*q0^2 + 4*A*b*q0*q1 - 4*B*a*q0*q1 - 2*B*b*q0^2 + 2*B*b*q1^2
+        + (a^2 + b^2)*(q0^2 + q1^2) - 4*A*q0*q3 - 4*A*q1*q2 + 4*B*q0*q2 - 4*B*q1*q3
+        + 4*a*q0*q3 - 4*a*q1*q2 - 4*b*q0*q2 - 4*b*q1*q3 + A^2 + B^2 + 4*q2^2 + 4*q3^2))
+        | {q0^2 + q1^2 - 1};
+    rows := apply(C, c -> flatten entries jacobian matrix {{c}});
+    swapped := (f, j) -> (
+        g := flatten entries jacobian matrix {{f}};
+        det matrix apply(4, i -> if i == j then g else rows#i));
+    F := {det matrix rows};
+    I := ideal F;
+    for lv from 2 to k do (
+        F = select(flatten apply(F, f -> apply(4, j -> swapped(f, j))), f -> f != 0);
+        I = I + ideal F);
+    I
+    )
+
+-- finitePoints(J)
+--   USAGE:   finitePoints(J); J an ideal of a polynomial ring over QQ in 2 or 3 variables
+--   RETURN:  (d, n, r): d the dimension of V(J) (-1 empty); for d = 0, n its number of
+--            distinct points and r the number of real ones (-1: no separating form found);
+--            for d <> 0, n = r = -1 (d > 0) or 0 (empty)
+--   NOTE:    for a linear form u, the eliminant of u is squarefree of degree degree(J) only
+--            if J is radical and u separates its points (degree(J) points counted with
+--            multiplicity; a squarefree eliminant of that degree has as many distinct values
+--            of u): then every real root is exactly one point, real since its conjugate has
+--            the same u.  Sturm's theorem (SturmCount of RealRoots) counts the real roots.
+--            Only when that fails is the radical taken (the costly step).
+--   EXAMPLE: S = QQ[x,y]; finitePoints(ideal(x^2 - 2, y - x))  -- (0, 2, 2)
+finitePoints = J -> (
+    S := ring J;
+    m := numgens S;
+    d := dim J;
+    if d < 0 then return (-1, 0, 0);
+    if d > 0 then return (d, -1, -1);
+    T := QQ[Variables => m + 1];
+    U := QQ[Variables => 1];
+    toT := map(T, S, take(gens T, m));
+    toU := map(U, T, toList(m:0_U) | {U_0});
+    form := k -> if m == 3 then T_1 + k*T_0 + k^2*T_2 else T_0 + k*T_(1 % m);
+    squarefreeEliminant := (JJ, k) -> (
+        e := eliminate(take(gens T, m), toT(JJ) + ideal(T_m - form k));
+        g := toU(e_0);
+        g // gcd(g, diff(U_0, g)));
+    len := degree J;
+    for k from 0 to 1 do (
+        sq := squarefreeEliminant(J, k);
+        if first degree sq == len then return (0, len, SturmCount sq));
+    rad := radical J;
+    n := degree rad;
+    for k from 0 to 30 do (
+        sq := squarefreeEliminant(rad, k);
+        if first degree sq == n then return (0, n, SturmCount sq));
+    (0, n, -1)
+    )
+
+-- rprFinitePoints(I)
+--   USAGE:   rprFinitePoints(I); I a homogeneous ideal in QQ[q0,q1,q2,q3] (rprLevelIdeal)
+--   RETURN:  a HashTable: "chart1" => finitePoints of the chart q1 = 1 (the points with
+--            q1 <> 0), "chart0" => finitePoints of V(I) with q1 = 0 in the chart q0 = 1; the
+--            two cover P^3 minus the line q0 = q1 = 0, which is not a pose
+--   EXAMPLE: rprFinitePoints rprLevelIdeal(matrix(QQ, {{0,0,0,0},{3,0,1,0},{1,3,2,1}}), 3)
+--            -- chart1 => (0, 32, 10), chart0 => (-1, 0, 0) (seed 001: 32 points, 10 real)
+rprFinitePoints = I -> (
+    R := ring I;
+    S1 := QQ[Variables => 3];
+    S0 := QQ[Variables => 2];
+    hashTable {"chart1" => finitePoints((map(S1, R, {S1_0, 1_S1, S1_1, S1_2})) I),
+               "chart0" => finitePoints((map(S0, R, {1_S0, 0_S0, S0_0, S0_1})) I)}
+    )
+
 -- Tests (check "Flexion", run by tests/backends/test_macaulay2_package.py).  Expected values
 -- are independent of this code: the flat triangle is 2-rigid (seed 001, Tarnai's Leonardo
 -- structure for mu = 1: the primary component <a, b^2>), V(x y, y^2) is the line y = 0, and
--- the U-resultant of the ideal (y1^2) is u0^2 (the origin counted twice).
+-- the U-resultant of the ideal (y1^2) is u0^2 (the origin counted twice), V(x^2 - 2, y - x)
+-- is two real points, and the seed's 3-RPR design has V_1 of degree 4, V_2 of degree 18 and
+-- 32 points of V_3 off the line q0 = q1 = 0, 10 of them real (seed 001).
 
 TEST ///
 R = QQ[x,y]
@@ -178,4 +270,19 @@ U = QQ[u0]
 S = U[w,y1,Join=>false]
 H = uResultant({y1^2}, U, S, {3}, 1)
 assert(not H#"zero" and H#"exponent" == 2 and H#"route" == "macaulay")
+///
+
+TEST ///
+S = QQ[x,y]
+assert(finitePoints(ideal(x^2 - 2, y - x)) == (0, 2, 2))
+assert(finitePoints(ideal((x^2 + 1)*(x - 1), y)) == (0, 3, 1))
+assert(finitePoints(ideal(x^2, y)) == (0, 1, 1))
+assert(finitePoints(ideal(x*y)) == (1, -1, -1))
+///
+
+TEST ///
+D = matrix(QQ, {{0,0,0,0},{3,0,1,0},{1,3,2,1}})
+assert(degree rprLevelIdeal(D, 1) == 4 and degree rprLevelIdeal(D, 2) == 18)
+H = rprFinitePoints rprLevelIdeal(D, 3)
+assert(H#"chart1" == (0, 32, 10) and H#"chart0" == (-1, 0, 0))
 ///

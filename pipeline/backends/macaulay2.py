@@ -18,7 +18,7 @@ from pipeline.systems.polysystem import PolySystem
 NAME = "Macaulay2"
 
 
-def _load_package() -> str:
+def load_package_line() -> str:
     """Load the package Flexion from ``m2scripts/Flexion.m2`` (not from M2's own path)."""
     return f'loadPackage("Flexion", FileName => "{scripts_dir() / "Flexion.m2"}");\n'
 
@@ -26,7 +26,7 @@ def _load_package() -> str:
 def global_multiplicity_script(system: PolySystem) -> str:
     q = system.over_q()
     return ('<< "@@version " << version#"VERSION" << endl << flush;\n'
-            + _load_package() +
+            + load_package_line() +
             f"R = QQ[{','.join(q.names)}];\n"
             f"I = ideal({', '.join(q.equations) if q.equations else '0_R'});\n"
             f"mX = ideal({', '.join(q.maximal_ideal)});\n"
@@ -69,7 +69,7 @@ def u_resultant_script(gens: tuple[str, ...], field: Field,
     base = "QQ" if field.is_rational else f"toField(QQ[a]/({field.minpoly_text()}))"
     lines = ['<< "@@version " << version#"VERSION" << endl << flush;\n',
              'needsPackage "Resultants";\n',
-             _load_package(),
+             load_package_line(),
              f"K = {base};\n",
              "U = K[u0];\n",
              f"S = U[w,{ys},Join=>false];\n",

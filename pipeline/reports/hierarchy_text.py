@@ -57,6 +57,8 @@ def hierarchy_text(res: HierarchyResult) -> str:
     for lv in res.levels:
         for part in lv.parts:
             out += _part_lines(lv, part, bool(res.parameters))
+        if lv.independent is not None:
+            out.append(_independent_line(lv))
     out.append(f"  stopped: {res.stopped}")
     if res.status != "ok":
         out.append(f"  => {res.status}: {res.error}")
@@ -67,6 +69,16 @@ def hierarchy_text(res: HierarchyResult) -> str:
                    f"{', '.join(res.methods)}")
     out.append(f"  ({res.seconds:.1f} s; {res.version})")
     return "\n".join(out)
+
+
+def _independent_line(lv: HierarchyLevel) -> str:
+    c = lv.independent
+    head = (f"  V_{lv.level} counted again by Macaulay2 (Flexion.m2: its own ideal, eliminant and "
+            "Sturm count)")
+    if c.error:
+        return f"{head}: no count ({c.error})"
+    return (f"{head}: {c.points} points off the line, {c.real_points} real "
+            f"({c.seconds:.1f} s; {c.version})")
 
 
 def _expected_text(p: RealPose) -> str:

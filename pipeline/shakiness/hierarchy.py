@@ -23,6 +23,7 @@ from typing import Any, Sequence
 
 from pipeline.algebra.field import QQ, Field, NumberField, from_coeffs
 from pipeline.algebra.poly import Poly
+from pipeline.backends.macaulay2_rpr import IndependentCount, independent_finite_points
 from pipeline.backends.runner import CasError
 from pipeline.backends.singular_rpr import ChartData, HierarchyData, shakiness_hierarchy_data
 from pipeline.errors import DefinitionError
@@ -107,6 +108,7 @@ class HierarchyLevel:
     rest: tuple[int, int]          # (dimension, degree) off the line
     singular: tuple[int, int] | None
     parts: list[FinitePart] = field(default_factory=list)
+    independent: IndependentCount | None = None   # Macaulay2's count (first finite level)
 
     @property
     def points(self) -> int | None:
@@ -121,7 +123,9 @@ class HierarchyLevel:
                 "singular_points": (None if self.singular is None else
                                     {"dimension": self.singular[0], "count": self.singular[1]}),
                 "distinct_points": self.points,
-                "charts": [p.to_json() for p in self.parts]}
+                "charts": [p.to_json() for p in self.parts],
+                "independent_count": (self.independent.to_json() if self.independent
+                                      else None)}
 
 
 @dataclass
@@ -219,6 +223,7 @@ def shakiness_hierarchy(man: Manipulator, max_level: int = DEFAULT_LEVELS,
                     f"counts {part.data.real_roots} real points, sympy's isolation "
                     f"{part.real_roots_sympy}")
     if check_poses:
+        _recount_first_finite_level(man, result, start + timeout)
         _check_poses(man, result, start + timeout)
     result.seconds = time.monotonic() - start
     return result
@@ -261,10 +266,39 @@ def _sympy_poly(coeffs: Sequence[Fraction]):
 
 
 def _horner(coeffs: Sequence[Fraction], x: Fraction) -> Fraction:
-    v = Fraction(0)
-    for c in reversed(coeffs):
-        v = v * x + c
-    return v
+    """f(x) exactly, f given by its coefficients from degree 0 (python-flint's rationals)."""
+    import flint
+
+    f = flint.fmpq_poly([flint.fmpq(c.numerator, c.denominator) for c in coeffs])
+    v = f(flint.fmpq(x.numerator, x.denominator))
+    return Fraction(int(v.p), int(v.q))
+
+
+def _refined(coeffs: Sequence[Fraction], lo: Fraction, hi: Fraction,
+             eps: Fraction) -> tuple[Fraction, Fraction]:
+    """An isolating interval [lo, hi] of a simple real root of f bisected to width <= eps by
+    the exact sign of f at the midpoints (python-flint's rationals)."""
+    import flint
+
+    f = flint.fmpq_poly([flint.fmpq(c.numerator, c.denominator) for c in coeffs])
+    a, b = flint.fmpq(lo.numerator, lo.denominator), flint.fmpq(hi.numerator, hi.denominator)
+    fa, fb = f(a), f(b)
+    if a == b or fa == 0 or fb == 0:
+        x = a if a == b or fa == 0 else b
+        return Fraction(int(x.p), int(x.q)), Fraction(int(x.p), int(x.q))
+    if (fa > 0) == (fb > 0):
+        raise ValueError(f"[{lo}, {hi}] does not isolate a simple root")
+    width = flint.fmpq(eps.numerator, eps.denominator)
+    while b - a > width:
+        m = (a + b) / 2
+        fm = f(m)
+        if fm == 0:
+            a = b = m
+        elif (fm > 0) == (fa > 0):
+            a, fa = m, fm
+        else:
+            b = m
+    return Fraction(int(a.p), int(a.q)), Fraction(int(b.p), int(b.q))
 
 
 def _bound(coeffs: Sequence[Fraction], lo: Fraction, hi: Fraction) -> Fraction:
@@ -274,12 +308,12 @@ def _bound(coeffs: Sequence[Fraction], lo: Fraction, hi: Fraction) -> Fraction:
 
 
 def _real_poses(data: ChartData) -> list[RealPose]:
-    """Every real root of the eliminant, isolated exactly (sympy) in an interval so narrow that
-    the shape-basis coordinates q_j = f_j(u) are known to better than 10^-(POSE_DIGITS + 5)
-    (a Lipschitz bound of f_j on the interval; the lex shape basis has large coefficients,
-    hence intervals far narrower than the digits wanted)."""
-    import sympy
-
+    """Every real root of the eliminant, isolated exactly (sympy's isolating intervals, then
+    bisection by exact signs) in an interval so narrow that the shape-basis coordinates
+    q_j = f_j(u) are known to better than 10^-(POSE_DIGITS + 5) (a Lipschitz bound of f_j on
+    the interval; the lex shape basis has large coefficients, hence intervals far narrower
+    than the digits wanted).  The bisection in python-flint's rationals takes milliseconds
+    where sympy's own refinement took 1.3 s on a degree-32 eliminant."""
     g = _sympy_poly(data.eliminant)
     goal = Fraction(1, 10 ** (POSE_DIGITS + 5))
     coarse = [(Fraction(int(lo.p), int(lo.q)), Fraction(int(hi.p), int(hi.q)))
@@ -287,9 +321,7 @@ def _real_poses(data: ChartData) -> list[RealPose]:
     radius = max((max(abs(lo), abs(hi)) for lo, hi in coarse), default=Fraction(0)) + 1
     lipschitz = max((_bound(f, -radius, radius) for f in data.shape), default=Fraction(1))
     eps = min(goal / max(lipschitz, Fraction(1)), goal)
-    intervals = [(Fraction(int(lo.p), int(lo.q)), Fraction(int(hi.p), int(hi.q)))
-                 for (lo, hi), _ in g.intervals(eps=sympy.Rational(eps.numerator,
-                                                                   eps.denominator))]
+    intervals = [_refined(data.eliminant, lo, hi, eps) for lo, hi in coarse]
     poses = []
     for lo, hi in intervals:
         mid = (lo + hi) / 2
@@ -410,6 +442,31 @@ def _check_poses(man: Manipulator, result: HierarchyResult, deadline: float) -> 
                         f"(a pose on V_{lv.level}, not on V_{lv.level + 1}), the engine "
                         f"found {pose.engine_multiplicity}"
                         + ("" if pose.engine.agree else " (its methods disagree)"))
+
+
+def _recount_first_finite_level(man: Manipulator, result: HierarchyResult,
+                                deadline: float) -> None:
+    """Count the points and real points of the first finite level again with Macaulay2
+    (:mod:`pipeline.backends.macaulay2_rpr`: its own ideal, eliminant and Sturm count) and
+    list a difference from Singular's counts as a disagreement.  A design with symbolic
+    parameters is not recounted (its real points are those of a specialisation)."""
+    finite = next((lv for lv in result.levels if lv.rest[0] == 0), None)
+    if finite is None or man.parameters:
+        return
+    try:
+        count = independent_finite_points(rational_design(man), finite.level,
+                                          max(deadline - time.monotonic(), 1.0))
+    except CasError as e:
+        finite.independent = IndependentCount(finite.level, (), 0.0, "Macaulay2",
+                                              f"{e.kind}: {e}")
+        return
+    finite.independent = count
+    real = (sum(p.data.real_roots for p in finite.parts)
+            if finite.parts and all(p.data.real_roots >= 0 for p in finite.parts) else None)
+    if (count.points, count.real_points) != (finite.points, real):
+        result.disagreements.append(
+            f"level {finite.level}: Macaulay2's independent count finds {count.points} points "
+            f"off the line, {count.real_points} real; Singular's {finite.points}, {real}")
 
 
 def _in_field(points):

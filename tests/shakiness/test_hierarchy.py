@@ -10,7 +10,7 @@ from fractions import Fraction
 import pytest
 
 from pipeline.io.values import read_toml
-from tests.conftest import REPO, needs_singular, validate_json
+from tests.conftest import REPO, needs_m2, needs_singular, validate_json
 
 SEED = REPO / "data" / "manipulators" / "seed001_design.toml"
 PUBLISHED = read_toml(SEED)["expect_hierarchy"]
@@ -80,6 +80,44 @@ def test_each_real_pose_of_v3_has_four_coinciding_realizations(seed_hierarchy):
         assert abs(p["q"][0] ** 2 + p["q"][1] ** 2 - 1) < 1e-12
         assert p["expected_multiplicity"] == p["engine_multiplicity"] == PUBLISHED["v3_real_pose_multiplicity"]
         assert {m["multiplicity"] for m in p["engine"]["methods"].values()} == {4}
+
+
+@needs_singular
+@needs_m2
+def test_macaulay2_counts_the_seeds_v3_again(seed_hierarchy):
+    # Flexion.m2 builds the levels itself and counts by its own eliminant and Sturm's theorem
+    _, obj = seed_hierarchy
+    count = obj["levels"][2]["independent_count"]
+    assert count["error"] == "" and count["backend"].startswith("Macaulay2")
+    assert (count["points"], count["real_points"]) == (PUBLISHED["v3_points"],
+                                                      PUBLISHED["v3_real_points"])
+    assert all(lv["independent_count"] is None for i, lv in enumerate(obj["levels"]) if i != 2)
+
+
+@needs_singular
+def test_a_different_independent_count_is_a_disagreement(monkeypatch):
+    from pipeline.api import load
+    from pipeline.backends.macaulay2_rpr import ChartCount, IndependentCount
+    from pipeline.backends.runner import CasNotFound
+    from pipeline.shakiness import hierarchy
+
+    def wrong(design, level, timeout):
+        return IndependentCount(level, (ChartCount(0, 32, 12), ChartCount(-1, 0, 0)), 0.1, "M2")
+
+    monkeypatch.setattr(hierarchy, "independent_finite_points", wrong)
+    monkeypatch.setattr(hierarchy, "_check_poses", lambda *a: None)
+    result = hierarchy.shakiness_hierarchy(load(SEED), 3, 600, check_poses=True)
+    assert result.disagreements == ["level 3: Macaulay2's independent count finds 32 points off "
+                                    "the line, 12 real; Singular's 32, 10"]
+
+    def missing(design, level, timeout):
+        raise CasNotFound("Macaulay2", "M2 is not on PATH")
+
+    monkeypatch.setattr(hierarchy, "independent_finite_points", missing)
+    result = hierarchy.shakiness_hierarchy(load(SEED), 3, 600, check_poses=True)
+    assert result.disagreements == []
+    assert "not-installed" in result.levels[2].independent.to_json()["error"]
+    validate_json(result.to_json(), "rpr-hierarchy")
 
 
 @needs_singular
