@@ -75,8 +75,15 @@ def _add_shakiness_and_draw(sub: Any) -> None:
 
     dr = sub.add_parser("draw", help="a picture of the framework at X (points, bars, pinned and "
                                      "derived points, guidance curves) with its infinitesimal "
-                                     "flexes as arrows")
-    dr.add_argument("file", metavar="FILE", help="framework definition file (TOML)")
+                                     "flexes as arrows, or of the real poses of a 3-RPR "
+                                     "design's first finite hierarchy level")
+    dr.add_argument("file", metavar="FILE", help="framework or 3-RPR design file (TOML)")
+    dr.add_argument("--levels", type=int, default=3, metavar="N",
+                    help="3-RPR designs: look for the first finite level among V_1 .. V_N "
+                         "(default 3)")
+    dr.add_argument("--timeout", type=float, default=600.0, metavar="S",
+                    help="3-RPR designs: wall-clock limit of the hierarchy in seconds "
+                         "(default 600)")
     dr.add_argument("-o", "--output", default=None, metavar="OUT",
                     help="the picture: .svg, .png or .pdf (default: FILE's name with .svg)")
     dr.add_argument("--no-flexes", action="store_true", help="do not draw the flexes")
@@ -247,8 +254,10 @@ def main(argv: list[str] | None = None) -> int:
 def _command(argv: list[str] | None) -> int:
     args = _parser().parse_args(argv)
     try:
-        if args.command not in ("draw", "report"):  # no CAS, hence no --timeout
+        if args.command != "report":  # no CAS, hence no --timeout
             checked_timeout(args.timeout)
+        if args.command == "draw":
+            checked_levels(args.levels)
         if args.command == "linkage":
             checked_order(args.order)
         if args.command in ("classical", "compare"):
@@ -387,15 +396,28 @@ def _draw(args: argparse.Namespace) -> int:
               f"got {output.suffix or 'none'!r}", file=sys.stderr)
         return 2
 
+    from pipeline.manipulators.model import Manipulator
+    from pipeline.reports.rpr_drawing import draw_rpr_poses
+
     def validate(model: Any) -> Any:
+        if isinstance(model, Manipulator):
+            hierarchy_model(model)   # rational coordinates
+            if model.parameters:
+                raise DefinitionError(model.file, "parameters", "flexion draw needs numbers: "
+                                      "a design with symbolic parameters has no real poses")
+            return None
         if not isinstance(model, Framework):
             raise DefinitionError(model.file, "points", "flexion draw needs a framework file "
-                                  "(points and bars)")
+                                  "(points and bars) or a 3-RPR design (base and platform)")
         return None
 
+    def draw(model: Any, _: Any) -> Any:
+        if isinstance(model, Manipulator):
+            return draw_rpr_poses(model, output, args.levels, args.timeout)
+        return draw_framework(model, output, not args.no_flexes)
+
     try:
-        results = _each_file([args.file], validate,
-                             lambda m, _: draw_framework(m, output, not args.no_flexes))
+        results = _each_file([args.file], validate, draw)
     except OSError as e:
         print(f"flexion: --output: {output} cannot be written ({e.strerror or e})",
               file=sys.stderr)
@@ -406,6 +428,10 @@ def _draw(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(info.to_json()))
     else:
+        if info.level is not None or info.note.startswith(("hierarchy", "no finite")):
+            print(f"{info.output}: the {info.poses} real poses of V_{info.level}"
+                  if info.level is not None else f"{info.output}: the design only; {info.note}")
+            return 0
         flexes = (f"; {info.flexes} nontrivial flexes, {info.flexes_drawn} drawn"
                   if not args.no_flexes else "")
         print(f"{info.output}: {len(info.points)} points, {info.bars} bars{flexes}"

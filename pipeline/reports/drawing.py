@@ -44,6 +44,8 @@ class Drawing:
     flexes: int = 0
     flexes_drawn: int = 0
     note: str = ""
+    poses: int = 0                # 3-RPR designs: real poses drawn
+    level: int | None = None      # 3-RPR designs: the finite level they are on
 
     def to_json(self) -> dict[str, Any]:
         from pipeline import __version__
@@ -53,7 +55,8 @@ class Drawing:
                 "bars": self.bars, "pinned": self.pinned, "derived": self.derived,
                 "guidance_curves": self.guidance_curves,
                 "guidance_not_drawn": self.guidance_not_drawn, "flexes": self.flexes,
-                "flexes_drawn": self.flexes_drawn, "note": self.note}
+                "flexes_drawn": self.flexes_drawn, "note": self.note, "poses": self.poses,
+                "level": self.level}
 
 
 def _project(p: tuple[float, ...]) -> tuple[float, float, float]:

@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import json
 
-from tests.conftest import REPO, validate_json
+from tests.conftest import REPO, needs_singular, validate_json
 
 FRAMEWORKS = REPO / "data" / "frameworks"
 
@@ -42,6 +42,26 @@ def test_cube_in_space_and_guided_point(tmp_path, run_cli):
 def test_bad_output_or_input(tmp_path, run_cli):
     code, _, err = run_cli("draw", FRAMEWORKS / "flat_triangle.toml", "-o", tmp_path / "x.gif")
     assert code == 2 and "--output" in err and ".svg" in err
-    code, _, err = run_cli("draw", REPO / "data" / "manipulators" / "seed001_design.toml",
+    code, _, err = run_cli("draw", REPO / "data" / "linkages" / "planar_4bar.toml",
                            "-o", tmp_path / "x.svg")
-    assert code == 2 and "needs a framework file" in err
+    assert code == 2 and "needs a framework file" in err and err.count("\n") == 1
+    code, _, err = run_cli("draw", REPO / "data" / "manipulators" / "seed001_design.toml",
+                           "--levels", "0")
+    assert code == 2 and "--levels" in err
+
+
+@needs_singular
+def test_the_real_poses_of_the_seeds_design(tmp_path, run_cli):
+    # seed 001: V_3 of this design has 10 real points (data/manipulators/seed001_design.toml)
+    out = tmp_path / "poses.svg"
+    code, stdout, _ = run_cli("draw", REPO / "data" / "manipulators" / "seed001_design.toml",
+                              "-o", out, "--json")
+    assert code == 0
+    info = json.loads(stdout)
+    validate_json(info, "draw")
+    assert (info["poses"], info["level"], info["note"]) == (10, 3, "")
+    svg = out.read_text()
+    assert svg.count("V_3 pose ") == 10 and svg.count(">M1<") == 10
+    code, stdout, _ = run_cli("draw", REPO / "data" / "manipulators" / "seed001_design.toml",
+                              "-o", tmp_path / "v2.png", "--levels", "2")
+    assert code == 0 and "the design only" in stdout and "no finite level" in stdout
