@@ -140,6 +140,10 @@ def _parser() -> argparse.ArgumentParser:
     o.add_argument("--json", action="store_true", help="print one JSON object per file")
     o.add_argument("--timeout", type=float, default=120.0, metavar="S",
                    help="wall-clock limit per method and file in seconds (default 120)")
+    o.add_argument("--plot", default=None, metavar="OUT",
+                   help="one FILE and a method set with numeric: draw the perturbation count's "
+                        "cluster radius against eps (log-log, fitted exponent) into OUT "
+                        "(.svg, .png or .pdf)")
 
     lk = sub.add_parser("linkage", help="local kinematic analysis of a lower-pair linkage at q = 0, "
                                         "or of constraint equations h(q) = 0 at a point: cones "
@@ -291,7 +295,12 @@ def _command(argv: list[str] | None) -> int:
         return _report(args)
     methods = METHOD_CHOICES[args.method]
     if args.command == "order":
-        return _order(args.files, methods, args.timeout, args.json, args.model)
+        if args.plot is not None:
+            problem = _plot_problem(args.files, methods, args.plot)
+            if problem:
+                print(f"flexion: --plot: {problem}", file=sys.stderr)
+                return 2
+        return _order(args.files, methods, args.timeout, args.json, args.model, args.plot)
     return _regress(args.root, methods, args.timeout, args.json, args.report)
 
 
@@ -319,8 +328,21 @@ def _each_file(files: list[str], validate: Callable[[Any], Any],
     return results
 
 
+def _plot_problem(files: list[str], methods: tuple[str, ...], plot: str) -> str:
+    """Why ``--plot`` cannot be done, or ""."""
+    from pipeline.reports.drawing import FORMATS
+
+    if len(files) != 1:
+        return f"draws the evidence of one FILE, got {len(files)}"
+    if "numeric" not in methods:
+        return "draws the numeric method's evidence: choose --method numeric or all"
+    if Path(plot).suffix.lower() not in FORMATS:
+        return f"the picture's suffix must be one of {', '.join(FORMATS)}"
+    return ""
+
+
 def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: bool,
-           manipulator_model: str = "bar-plate") -> int:
+           manipulator_model: str = "bar-plate", plot: str | None = None) -> int:
     def validate(m: Any) -> Any:
         return polynomial_system(m if manipulator_model == "bar-plate" else bar_joint_model(m))
 
@@ -330,6 +352,21 @@ def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: 
         return 2
     for res in results:
         print(json.dumps(res.to_json()) if as_json else flexion_text(res))
+    if plot is not None:
+        from pipeline.reports.evidence_plot import perturbation_plot
+
+        numeric = next(m for m in results[0].methods if m.method == "numeric")
+        if numeric.perturbation is None:
+            print(f"flexion: --plot: nothing drawn, the numeric method made no perturbed solve "
+                  f"({numeric.message or numeric.status})", file=sys.stderr)
+        else:
+            try:
+                perturbation_plot(numeric.perturbation, plot, f"{results[0].name}: numeric "
+                                  f"method, {numeric.multiplicity} solutions near X")
+            except OSError as e:
+                print(f"flexion: --plot: {plot} cannot be written ({e.strerror or e})",
+                      file=sys.stderr)
+                return 2
     if any(not r.agree for r in results):
         return 1
     if any(not r.answers for r in results):

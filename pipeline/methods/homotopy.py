@@ -106,7 +106,7 @@ import math
 import time
 from dataclasses import dataclass, field
 from math import comb
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -274,6 +274,18 @@ class PerturbationCount:
     seconds: float = 0.0
     version: str = ""
     message: str = ""
+
+    def plot_data(self) -> dict[str, Any] | None:
+        """The solves in JSON form (``perturbation`` of a method's JSON; what
+        :func:`pipeline.reports.evidence_plot.perturbation_plot` draws), or None without
+        solves."""
+        if not self.runs:
+            return None
+        finite = lambda x: None if x is None or not math.isfinite(x) else x  # noqa: E731
+        return {"runs": [{"eps": r.eps, "seed": r.seed, "count": r.count,
+                          "radius": finite(r.radius), "next_distance": finite(r.next_distance)}
+                         for r in self.runs],
+                "exponents": {str(k): finite(v) for k, v in self.exponents.items()}}
 
 
 def _candidates(d: np.ndarray, radius_cap: float, gap: float) -> list[int]:

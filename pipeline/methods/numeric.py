@@ -44,17 +44,18 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
     # then the evidence says which solve it stopped)
     deadline = start + timeout
     left = lambda: max(0.0, deadline - time.perf_counter())  # noqa: E731
-    count = None
+    count, perturbation = None, None
     if len(fs.polys) == fs.m:
         count = perturbation_count(fs, timeout=left())
         evidence += [f"perturbation count: {e}" for e in count.evidence]
         backend = count.version
+        perturbation = count.plot_data()
         if count.status == "ok" and count.count:
             evidence.append(f"perturbation count: {count.count} solutions converge to X, the same "
                             "for every seed at the eps it was read from (above)")
             return MethodResult("numeric", f"PHCpack {backend}".strip(), multiplicity=count.count,
                                 local_dimension=0, seconds=time.perf_counter() - start,
-                                evidence=evidence)
+                                evidence=evidence, perturbation=perturbation)
         evidence.append(f"perturbation count: {count.status}" +
                         (f" ({count.message})" if count.message else ""))
     else:
@@ -70,13 +71,15 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
         evidence += [f"real branch: {e}" for e in real.evidence]
         result = MethodResult("numeric", backend, infinite=True, local_dimension=None,
                               seconds=time.perf_counter() - start, evidence=evidence,
-                              real_branch=REAL_BRANCH_WORDS.get(real.status, "not decided"))
+                              real_branch=REAL_BRANCH_WORDS.get(real.status, "not decided"),
+                              perturbation=perturbation)
         return result
     status = "timeout" if dim.status == "timeout" else "not-decided"
     why = (f"the perturbation count gave {count.status}" if count else "no perturbation count")
     return MethodResult("numeric", backend, status=status, seconds=seconds, evidence=evidence,
                         message=f"{why}, and the local dimension test says {dim.status}"
-                                + (f" ({dim.message})" if dim.message else ""))
+                                + (f" ({dim.message})" if dim.message else ""),
+                        perturbation=perturbation)
 
 
 def dual_method(system: PolySystem, timeout: float) -> MethodResult:

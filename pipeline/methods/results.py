@@ -42,6 +42,7 @@ class MethodResult:
     evidence: list[str] = field(default_factory=list)
     message: str = ""
     real_branch: str | None = None
+    perturbation: dict[str, Any] | None = None   # numeric: the solves of the count (JSON form)
 
     @property
     def answered(self) -> bool:
@@ -66,6 +67,7 @@ class MethodResult:
             "message": self.message,
             "evidence": self.evidence,
             "real_branch": self.real_branch,
+            "perturbation": self.perturbation,
         }
 
 

@@ -3,12 +3,13 @@
 At the top the regression table: every row whose definition carries published values
 (``[expect]``: flexion order and multiplicity; ``[expect_hierarchy]``: the points and real
 points of V_3) with the published and the computed values and the verdict; then a summary
-(statuses, versions, histograms of the answers (flexion orders, real points of 3-RPR
-designs) and of the times,
-drawn with matplotlib and embedded as images), then one section per case and analysis with
-the drawing of the framework (embedded SVG, for the first :data:`MAX_DRAWINGS` framework
-cases), each method's answer, the agreement, the evidence lines and the time.  Nothing is
-loaded from elsewhere: the page works offline and can be mailed.
+(statuses, versions, histograms of the answers (flexion orders, real points of 3-RPR designs)
+and of the times, drawn with matplotlib and embedded as images), then one section per case
+and analysis with the drawing of the framework (embedded SVG), the numeric method's
+perturbation count as a plot (cluster radius against eps; :mod:`pipeline.reports.evidence_plot`),
+each for the first :data:`MAX_DRAWINGS` rows that have one, each method's answer, the
+agreement, the evidence lines and the time.  Nothing is loaded from elsewhere: the page works
+offline and can be mailed.
 
 A small script at the end of the page records, in attributes of ``<body>``, how many images
 the browser loaded and any script error, so that a test in a real browser (headless
@@ -27,7 +28,8 @@ from typing import Any
 from pipeline.batch.store import ResultStore
 
 SCHEMA = "flexion-report/1"
-MAX_DRAWINGS = 60          # framework pictures embedded (each is an SVG of 10-30 kB)
+MAX_DRAWINGS = 60          # framework pictures (SVG, 10-30 kB each) and evidence plots
+                           # (PNG, about 40 kB) embedded, each kind
 MAX_EVIDENCE_LINES = 12    # per method
 
 _STYLE = """
@@ -193,6 +195,21 @@ def _methods_table(evidence: dict[str, Any]) -> str:
             + "".join(rows) + "</table>")
 
 
+def _evidence_plots(evidence: Any) -> str:
+    """The numeric method's perturbation count as an embedded plot, or ""."""
+    from pipeline.reports.evidence_plot import perturbation_png
+
+    methods = evidence.get("methods") if isinstance(evidence, dict) else None
+    numeric = methods.get("numeric") if isinstance(methods, dict) else None
+    data = numeric.get("perturbation") if isinstance(numeric, dict) else None
+    if not data or not data.get("runs"):
+        return ""
+    png = base64.b64encode(perturbation_png(data)).decode()
+    caption = "numeric method: cluster radius against eps"
+    return (f"<figure class=\"evidence\"><img alt=\"{caption}\" "
+            f"src=\"data:image/png;base64,{png}\"><figcaption>{caption}</figcaption></figure>")
+
+
 def html_report(store_path: str | Path) -> tuple[str, dict[str, Any]]:
     """The page (module docstring) and a summary for ``--json``."""
     with ResultStore(store_path) as store:
@@ -211,20 +228,23 @@ def html_report(store_path: str | Path) -> tuple[str, dict[str, Any]]:
     for caption, png in _histograms(rows):
         parts.append(f"<figure><img alt=\"{_e(caption)}\" src=\"data:image/png;base64,{png}\">"
                      f"<figcaption>{_e(caption)}</figcaption></figure>")
-    drawn = 0
+    drawn = plotted = 0
     parts.append("<h2>Cases</h2>")
     for r in rows:
-        svg = ""
+        svg = plot = ""
         if drawn < MAX_DRAWINGS:
             svg = _drawing(r)
             drawn += bool(svg)
+        if plotted < MAX_DRAWINGS:
+            plot = _evidence_plots(r.get("evidence"))
+            plotted += bool(plot)
         answer = ", ".join(f"{k} {v}" for k, v in r["answer"].items())
         parts.append(
             f"<section><h3>{_e(r['case_id'])} &mdash; {_e(r['analysis'])}</h3>"
             f"<p>status <b class=\"{'ok' if r['status'] == 'ok' else 'bad'}\">"
             f"{_e(r['status'])}</b>; {_e(answer)}; {r['seconds']:.3f} s"
             + (f"; error: {_e(r['error'][:300])}" if r["error"] else "") + "</p>"
-            + (f"<div class=\"drawing\">{svg}</div>" if svg else "")
+            + (f"<div class=\"drawing\">{svg}</div>" if svg else "") + plot
             + _methods_table(r.get("evidence")) + "</section>")
     if drawn == MAX_DRAWINGS:
         parts.append(f"<p>Drawings are embedded for the first {MAX_DRAWINGS} framework cases "
@@ -235,7 +255,7 @@ def html_report(store_path: str | Path) -> tuple[str, dict[str, Any]]:
     summary = {"schema": SCHEMA, "version": __version__, "store": str(store_path),
                "rows": len(rows),
                "by_status": dict(sorted(statuses.items())), "published": total,
-               "agree": agree, "drawings": drawn}
+               "agree": agree, "drawings": drawn, "evidence_plots": plotted}
     return "".join(parts), summary
 
 

@@ -65,3 +65,23 @@ def test_the_real_poses_of_the_seeds_design(tmp_path, run_cli):
     code, stdout, _ = run_cli("draw", REPO / "data" / "manipulators" / "seed001_design.toml",
                               "-o", tmp_path / "v2.png", "--levels", "2")
     assert code == 0 and "the design only" in stdout and "no finite level" in stdout
+
+
+def test_plot_of_the_numeric_evidence(tmp_path, run_cli):
+    # the flat triangle is 2-rigid (seed 001): its cluster has 2 solutions, whose distance to
+    # X shrinks like eps^(1/2)
+    out = tmp_path / "numeric.png"
+    flat = FRAMEWORKS / "flat_triangle.toml"
+    code, stdout, _ = run_cli("order", flat, "--method", "numeric", "--plot", out, "--json")
+    assert code == 0 and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    obj = json.loads(stdout)
+    validate_json(obj, "order")
+    data = obj["methods"]["numeric"]["perturbation"]
+    assert {r["count"] for r in data["runs"]} == {2} and len(data["runs"]) == 6
+    assert all(abs(p - 0.5) < 0.1 for p in data["exponents"].values())
+    for args, problem in (((flat, flat, "--method", "numeric"), "one FILE"),
+                          ((flat,), "--method numeric"),
+                          ((flat, "--method", "numeric"), "suffix")):
+        target = tmp_path / ("x.gif" if problem == "suffix" else "x.png")
+        code, _, err = run_cli("order", *args, "--plot", target)
+        assert code == 2 and problem in err and err.count("\n") == 1

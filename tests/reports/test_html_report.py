@@ -3,7 +3,9 @@
 
 Expected values: the published flexion orders are those of the data files (cited there); the
 page must show one regression row per row with published values, every image loaded, one
-drawing per framework case, and no script error."""
+drawing per framework case, a plot of the numeric method's evidence for every square system
+(the four-bar is a mechanism: fewer equations than unknowns, no perturbation count), and no
+script error."""
 
 from __future__ import annotations
 
@@ -29,6 +31,9 @@ def store(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("report")
     job = tmp / "job.toml"
     job.write_text(textwrap.dedent(f"""
+        [[analyses]]
+        kind = "order"
+        methods = ["local", "numeric"]
         [inputs]
         files = ["{FRAMEWORKS}/triangle.toml", "{FRAMEWORKS}/flat_triangle.toml",
                  "{FRAMEWORKS}/square_four_bar.toml"]
@@ -52,6 +57,8 @@ def test_page_has_the_regression_table_and_every_case(store, run_cli):
     summary = json.loads(stdout)
     validate_json(summary, "report")
     assert (summary["rows"], summary["published"], summary["agree"]) == (5, 3, 3)
+    # every case but the four-bar, whose system is not square (no perturbation count)
+    assert summary["evidence_plots"] == 4
     page = out.read_text()
     table = page[page.index('<table id="regression">'):]
     table = table[:table.index("</table>")]
@@ -77,7 +84,7 @@ def test_page_in_headless_chromium(store, tmp_path):
                          text=True, timeout=120, check=True).stdout
     body = re.search(r"<body([^>]*)>", dom).group(1)
     attrs = dict(re.findall(r'data-([a-z-]+)="([^"]*)"', body))
-    assert int(attrs["images-total"]) >= 2                   # the two summary plots
+    assert int(attrs["images-total"]) >= 2 + 4    # the summary plots and the evidence plots
     assert attrs["images-loaded"] == attrs["images-total"]
     assert int(attrs["svg-drawings"]) == 5                    # every case is a framework
     assert "script-errors" not in attrs
