@@ -15,12 +15,12 @@ newPackage("Flexion",
     Version => "0.1",
     Date => "December 2026",
     Headline => "flexion order of a configuration: multiplicity of X, U-resultants",
-    PackageImports => {"PrimaryDecomposition", "RealRoots"},
+    PackageImports => {"PrimaryDecomposition"},
     PackageExports => {"Resultants"},
     DebuggingMode => false)
 
 export {"isolatedBySaturation", "globalMultiplicity", "printTagged", "lowestPower", "uResultant",
-    "rprLevelIdeal", "finitePoints", "rprFinitePoints"}
+    "rprLevelIdeal", "sturmCount", "finitePoints", "rprFinitePoints"}
 
 -- isolatedBySaturation(I, mX)
 --   USAGE:   isolatedBySaturation(I, mX); I an ideal, mX the maximal ideal of the point X
@@ -185,6 +185,23 @@ rprLevelIdeal = (D, k) -> (
     I
     )
 
+-- sturmCount(f)
+--   USAGE:   sturmCount(f); f a nonzero univariate polynomial over QQ
+--   RETURN:  the number of distinct real roots of f, by Sturm's theorem: the sign changes of
+--            the Sturm sequence f, f', -rem(f, f'), ... at -infinity minus those at
+--            +infinity (read from the leading coefficients and degrees)
+--   EXAMPLE: R = QQ[x]; sturmCount((x^2 - 2)*(x^2 + 1)*(x - 3))  -- 3
+sturmCount = f -> (
+    x := (ring f)_0;
+    chain := {f, diff(x, f)};
+    while last chain != 0 do chain = append(chain, -(chain#-2 % chain#-1));
+    chain = drop(chain, -1);
+    changes := signs -> #select(#signs - 1, i -> signs#i * signs#(i + 1) < 0);
+    lead := apply(chain, p -> leadCoefficient p);
+    atMinus := apply(#chain, i -> lead#i * (-1)^(first degree chain#i));
+    changes atMinus - changes lead
+    )
+
 -- finitePoints(J)
 --   USAGE:   finitePoints(J); J an ideal of a polynomial ring over QQ in 2 or 3 variables
 --   RETURN:  (d, n, r): d the dimension of V(J) (-1 empty); for d = 0, n its number of
@@ -194,8 +211,10 @@ rprLevelIdeal = (D, k) -> (
 --            if J is radical and u separates its points (degree(J) points counted with
 --            multiplicity; a squarefree eliminant of that degree has as many distinct values
 --            of u): then every real root is exactly one point, real since its conjugate has
---            the same u.  Sturm's theorem (SturmCount of RealRoots) counts the real roots.
---            Only when that fails is the radical taken (the costly step).
+--            the same u.  sturmCount counts the real roots.  Only when that fails is the
+--            radical taken (the costly step).  The forms are x0 + (k+2) x1 + (k+3)^2 x2
+--            (k = 1, 2, ...), not those of flexion_rpr.lib (Singular tries x1 first), so
+--            the two counts share no eliminant.
 --   EXAMPLE: S = QQ[x,y]; finitePoints(ideal(x^2 - 2, y - x))  -- (0, 2, 2)
 finitePoints = J -> (
     S := ring J;
@@ -207,20 +226,20 @@ finitePoints = J -> (
     U := QQ[Variables => 1];
     toT := map(T, S, take(gens T, m));
     toU := map(U, T, toList(m:0_U) | {U_0});
-    form := k -> if m == 3 then T_1 + k*T_0 + k^2*T_2 else T_0 + k*T_(1 % m);
+    form := k -> sum(m, i -> (k + i + 1)^i * T_i);
     squarefreeEliminant := (JJ, k) -> (
         e := eliminate(take(gens T, m), toT(JJ) + ideal(T_m - form k));
         g := toU(e_0);
         g // gcd(g, diff(U_0, g)));
     len := degree J;
-    for k from 0 to 1 do (
+    for k from 1 to 2 do (
         sq := squarefreeEliminant(J, k);
-        if first degree sq == len then return (0, len, SturmCount sq));
+        if first degree sq == len then return (0, len, sturmCount sq));
     rad := radical J;
     n := degree rad;
-    for k from 0 to 30 do (
+    for k from 1 to 30 do (
         sq := squarefreeEliminant(rad, k);
-        if first degree sq == n then return (0, n, SturmCount sq));
+        if first degree sq == n then return (0, n, sturmCount sq));
     (0, n, -1)
     )
 
@@ -273,6 +292,9 @@ assert(not H#"zero" and H#"exponent" == 2 and H#"route" == "macaulay")
 ///
 
 TEST ///
+R = QQ[x]
+assert(sturmCount((x^2 - 2)*(x^2 + 1)*(x - 3)) == 3 and sturmCount(x^2 + 1) == 0)
+assert(sturmCount(x^3) == 1 and sturmCount(3_R) == 0)
 S = QQ[x,y]
 assert(finitePoints(ideal(x^2 - 2, y - x)) == (0, 2, 2))
 assert(finitePoints(ideal((x^2 + 1)*(x - 1), y)) == (0, 3, 1))
@@ -284,5 +306,6 @@ TEST ///
 D = matrix(QQ, {{0,0,0,0},{3,0,1,0},{1,3,2,1}})
 assert(degree rprLevelIdeal(D, 1) == 4 and degree rprLevelIdeal(D, 2) == 18)
 H = rprFinitePoints rprLevelIdeal(D, 3)
+-- the seed's 32 points all have q1 <> 0, since the chart q1 = 1 holds 32: none is left for q1 = 0
 assert(H#"chart1" == (0, 32, 10) and H#"chart0" == (-1, 0, 0))
 ///

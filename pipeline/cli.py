@@ -464,17 +464,17 @@ def _draw(args: argparse.Namespace) -> int:
     info = results[0]
     if args.json:
         print(json.dumps(info.to_json()))
+    elif info.subject == "design":
+        print(f"{info.output}: " + (f"the {info.poses} real poses of V_{info.level}"
+                                    if info.level is not None else "the design only")
+              + (f"; {info.note}" if info.note else ""))
     else:
-        if info.level is not None or info.note.startswith(("hierarchy", "no finite")):
-            print(f"{info.output}: the {info.poses} real poses of V_{info.level}"
-                  if info.level is not None else f"{info.output}: the design only; {info.note}")
-            return 0
         flexes = (f"; {info.flexes} nontrivial flexes, {info.flexes_drawn} drawn"
                   if not args.no_flexes else "")
         print(f"{info.output}: {len(info.points)} points, {info.bars} bars{flexes}"
               + (f"; guidance not drawn: {', '.join(info.guidance_not_drawn)}"
                  if info.guidance_not_drawn else ""))
-    return 0
+    return 3 if info.cas_failed else 0
 
 
 def _report(args: argparse.Namespace) -> int:

@@ -5,8 +5,9 @@ The hierarchy (``flexion rpr hierarchy``, checks off) gives per chart the elimin
 separating form u and the shape basis q_j = f_j(u).  Here every root of g is enclosed by
 Arb (python-flint ``fmpz_poly.complex_roots``: certified balls, a real root with imaginary
 part exactly 0) at 256 bits and mapped through the shape basis in ball arithmetic, so each
-printed digit is certified; a point is real exactly when its root is.  The real count must
-equal the hierarchy's two exact counts, or the script stops with status 1.
+printed digit is certified; a point is real exactly when its root is.  The hierarchy's two
+exact counts (Singular's nrroots, sympy's isolation) must agree, and this third count must
+equal them, or the script stops with status 1.
 
 Run by hand::
 
@@ -48,9 +49,12 @@ def _text(x: flint.arb) -> str:
 
 
 def design_points(path: str) -> tuple[list[dict], int, int]:
-    """(rows, the hierarchy's real count, the level) for the first finite level."""
+    """(rows, the hierarchy's real count, the level) for the first finite level (exit with a
+    message when there is none or the hierarchy's two counts differ)."""
     res = shakiness_hierarchy(load(path), 3, 600, check_poses=False)
-    finite = next(lv for lv in res.levels if lv.rest[0] == 0)
+    finite = res.first_finite
+    if finite is None:
+        raise SystemExit(f"{path}: no finite level among V_1 .. V_3 ({res.stopped})")
     flint.ctx.prec = 256
     rows = []
     for part in finite.parts:
@@ -66,8 +70,10 @@ def design_points(path: str) -> tuple[list[dict], int, int]:
                          "real": int(real),
                          **{f"q{j}_re": _text(q[j].real) for j in range(4)},
                          **{f"q{j}_im": "0" if real else _text(q[j].imag) for j in range(4)}})
-    counted = sum(p.data.real_roots for p in finite.parts)
-    return rows, counted, finite.level
+    if finite.real_points is None or finite.real_points != finite.real_points_sympy:
+        raise SystemExit(f"{path}: the hierarchy's exact counts are {finite.real_points} "
+                         f"(nrroots) and {finite.real_points_sympy} (sympy)")
+    return rows, finite.real_points, finite.level
 
 
 def main() -> int:

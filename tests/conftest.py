@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import shutil
 import textwrap
 from pathlib import Path
@@ -15,6 +16,8 @@ DATA = REPO / "data" / "frameworks"
 
 needs_singular = pytest.mark.skipif(shutil.which("Singular") is None, reason="Singular not installed")
 needs_m2 = pytest.mark.skipif(shutil.which("M2") is None, reason="Macaulay2 not installed")
+needs_phcpy = pytest.mark.skipif(importlib.util.find_spec("phcpy") is None,
+                                 reason="phcpy (python3-phcpy) not installed")
 
 
 def validate_json(obj, command: str) -> None:

@@ -1,7 +1,8 @@
 """Macaulay2 back-end of the 3-RPR cross-check: the points of a finite level of the shakiness
 hierarchy counted again, apart from Singular (``rprLevelIdeal`` and ``rprFinitePoints`` of
 ``m2scripts/Flexion.m2``: another construction of the level's ideal, another Gröbner engine,
-an eliminant of another linear form and Sturm's theorem for its real roots).
+an eliminant of another linear form (q0 + 3 q2 + 16 q3 first, where Singular tries q2) and
+its own Sturm sequence for the real roots).
 
 The driver prints ``@@chart1 d n r`` and ``@@chart0 d n r`` (``finitePoints`` of each chart).
 The design's numbers are printed from the parsed rationals; no text of a file enters the

@@ -87,16 +87,14 @@ def _hierarchy(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dic
         raise DefinitionError(model.file, "", "the hierarchy analysis needs a 3-RPR "
                                               "manipulator file (base and platform)")
     res = shakiness_hierarchy(model, analysis.levels, timeout, check_poses=analysis.check)
-    finite = next((lv for lv in res.levels if lv.rest[0] == 0), None)
-    parts = finite.parts if finite is not None else []
-    counted = bool(parts) and all(p.data.real_roots >= 0 for p in parts)
+    finite = res.first_finite
     answer = {"degrees": [lv.degree for lv in res.levels],
               "finite_level": finite.level if finite is not None else None,
               "points": finite.points if finite is not None else None,
-              "points_with_multiplicity": sum(p.data.length for p in parts) if parts else None,
-              "real_points": sum(p.data.real_roots for p in parts) if counted else None,
-              "real_points_sympy": (sum(p.real_roots_sympy for p in parts) if counted
-                                    else None)}
+              "points_with_multiplicity": (sum(p.data.length for p in finite.parts)
+                                           if finite is not None and finite.parts else None),
+              "real_points": finite.real_points if finite is not None else None,
+              "real_points_sympy": finite.real_points_sympy if finite is not None else None}
     status = ("disagree" if res.disagreements else "ok" if res.status == "ok"
               else "no-answer" if res.status == "timeout" else "cas-error")
     return status, answer, res.to_json()

@@ -142,9 +142,12 @@ def _analyses(file: str, raw: Any) -> tuple[Analysis, ...]:
         elif "methods" in a:
             raise _fail(file, f"{where}.methods", "only kind 'order' takes methods")
         if a["kind"] == "hierarchy":
+            from pipeline.api import MAX_LEVELS
+
             levels, check = a.get("levels", HIERARCHY_LEVELS), a.get("check", False)
-            if isinstance(levels, bool) or not isinstance(levels, int) or not 1 <= levels <= 10:
-                raise _fail(file, f"{where}.levels", "must be an integer from 1 to 10")
+            if isinstance(levels, bool) or not isinstance(levels, int) or \
+                    not 1 <= levels <= MAX_LEVELS:
+                raise _fail(file, f"{where}.levels", f"must be an integer from 1 to {MAX_LEVELS}")
             if not isinstance(check, bool):
                 raise _fail(file, f"{where}.check", "must be true or false")
             out.append(Analysis("hierarchy", (), levels, check))
@@ -189,7 +192,7 @@ def _fraction(file: str, where: str, value: Any) -> Fraction:
 
 MANIPULATOR_POINTS = {"M1": ("base", 0), "M2": ("base", 1), "M3": ("base", 2),
                       "m1": ("platform", 0), "m2": ("platform", 1), "m3": ("platform", 2)}
-POSE_KEYS = ("pose", "rotation", "position")
+TEMPLATE_POSE_KEYS = ("pose", "rotation", "position")   # a design's pose: its legs follow
 
 
 def _movable_points(file: str, where: str, template: str, path: str,
@@ -235,9 +238,14 @@ def _sweep(file: str, base: Path, i: int, raw: Any) -> list[Case]:
     if isinstance(seed, bool) or not isinstance(seed, int):
         raise _fail(file, f"{where}.seed", "must be an integer")
     perturb = _fraction(file, f"{where}.perturb", raw.get("perturb", "0"))
-    den = raw.get("denominator", 1000 * perturb.denominator)
-    if isinstance(den, bool) or not isinstance(den, int) or not 1 <= den <= 10 ** 12:
+    den = raw.get("denominator")
+    if den is None:
+        den = 1000 * perturb.denominator
+    elif isinstance(den, bool) or not isinstance(den, int) or not 1 <= den <= 10 ** 12:
         raise _fail(file, f"{where}.denominator", "must be an integer from 1 to 10^12")
+    if perturb > 0 and int(perturb * den) == 0:
+        raise _fail(file, f"{where}.denominator", f"no offset k/{den} with 0 < |k/{den}| <= "
+                    f"{perturb} exists: every copy would be the template")
     movable, default = _movable_points(file, where, template, path, data)
     moved = raw.get("points", default)
     if not isinstance(moved, list) or any(not isinstance(p, str) or p not in movable
@@ -266,7 +274,7 @@ def _sweep(file: str, base: Path, i: int, raw: Any) -> list[Case]:
         copy_data["name"] = f"{data.get('name', template)} (copy {k} of sweep {i})"
         for key in EXPECT_KEYS:  # a published value is about the template itself
             copy_data.pop(key, None)
-        if any(key in data for key in POSE_KEYS):
+        if any(key in data for key in TEMPLATE_POSE_KEYS):
             copy_data.pop("legs", None)  # the copy's leg lengths follow from its pose
         cases.append(Case(f"{_case_id(path, base)}#{i}.{k}", copy_data))
     return cases

@@ -46,6 +46,8 @@ class Drawing:
     note: str = ""
     poses: int = 0                # 3-RPR designs: real poses drawn
     level: int | None = None      # 3-RPR designs: the finite level they are on
+    subject: str = "framework"    # or "design" (a 3-RPR manipulator file)
+    cas_failed: bool = False      # a design's hierarchy did not finish (``note`` says why)
 
     def to_json(self) -> dict[str, Any]:
         from pipeline import __version__
@@ -56,7 +58,7 @@ class Drawing:
                 "guidance_curves": self.guidance_curves,
                 "guidance_not_drawn": self.guidance_not_drawn, "flexes": self.flexes,
                 "flexes_drawn": self.flexes_drawn, "note": self.note, "poses": self.poses,
-                "level": self.level}
+                "level": self.level, "subject": self.subject}
 
 
 def _project(p: tuple[float, ...]) -> tuple[float, float, float]:

@@ -128,7 +128,7 @@ def _level_value(lv: HierarchyLevel, what: str) -> Any:
         return lv.points
     poses = [p for part in lv.parts for p in part.poses]
     if what == "real_points":
-        return sum(part.data.real_roots for part in lv.parts) if lv.parts else None
+        return lv.real_points
     found = {p.engine_multiplicity for p in poses if p.engine is not None}
     return found.pop() if len(found) == 1 else sorted(found, key=str) or None
 

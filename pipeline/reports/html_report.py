@@ -90,13 +90,17 @@ def _histograms(rows: list[dict[str, Any]]) -> list[tuple[str, str]]:
         plt.close(fig)
     real = Counter(r["answer"]["real_points"] for r in rows
                    if r["answer"].get("real_points") is not None)
+    uncounted = sum(1 for r in rows if r["analysis"].startswith("hierarchy")
+                    and r["answer"].get("real_points") is None)
     if real:
         fig, ax = plt.subplots(figsize=(5, 3))
         keys = sorted(real)
         ax.bar([str(k) for k in keys], [real[k] for k in keys], color="tab:purple")
         ax.set_xlabel("real points of the first finite level (3-RPR hierarchy)")
         ax.set_ylabel("designs")
-        out.append(("real points of the first finite level of the designs", _png(fig)))
+        out.append((f"real points of the first finite level of the designs ({sum(real.values())}"
+                    f" counted; {uncounted} without a count: no finite level, not finished or "
+                    "failed, see their rows)", _png(fig)))
         plt.close(fig)
     seconds = [r["seconds"] for r in rows]
     if seconds:

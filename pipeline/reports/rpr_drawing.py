@@ -51,13 +51,15 @@ def draw_rpr_poses(man: Manipulator, output: str | Path, levels: int = 3,
         raise ValueError(f"output: the picture's suffix must be one of {', '.join(FORMATS)}, "
                          f"got {out.suffix or 'none'!r}")
     res = shakiness_hierarchy(man, levels, timeout, check_poses=False)
-    finite = next((lv for lv in res.levels if lv.rest[0] == 0), None)
+    finite = res.first_finite
     poses = [p for part in (finite.parts if finite else []) for p in part.poses][:MAX_POSES]
-    info = Drawing(str(man.file), str(out), 2, ["M1", "M2", "M3", "m1", "m2", "m3"], 3, [], [])
+    info = Drawing(str(man.file), str(out), 2, ["M1", "M2", "M3", "m1", "m2", "m3"], 3, [], [],
+                   subject="design")
     info.poses = len(poses)
     info.level = finite.level if finite else None
     if res.status != "ok":
         info.note = f"hierarchy: {res.status}: {res.error}"
+        info.cas_failed = True
     elif finite is None:
         info.note = f"no finite level among V_1 .. V_{levels}: {res.stopped}"
     base = [(man.field.approx_value(x), man.field.approx_value(y)) for x, y in man.base]

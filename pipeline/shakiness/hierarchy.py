@@ -115,6 +115,22 @@ class HierarchyLevel:
         """The number of distinct points off the line, for a finite level."""
         return sum(p.data.distinct for p in self.parts) if self.rest[0] == 0 else None
 
+    @property
+    def real_points(self) -> int | None:
+        """Singular's count of the real points off the line, for a finite level whose every
+        chart was counted (None otherwise)."""
+        if self.rest[0] != 0 or not self.parts or any(p.data.real_roots < 0
+                                                      for p in self.parts):
+            return None
+        return sum(p.data.real_roots for p in self.parts)
+
+    @property
+    def real_points_sympy(self) -> int | None:
+        """The same count by sympy's isolation (None where a chart was not located)."""
+        if self.real_points is None or any(p.real_roots_sympy < 0 for p in self.parts):
+            return None
+        return sum(p.real_roots_sympy for p in self.parts)
+
     def to_json(self) -> dict[str, Any]:
         return {"level": self.level, "generators": self.generators,
                 "dimension": self.dimension, "degree": self.degree,
@@ -142,6 +158,11 @@ class HierarchyResult:
     error: str = ""
     disagreements: list[str] = field(default_factory=list)
     parameters: tuple[str, ...] = ()
+
+    @property
+    def first_finite(self) -> HierarchyLevel | None:
+        """The first level whose rest off the line q0 = q1 = 0 is a set of points."""
+        return next((lv for lv in self.levels if lv.rest[0] == 0), None)
 
     def to_json(self) -> dict[str, Any]:
         return {"schema": "flexion-rpr-hierarchy/1", "file": self.file, "name": self.name,
@@ -274,20 +295,25 @@ def _horner(coeffs: Sequence[Fraction], x: Fraction) -> Fraction:
     return Fraction(int(v.p), int(v.q))
 
 
-def _refined(coeffs: Sequence[Fraction], lo: Fraction, hi: Fraction,
+def refined_interval(coeffs: Sequence[Fraction], lo: Fraction, hi: Fraction,
              eps: Fraction) -> tuple[Fraction, Fraction]:
-    """An isolating interval [lo, hi] of a simple real root of f bisected to width <= eps by
-    the exact sign of f at the midpoints (python-flint's rationals)."""
+    """An isolating interval of a simple real root of the squarefree f, bisected to width
+    <= eps by the exact sign of f at the midpoints (python-flint's rationals).  ``(r, r)`` is
+    the rational root r; otherwise the root lies in the open interval (lo, hi), whose ends may
+    be other (rational) roots of f: those are divided out before the bisection."""
     import flint
 
     f = flint.fmpq_poly([flint.fmpq(c.numerator, c.denominator) for c in coeffs])
     a, b = flint.fmpq(lo.numerator, lo.denominator), flint.fmpq(hi.numerator, hi.denominator)
+    if a == b:
+        return lo, hi
+    x = flint.fmpq_poly([0, 1])
+    for end in (a, b):
+        if f(end) == 0:
+            f = f // (x - end)
     fa, fb = f(a), f(b)
-    if a == b or fa == 0 or fb == 0:
-        x = a if a == b or fa == 0 else b
-        return Fraction(int(x.p), int(x.q)), Fraction(int(x.p), int(x.q))
-    if (fa > 0) == (fb > 0):
-        raise ValueError(f"[{lo}, {hi}] does not isolate a simple root")
+    if fa == 0 or fb == 0 or (fa > 0) == (fb > 0):
+        raise ValueError(f"({lo}, {hi}) does not isolate a simple root")
     width = flint.fmpq(eps.numerator, eps.denominator)
     while b - a > width:
         m = (a + b) / 2
@@ -321,7 +347,7 @@ def _real_poses(data: ChartData) -> list[RealPose]:
     radius = max((max(abs(lo), abs(hi)) for lo, hi in coarse), default=Fraction(0)) + 1
     lipschitz = max((_bound(f, -radius, radius) for f in data.shape), default=Fraction(1))
     eps = min(goal / max(lipschitz, Fraction(1)), goal)
-    intervals = [_refined(data.eliminant, lo, hi, eps) for lo, hi in coarse]
+    intervals = [refined_interval(data.eliminant, lo, hi, eps) for lo, hi in coarse]
     poses = []
     for lo, hi in intervals:
         mid = (lo + hi) / 2
@@ -447,26 +473,28 @@ def _check_poses(man: Manipulator, result: HierarchyResult, deadline: float) -> 
 def _recount_first_finite_level(man: Manipulator, result: HierarchyResult,
                                 deadline: float) -> None:
     """Count the points and real points of the first finite level again with Macaulay2
-    (:mod:`pipeline.backends.macaulay2_rpr`: its own ideal, eliminant and Sturm count) and
-    list a difference from Singular's counts as a disagreement.  A design with symbolic
-    parameters is not recounted (its real points are those of a specialisation)."""
-    finite = next((lv for lv in result.levels if lv.rest[0] == 0), None)
+    (:mod:`pipeline.backends.macaulay2_rpr`: its own ideal, eliminant and Sturm count), with
+    at most half the time that is left (the rest is the engine checks'), and list a
+    difference from Singular's counts as a disagreement (the real points only where both
+    counted them).  A design with symbolic parameters is not recounted (its real points are
+    those of a specialisation)."""
+    finite = result.first_finite
     if finite is None or man.parameters:
         return
     try:
         count = independent_finite_points(rational_design(man), finite.level,
-                                          max(deadline - time.monotonic(), 1.0))
+                                          max((deadline - time.monotonic()) / 2, 1.0))
     except CasError as e:
         finite.independent = IndependentCount(finite.level, (), 0.0, "Macaulay2",
                                               f"{e.kind}: {e}")
         return
     finite.independent = count
-    real = (sum(p.data.real_roots for p in finite.parts)
-            if finite.parts and all(p.data.real_roots >= 0 for p in finite.parts) else None)
-    if (count.points, count.real_points) != (finite.points, real):
+    real, other = finite.real_points, count.real_points
+    if count.points != finite.points or (real is not None and other is not None
+                                         and real != other):
         result.disagreements.append(
             f"level {finite.level}: Macaulay2's independent count finds {count.points} points "
-            f"off the line, {count.real_points} real; Singular's {finite.points}, {real}")
+            f"off the line, {other} real; Singular's {finite.points}, {real}")
 
 
 def _in_field(points):

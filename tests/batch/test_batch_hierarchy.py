@@ -65,6 +65,8 @@ def test_manipulator_sweep_moves_the_named_points_by_whole_numbers(tmp_path):
     ('check = "yes"', "", "analyses[0].check"),
     ("levels = 3\nmethods = [\"local\"]", "", "analyses[0].methods"),
     ("", '[[sweeps]]\ntemplate = "{seed}"\ncopies = 2\ndenominator = 0', "sweeps[0].denominator"),
+    ("", '[[sweeps]]\ntemplate = "{seed}"\ncopies = 2\nperturb = "1/100"\ndenominator = 10',
+     "sweeps[0].denominator"),
     ("", '[[sweeps]]\ntemplate = "{seed}"\ncopies = 2\npoints = ["B"]', "sweeps[0].points"),
 ])
 def test_bad_hierarchy_job_one_message_and_status_2(tmp_path, run_cli, analysis, sweep, field):

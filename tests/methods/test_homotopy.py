@@ -13,7 +13,6 @@ parabolas ``y = +-i x^2`` with real tangent and no other real point.
 
 from __future__ import annotations
 
-import importlib.util
 import time
 
 import numpy as np
@@ -28,10 +27,8 @@ from pipeline.methods.homotopy import (
     taylor,
 )
 from pipeline.systems.floatsystem import FloatSystem
-from tests.conftest import DATA
+from tests.conftest import DATA, needs_phcpy
 
-needs_phcpy = pytest.mark.skipif(importlib.util.find_spec("phcpy") is None,
-                                 reason="phcpy (python3-phcpy) not installed")
 pytestmark = needs_phcpy
 
 

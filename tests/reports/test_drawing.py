@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import json
 
-from tests.conftest import REPO, needs_singular, validate_json
+from tests.conftest import REPO, needs_phcpy, needs_singular, validate_json
 
 FRAMEWORKS = REPO / "data" / "frameworks"
 
@@ -67,6 +67,7 @@ def test_the_real_poses_of_the_seeds_design(tmp_path, run_cli):
     assert code == 0 and "the design only" in stdout and "no finite level" in stdout
 
 
+@needs_phcpy
 def test_plot_of_the_numeric_evidence(tmp_path, run_cli):
     # the flat triangle is 2-rigid (seed 001): its cluster has 2 solutions, whose distance to
     # X shrinks like eps^(1/2)

@@ -21,7 +21,7 @@ import pytest
 from pipeline.batch.jobfile import read_job
 from pipeline.batch.run import run_batch
 from pipeline.batch.store import ResultStore
-from tests.conftest import REPO, needs_singular, validate_json
+from tests.conftest import REPO, needs_phcpy, needs_singular, validate_json
 
 FRAMEWORKS = REPO / "data" / "frameworks"
 
@@ -50,6 +50,7 @@ def store(tmp_path_factory):
 
 
 @needs_singular
+@needs_phcpy
 def test_page_has_the_regression_table_and_every_case(store, run_cli):
     out = store.with_name("page.html")
     code, stdout, _ = run_cli("report", store.parent, "--html", out, "--json")
@@ -69,6 +70,7 @@ def test_page_has_the_regression_table_and_every_case(store, run_cli):
 
 
 @needs_singular
+@needs_phcpy
 def test_page_in_headless_chromium(store, tmp_path):
     browser = shutil.which("chromium")
     if browser is None:

@@ -249,3 +249,47 @@ def test_a_parametric_design_has_no_flexion_order(run_cli, write_toml, args):
     path = write_toml(FAMILY)
     code, _, err = run_cli(*(path if a == "FILE" else a for a in args))
     assert code == 2 and ": parameters: " in err and "needs numbers" in err
+
+
+def test_refined_interval_keeps_a_root_between_two_rational_roots():
+    # (u^2 - 2)(u - 1)(u - 2): sympy isolates sqrt(2) in the open interval (1, 2), whose ends
+    # are the other two roots; the refinement must find sqrt(2), not an end
+    import sympy
+
+    from pipeline.shakiness.hierarchy import refined_interval
+
+    u = sympy.Symbol("u")
+    g = sympy.Poly((u ** 2 - 2) * (u - 1) * (u - 2), u)
+    coeffs = [Fraction(int(c)) for c in reversed(g.all_coeffs())]
+    found = []
+    for (lo, hi), _ in g.intervals():
+        a, b = refined_interval(coeffs, Fraction(int(lo.p), int(lo.q)),
+                                Fraction(int(hi.p), int(hi.q)), Fraction(1, 10 ** 12))
+        assert b - a <= Fraction(1, 10 ** 12)
+        found.append((a + b) / 2)
+    assert sorted(float(x) for x in found) == pytest.approx([-2 ** 0.5, 1, 2 ** 0.5, 2],
+                                                            abs=1e-11)
+
+
+@needs_singular
+def test_finite_part_counts_a_double_point_once(tmp_path):
+    # hand-derived: q3 = 0, (q2 - 1)^2 (q2 - 2) = 0, q0 (q2 - 1) = 0, q0^2 = q0 in the chart
+    # q1 = 1 has the points (0,1,1,0) (double), (0,1,2,0) and (1,1,1,0): length 4, 3 distinct,
+    # 3 real; the eliminant on the ideal is not squarefree, so this is the zeroRad path.  The
+    # three points (0:1:1:0), (1:1:2:0), (-1:1:3:0) of the library's example: 3, 3, 3.
+    import subprocess
+
+    from pipeline.backends.runner import scripts_dir
+
+    script = tmp_path / "fp.sing"
+    script.write_text(f'LIB "{scripts_dir() / "flexion_rpr.lib"}";\n'
+                      "ring r = 0,(q0,q1,q2,q3),dp;\n"
+                      "ideal I2 = q3, (q2 - q1)^2*(q2 - 2*q1), q0*(q2 - q1), q0^2 - q0*q1;\n"
+                      "list L = finitePart(I2, 1); print(string(L[2]) + \" \" + string(L[3])"
+                      " + \" \" + string(L[10]));\n"
+                      "ideal I = q3, 2*q1*q2 - 2*q1^2 + q0*q1 - 3*q0^2, q0^3 - q0*q1^2;\n"
+                      "L = finitePart(I, 1); print(string(L[2]) + \" \" + string(L[3])"
+                      " + \" \" + string(L[10]));\nquit;\n")
+    out = subprocess.run(["Singular", "-q", str(script)], capture_output=True, text=True,
+                         timeout=120).stdout.split("\n")
+    assert out[:2] == ["4 3 3", "3 3 3"]
