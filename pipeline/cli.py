@@ -588,7 +588,7 @@ def _hierarchy(args: argparse.Namespace) -> int:
     print(json.dumps(res.to_json()) if args.json else hierarchy_text(res))
     if res.disagreements:
         return 1
-    return 0 if res.status == "ok" else 3
+    return 0 if res.status == "ok" and not res.undecided else 3
 
 
 def _bar_joint(args: argparse.Namespace) -> int:

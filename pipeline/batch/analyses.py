@@ -95,7 +95,8 @@ def _hierarchy(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dic
                                            if finite is not None and finite.parts else None),
               "real_points": finite.real_points if finite is not None else None,
               "real_points_sympy": finite.real_points_sympy if finite is not None else None}
-    status = ("disagree" if res.disagreements else "ok" if res.status == "ok"
+    status = ("disagree" if res.disagreements else
+              ("not-decided" if res.undecided else "ok") if res.status == "ok"
               else "no-answer" if res.status == "timeout" else "cas-error")
     return status, answer, res.to_json()
 

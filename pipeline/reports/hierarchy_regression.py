@@ -6,7 +6,10 @@ Keys of ``[expect_hierarchy]`` (all optional except ``source``): ``shakiness`` (
 constant factor), ``vK_degree``, ``vK_line_multiplicity``, ``vK_rest_degree``,
 ``vK_singular_points``, ``vK_points``, ``vK_real_points``, ``vK_real_pose_multiplicity``
 (K a level), ``eliminant_coefficients`` (a table k -> coefficient of q1^(n-k) q2^k of the
-eliminating binary form of the finite level, compared up to one common factor).
+eliminating binary form of the finite level, compared up to one common factor).  Every row also
+has the check ``cross-checks``: the run's own disagreements (Singular's and sympy's real counts,
+Macaulay2's recount, the engine on each real pose) must be none; a pose the engine could not
+decide leaves the row ``NOT DECIDED`` (not a failure, as in the kinematic part).
 """
 
 from __future__ import annotations
@@ -43,11 +46,13 @@ class HierarchyRow:
             return "INVALID"
         if self.result.status != "ok":
             return "NO ANSWER"
-        return "MISMATCH" if any(c.ok is False for c in self.checks) else "ok"
+        if any(c.ok is False for c in self.checks):
+            return "MISMATCH"
+        return "NOT DECIDED" if any(c.ok is None for c in self.checks) else "ok"
 
     @property
     def failed(self) -> bool:
-        return self.status != "ok"
+        return self.status in ("INVALID", "NO ANSWER", "MISMATCH")
 
     def to_json(self) -> dict[str, Any]:
         return {"file": self.file, "name": self.name, "source": self.source,
@@ -112,6 +117,13 @@ def hierarchy_checks(result: HierarchyResult, expected: dict[str, Any]) -> list[
         checks.append(KinematicCheck(key, published, computed, computed == published))
     if "eliminant_coefficients" in expected:
         checks.append(_eliminant_check(result, expected["eliminant_coefficients"]))
+    # the cross-checks of the run itself (two exact real counts, Macaulay2's recount, the
+    # engine on each real pose): a disagreement fails the row like a wrong published value
+    checks.append(KinematicCheck("cross-checks", "no disagreement",
+                                 "; ".join(result.disagreements + result.undecided)
+                                 or "no disagreement",
+                                 False if result.disagreements else
+                                 None if result.undecided else True))
     return checks
 
 
@@ -129,7 +141,8 @@ def _level_value(lv: HierarchyLevel, what: str) -> Any:
     poses = [p for part in lv.parts for p in part.poses]
     if what == "real_points":
         return lv.real_points
-    found = {p.engine_multiplicity for p in poses if p.engine is not None}
+    found = {p.engine_multiplicity for p in poses  # the undecided poses are in cross-checks
+             if p.engine is not None and p.engine_multiplicity is not None}
     return found.pop() if len(found) == 1 else sorted(found, key=str) or None
 
 

@@ -63,10 +63,15 @@ def hierarchy_text(res: HierarchyResult) -> str:
     if res.status != "ok":
         out.append(f"  => {res.status}: {res.error}")
     out += [f"  !! DISAGREEMENT: {d}" for d in res.disagreements]
+    out += [f"  ?? NOT DECIDED: {d}" for d in res.undecided]
     checked = [p for lv in res.levels for part in lv.parts for p in part.poses if p.engine]
-    if checked and not res.disagreements:
+    confirmed = [p for p in checked if p.engine_multiplicity == p.expected_multiplicity]
+    if checked and not res.disagreements and not res.undecided:
         out.append(f"  => every real pose checked ({len(checked)}) has multiplicity level + 1 by "
                    f"{', '.join(res.methods)}")
+    elif checked:
+        out.append(f"  => {len(confirmed)} of {len(checked)} real poses checked have "
+                   f"multiplicity level + 1 by {', '.join(res.methods)}")
     out.append(f"  ({res.seconds:.1f} s; {res.version})")
     return "\n".join(out)
 

@@ -157,6 +157,7 @@ class HierarchyResult:
     status: str = "ok"
     error: str = ""
     disagreements: list[str] = field(default_factory=list)
+    undecided: list[str] = field(default_factory=list)   # checks the engine could not make
     parameters: tuple[str, ...] = ()
 
     @property
@@ -171,6 +172,7 @@ class HierarchyResult:
                 "shakiness_polynomial": self.shakiness,
                 "levels": [lv.to_json() for lv in self.levels], "stopped": self.stopped,
                 "methods": list(self.methods), "disagreements": self.disagreements,
+                "undecided": self.undecided,
                 "seconds": round(self.seconds, 3), "cas": self.version}
 
 
@@ -446,9 +448,10 @@ def _check_poses(man: Manipulator, result: HierarchyResult, deadline: float) -> 
                 if pose.expected_multiplicity is None:
                     continue
                 left = deadline - time.monotonic()
+                where = (f"level {lv.level}, pose q = "
+                         f"({', '.join(f'{x:.6f}' for x in pose.q)})")
                 if left <= 1:
-                    result.disagreements.append(
-                        f"level {lv.level}: no time left to check a real pose by the engine")
+                    result.undecided.append(f"{where}: not checked, no time left")
                     continue
                 fld, coords = _field_and_pose(pose, part.data.shape)
                 key = (lv.level, part.data.chart, pose.minimal_polynomial)
@@ -461,10 +464,15 @@ def _check_poses(man: Manipulator, result: HierarchyResult, deadline: float) -> 
                                                       f"{man.name}, V_{lv.level} real pose",
                                                       system, result.methods, left,
                                                       "manipulator")
-                if pose.engine_multiplicity != pose.expected_multiplicity or not pose.engine.agree:
+                if pose.engine.agree and pose.engine_multiplicity is None:
+                    why = "; ".join(f"{m.method} {m.status}" + (f" ({m.message})" if m.message
+                                                                 else "")
+                                    for m in pose.engine.methods)
+                    result.undecided.append(f"{where}: the engine did not decide the "
+                                            f"multiplicity ({why})")
+                elif pose.engine_multiplicity != pose.expected_multiplicity or not pose.engine.agree:
                     result.disagreements.append(
-                        f"level {lv.level}, pose q = ({', '.join(f'{x:.6f}' for x in pose.q)}): "
-                        f"the hierarchy predicts multiplicity {pose.expected_multiplicity} "
+                        f"{where}: the hierarchy predicts multiplicity {pose.expected_multiplicity} "
                         f"(a pose on V_{lv.level}, not on V_{lv.level + 1}), the engine "
                         f"found {pose.engine_multiplicity}"
                         + ("" if pose.engine.agree else " (its methods disagree)"))

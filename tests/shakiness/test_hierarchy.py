@@ -109,6 +109,11 @@ def test_a_different_independent_count_is_a_disagreement(monkeypatch):
     result = hierarchy.shakiness_hierarchy(load(SEED), 3, 600, check_poses=True)
     assert result.disagreements == ["level 3: Macaulay2's independent count finds 32 points off "
                                     "the line, 12 real; Singular's 32, 10"]
+    # the main job fails such a row even where every published value matches
+    from pipeline.reports.hierarchy_regression import hierarchy_checks
+
+    checks = {c.what: c for c in hierarchy_checks(result, {"v3_points": 32})}
+    assert checks["v3_points"].ok and checks["cross-checks"].ok is False
 
     def missing(design, level, timeout):
         raise CasNotFound("Macaulay2", "M2 is not on PATH")
@@ -118,6 +123,27 @@ def test_a_different_independent_count_is_a_disagreement(monkeypatch):
     assert result.disagreements == []
     assert "not-installed" in result.levels[2].independent.to_json()["error"]
     validate_json(result.to_json(), "rpr-hierarchy")
+
+
+@needs_singular
+def test_a_pose_the_engine_cannot_decide_is_not_a_disagreement(monkeypatch, run_cli):
+    from pipeline.api import load
+    from pipeline.methods.results import FlexionResult, MethodResult
+    from pipeline.reports.hierarchy_regression import hierarchy_checks
+    from pipeline.shakiness import hierarchy
+
+    def undecided(file, name, system, methods, timeout, kind):
+        return FlexionResult(file, name, 4, 4, "Q(a)", "", [
+            MethodResult("dual", status="not-decided", message="no clear singular-value gap")],
+            kind)
+
+    monkeypatch.setattr(hierarchy, "flexion_order_of_system", undecided)
+    monkeypatch.setattr(hierarchy, "_recount_first_finite_level", lambda *a: None)
+    result = hierarchy.shakiness_hierarchy(load(SEED), 4, 600, check_poses=True)
+    assert result.disagreements == [] and len(result.undecided) == 10
+    assert "dual not-decided (no clear singular-value gap)" in result.undecided[0]
+    checks = {c.what: c for c in hierarchy_checks(result, PUBLISHED)}
+    assert checks["cross-checks"].ok is None and checks["v3_points"].ok
 
 
 @needs_singular
