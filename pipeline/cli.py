@@ -119,12 +119,8 @@ def _add_batch_and_report(sub: Any) -> None:
                          "own 'timeout'; default 120)")
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="flexion", description="Higher-order flexibility and "
-                                "rigidity of frameworks: the exact flexion order of a configuration.")
-    p.add_argument("--version", action="version", version=f"flexion {__version__}")
-    sub = p.add_subparsers(dest="command", required=True)
-
+def _add_order(sub: Any) -> None:
+    """The subcommand ``order``."""
     o = sub.add_parser("order", help="flexion order of the configuration in each FILE")
     o.add_argument("files", nargs="+", metavar="FILE", help="framework definition file (TOML)")
     o.add_argument("--method", choices=sorted(METHOD_CHOICES), default="local",
@@ -144,6 +140,15 @@ def _parser() -> argparse.ArgumentParser:
                    help="one FILE and a method set with numeric: draw the perturbation count's "
                         "cluster radius against eps (log-log, fitted exponent) into OUT "
                         "(.svg, .png or .pdf)")
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="flexion", description="Higher-order flexibility and "
+                                "rigidity of frameworks: the exact flexion order of a configuration.")
+    p.add_argument("--version", action="version", version=f"flexion {__version__}")
+    sub = p.add_subparsers(dest="command", required=True)
+
+    _add_order(sub)
 
     lk = sub.add_parser("linkage", help="local kinematic analysis of a lower-pair linkage at q = 0, "
                                         "or of constraint equations h(q) = 0 at a point: cones "
