@@ -142,6 +142,38 @@ def _add_order(sub: Any) -> None:
                         "(.svg, .png or .pdf)")
 
 
+def _add_rpr(sub: Any) -> None:
+    """The subcommand ``rpr`` with ``hierarchy`` and ``bar-joint``."""
+    rpr = sub.add_parser("rpr", help="3-RPR manipulators (bar-plate model)")
+    rsub = rpr.add_subparsers(dest="rpr_command", required=True)
+    h = rsub.add_parser("hierarchy", help="the shakiness hierarchy V1 > V2 > V3 > ... of the "
+                                          "design in FILE: each level's dimension, degree, the "
+                                          "line q0 = q1 = 0, singular points, and for a finite "
+                                          "level its points, real poses and their multiplicity")
+    h.add_argument("file", metavar="FILE", help="3-RPR manipulator file (TOML; a pose is not needed)")
+    h.add_argument("--levels", type=int, default=6, metavar="N",
+                   help="compute at most V_1 .. V_N (default 6)")
+    h.add_argument("--methods", default="dual,numeric", metavar="M[,M...]",
+                   help="flexion-order methods that check each real pose of a finite level "
+                        "(default dual,numeric; 'local' is exact but slow in fields of degree 32)")
+    h.add_argument("--no-check", action="store_true",
+                   help="do not run the flexion-order methods on the real poses")
+    h.add_argument("--json", action="store_true", help="print one JSON object")
+    h.add_argument("--timeout", type=float, default=600.0, metavar="S",
+                   help="wall-clock limit for the hierarchy and its checks (default 600)")
+
+    b = rsub.add_parser("bar-joint", help="the rigidity determinant of the bar-joint model "
+                                          "against seed 001's factors s1 s2 s3, and for each "
+                                          "FILE its region of V1, the bound n*, and its "
+                                          "multiplicity in both models")
+    b.add_argument("files", nargs="*", metavar="FILE", help="3-RPR manipulator file with a pose")
+    b.add_argument("--methods", default="local,dual", metavar="M[,M...]",
+                   help="flexion-order methods for both models (default local,dual)")
+    b.add_argument("--json", action="store_true", help="print one JSON object")
+    b.add_argument("--timeout", type=float, default=120.0, metavar="S",
+                   help="wall-clock limit per method and model in seconds (default 120)")
+
+
 def _parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="flexion", description="Higher-order flexibility and "
                                 "rigidity of frameworks: the exact flexion order of a configuration.")
@@ -193,34 +225,7 @@ def _parser() -> argparse.ArgumentParser:
         c.add_argument("--timeout", type=float, default=120.0, metavar="S",
                        help="wall-clock limit per file and analysis in seconds (default 120)")
 
-    rpr = sub.add_parser("rpr", help="3-RPR manipulators (bar-plate model)")
-    rsub = rpr.add_subparsers(dest="rpr_command", required=True)
-    h = rsub.add_parser("hierarchy", help="the shakiness hierarchy V1 > V2 > V3 > ... of the "
-                                          "design in FILE: each level's dimension, degree, the "
-                                          "line q0 = q1 = 0, singular points, and for a finite "
-                                          "level its points, real poses and their multiplicity")
-    h.add_argument("file", metavar="FILE", help="3-RPR manipulator file (TOML; a pose is not needed)")
-    h.add_argument("--levels", type=int, default=6, metavar="N",
-                   help="compute at most V_1 .. V_N (default 6)")
-    h.add_argument("--methods", default="dual,numeric", metavar="M[,M...]",
-                   help="flexion-order methods that check each real pose of a finite level "
-                        "(default dual,numeric; 'local' is exact but slow in fields of degree 32)")
-    h.add_argument("--no-check", action="store_true",
-                   help="do not run the flexion-order methods on the real poses")
-    h.add_argument("--json", action="store_true", help="print one JSON object")
-    h.add_argument("--timeout", type=float, default=600.0, metavar="S",
-                   help="wall-clock limit for the hierarchy and its checks (default 600)")
-
-    b = rsub.add_parser("bar-joint", help="the rigidity determinant of the bar-joint model "
-                                          "against seed 001's factors s1 s2 s3, and for each "
-                                          "FILE its region of V1, the bound n*, and its "
-                                          "multiplicity in both models")
-    b.add_argument("files", nargs="*", metavar="FILE", help="3-RPR manipulator file with a pose")
-    b.add_argument("--methods", default="local,dual", metavar="M[,M...]",
-                   help="flexion-order methods for both models (default local,dual)")
-    b.add_argument("--json", action="store_true", help="print one JSON object")
-    b.add_argument("--timeout", type=float, default=120.0, metavar="S",
-                   help="wall-clock limit per method and model in seconds (default 120)")
+    _add_rpr(sub)
 
     r = sub.add_parser("regress", help="every file under DIR with published values: "
                                        "published versus computed flexion order, and for "
@@ -335,15 +340,13 @@ def _each_file(files: list[str], validate: Callable[[Any], Any],
 
 def _plot_problem(files: list[str], methods: tuple[str, ...], plot: str) -> str:
     """Why ``--plot`` cannot be done, or ""."""
-    from pipeline.reports.drawing import FORMATS
+    from pipeline.reports.drawing import suffix_problem
 
     if len(files) != 1:
         return f"draws the evidence of one FILE, got {len(files)}"
     if "numeric" not in methods:
         return "draws the numeric method's evidence: choose --method numeric or all"
-    if Path(plot).suffix.lower() not in FORMATS:
-        return f"the picture's suffix must be one of {', '.join(FORMATS)}"
-    return ""
+    return suffix_problem(plot)
 
 
 def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: bool,
@@ -430,12 +433,11 @@ def _shakiness(args: argparse.Namespace) -> int:
 
 
 def _draw(args: argparse.Namespace) -> int:
-    from pipeline.reports.drawing import FORMATS, draw_framework
+    from pipeline.reports.drawing import draw_framework, suffix_problem
 
     output = Path(args.output) if args.output else Path(Path(args.file).stem + ".svg")
-    if output.suffix.lower() not in FORMATS:
-        print(f"flexion: --output: the picture's suffix must be one of {', '.join(FORMATS)}, "
-              f"got {output.suffix or 'none'!r}", file=sys.stderr)
+    if suffix_problem(output):
+        print(f"flexion: --output: {suffix_problem(output)}", file=sys.stderr)
         return 2
 
     from pipeline.manipulators.model import Manipulator

@@ -61,6 +61,15 @@ class Drawing:
                 "level": self.level, "subject": self.subject}
 
 
+def suffix_problem(output: str | Path) -> str:
+    """Why ``output`` cannot name a picture (its suffix is not one of :data:`FORMATS`), or
+    ""."""
+    suffix = Path(output).suffix
+    if suffix.lower() in FORMATS:
+        return ""
+    return f"the picture's suffix must be one of {', '.join(FORMATS)}, got {suffix or 'none'!r}"
+
+
 def _project(p: tuple[float, ...]) -> tuple[float, float, float]:
     """(x, y) on the picture and the depth (larger: farther) of a point; the identity with
     depth 0 in the plane."""
@@ -120,9 +129,8 @@ def draw_framework(fw: Framework, output: str | Path, show_flexes: bool = True) 
     import numpy as np
 
     out = Path(output)
-    if out.suffix.lower() not in FORMATS:
-        raise ValueError(f"output: the picture's suffix must be one of {', '.join(FORMATS)}, "
-                         f"got {out.suffix or 'none'!r}")
+    if suffix_problem(out):
+        raise ValueError(f"output: {suffix_problem(out)}")
     names = list(fw.points) + list(fw.derived)
     coords = {p: tuple(fw.field.approx_value(c) for c in fw.coordinates(p)) for p in names}
     proj = {p: _project(c) for p, c in coords.items()}

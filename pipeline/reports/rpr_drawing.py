@@ -17,7 +17,7 @@ import math
 from pathlib import Path
 
 from pipeline.manipulators.model import Manipulator
-from pipeline.reports.drawing import FORMATS, Drawing
+from pipeline.reports.drawing import Drawing, suffix_problem
 
 COLUMNS = 4              # pictures per row
 MAX_POSES = 32           # a finite level has at most 32 points off the line for a generic design
@@ -47,9 +47,8 @@ def draw_rpr_poses(man: Manipulator, output: str | Path, levels: int = 3,
     from pipeline.api import shakiness_hierarchy
 
     out = Path(output)
-    if out.suffix.lower() not in FORMATS:
-        raise ValueError(f"output: the picture's suffix must be one of {', '.join(FORMATS)}, "
-                         f"got {out.suffix or 'none'!r}")
+    if suffix_problem(out):
+        raise ValueError(f"output: {suffix_problem(out)}")
     res = shakiness_hierarchy(man, levels, timeout, check_poses=False)
     finite = res.first_finite
     poses = [p for part in (finite.parts if finite else []) for p in part.poses][:MAX_POSES]
