@@ -7,12 +7,12 @@ shrinks with eps and is separated from the next endpoint by a gap (``docs/backgr
 "Numerical methods").  The plot shows, per seed, the cluster radius d_k (filled) and the
 distance of the next endpoint d_(k+1) (hollow) at each eps, the fitted line radius ~ eps^p,
 and the slope 1/k of a k-fold point for reference.  Input is the JSON form (``perturbation``
-of the method's ``--json``), so a stored batch row can be drawn as well.
+of the method's ``--json``), so a stored batch row can be drawn as well (the HTML report embeds
+:func:`perturbation_figure`).
 """
 
 from __future__ import annotations
 
-import io
 from pathlib import Path
 from typing import Any
 
@@ -68,14 +68,3 @@ def perturbation_plot(perturbation: dict[str, Any], output: str | Path, title: s
     fig = perturbation_figure(perturbation, title)
     fig.savefig(output, bbox_inches="tight")
     plt.close(fig)
-
-
-def perturbation_png(perturbation: dict[str, Any], title: str = "") -> bytes:
-    """The figure as PNG bytes (for the HTML report)."""
-    import matplotlib.pyplot as plt
-
-    fig = perturbation_figure(perturbation, title)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", bbox_inches="tight", dpi=90)
-    plt.close(fig)
-    return buf.getvalue()

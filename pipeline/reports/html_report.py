@@ -201,14 +201,18 @@ def _methods_table(evidence: dict[str, Any]) -> str:
 
 def _evidence_plots(evidence: Any) -> str:
     """The numeric method's perturbation count as an embedded plot, or ""."""
-    from pipeline.reports.evidence_plot import perturbation_png
+    import matplotlib.pyplot as plt
+
+    from pipeline.reports.evidence_plot import perturbation_figure
 
     methods = evidence.get("methods") if isinstance(evidence, dict) else None
     numeric = methods.get("numeric") if isinstance(methods, dict) else None
     data = numeric.get("perturbation") if isinstance(numeric, dict) else None
     if not data or not data.get("runs"):
         return ""
-    png = base64.b64encode(perturbation_png(data)).decode()
+    fig = perturbation_figure(data)
+    png = _png(fig)
+    plt.close(fig)
     caption = "numeric method: cluster radius against eps"
     return (f"<figure class=\"evidence\"><img alt=\"{caption}\" "
             f"src=\"data:image/png;base64,{png}\"><figcaption>{caption}</figcaption></figure>")
