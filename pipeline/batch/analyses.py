@@ -80,13 +80,9 @@ def _hierarchy(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dic
     line q0 = q1 = 0 is a set of points), its points and its real points by both exact
     counts (Singular's Sturm-Habicht ``nrroots``, sympy's isolation; ``None`` where a chart
     was not counted)."""
-    from pipeline.api import shakiness_hierarchy
-    from pipeline.manipulators.model import Manipulator
+    from pipeline.api import hierarchy_model, shakiness_hierarchy
 
-    if not isinstance(model, Manipulator):
-        raise DefinitionError(model.file, "", "the hierarchy analysis needs a 3-RPR "
-                                              "manipulator file (base and platform)")
-    res = shakiness_hierarchy(model, analysis.levels, timeout, check_poses=analysis.check)
+    res = shakiness_hierarchy(hierarchy_model(model), analysis.levels, timeout, check_poses=analysis.check)
     finite = res.first_finite
     answer = {"degrees": [lv.degree for lv in res.levels],
               "finite_level": finite.level if finite is not None else None,
