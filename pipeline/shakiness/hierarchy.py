@@ -288,13 +288,26 @@ def _sympy_poly(coeffs: Sequence[Fraction]):
     return sympy.Poly([sympy.Rational(c.numerator, c.denominator) for c in reversed(coeffs)], x)
 
 
-def _horner(coeffs: Sequence[Fraction], x: Fraction) -> Fraction:
-    """f(x) exactly, f given by its coefficients from degree 0 (python-flint's rationals)."""
+def _flint(x: Fraction):
     import flint
 
-    f = flint.fmpq_poly([flint.fmpq(c.numerator, c.denominator) for c in coeffs])
-    v = f(flint.fmpq(x.numerator, x.denominator))
-    return Fraction(int(v.p), int(v.q))
+    return flint.fmpq(x.numerator, x.denominator)
+
+
+def _fraction(x) -> Fraction:
+    return Fraction(int(x.p), int(x.q))
+
+
+def _flint_poly(coeffs: Sequence[Fraction]):
+    """f as python-flint's exact rational polynomial (coefficients from degree 0)."""
+    import flint
+
+    return flint.fmpq_poly([_flint(c) for c in coeffs])
+
+
+def _horner(coeffs: Sequence[Fraction], x: Fraction) -> Fraction:
+    """f(x) exactly, f given by its coefficients from degree 0 (python-flint's rationals)."""
+    return _fraction(_flint_poly(coeffs)(_flint(x)))
 
 
 def refined_interval(coeffs: Sequence[Fraction], lo: Fraction, hi: Fraction,
@@ -305,8 +318,8 @@ def refined_interval(coeffs: Sequence[Fraction], lo: Fraction, hi: Fraction,
     be other (rational) roots of f: those are divided out before the bisection."""
     import flint
 
-    f = flint.fmpq_poly([flint.fmpq(c.numerator, c.denominator) for c in coeffs])
-    a, b = flint.fmpq(lo.numerator, lo.denominator), flint.fmpq(hi.numerator, hi.denominator)
+    f = _flint_poly(coeffs)
+    a, b = _flint(lo), _flint(hi)
     if a == b:
         return lo, hi
     x = flint.fmpq_poly([0, 1])
@@ -316,7 +329,7 @@ def refined_interval(coeffs: Sequence[Fraction], lo: Fraction, hi: Fraction,
     fa, fb = f(a), f(b)
     if fa == 0 or fb == 0 or (fa > 0) == (fb > 0):
         raise ValueError(f"({lo}, {hi}) does not isolate a simple root")
-    width = flint.fmpq(eps.numerator, eps.denominator)
+    width = _flint(eps)
     while b - a > width:
         m = (a + b) / 2
         fm = f(m)
@@ -326,7 +339,7 @@ def refined_interval(coeffs: Sequence[Fraction], lo: Fraction, hi: Fraction,
             a, fa = m, fm
         else:
             b = m
-    return Fraction(int(a.p), int(a.q)), Fraction(int(b.p), int(b.q))
+    return _fraction(a), _fraction(b)
 
 
 def _bound(coeffs: Sequence[Fraction], lo: Fraction, hi: Fraction) -> Fraction:
