@@ -6,6 +6,7 @@ generated names (``a``, ``z1``...) and rationals printed by :meth:`Poly.format`.
 
 from __future__ import annotations
 
+import os
 import re
 from dataclasses import dataclass
 
@@ -18,10 +19,13 @@ from pipeline.backends.runner import (
     run_script,
     scripts_dir,
 )
+from pipeline.backends.singular_session import kept_session
 from pipeline.systems.polysystem import PolySystem
 
 NAME = "Singular"
 ERROR_MARKER = "   ? "
+ARGV = ["Singular", "-q", "--no-warn", "-t"]
+_keep = {"running": os.environ.get("FLEXION_SINGULAR_SESSION") == "1"}
 
 
 @dataclass(frozen=True)
@@ -114,10 +118,20 @@ def ideal_text(gens: list[str]) -> str:
     return ",\n  ".join(gens) if gens else "0"
 
 
+def keep_running(enabled: bool = True) -> None:
+    """From now on, run this process's Singular scripts one after another in one kept
+    Singular process (:mod:`pipeline.backends.singular_session`) instead of a fresh process
+    each: what a batch worker does.  Also set by ``FLEXION_SINGULAR_SESSION=1``."""
+    _keep["running"] = enabled
+
+
 def run(script: str, timeout: float) -> CasOutput:
-    """Run a Singular script (the sentinel and ``quit;`` are appended) with a time limit."""
-    return run_script(NAME, ["Singular", "-q", "--no-warn", "-t"], script + 'print("@@done");\nquit;\n',
-                      ".sing", timeout, ERROR_MARKER)
+    """Run a Singular script (the sentinel and ``quit;`` are appended) with a time limit, in
+    a fresh process or in the kept one (:func:`keep_running`)."""
+    if _keep["running"]:
+        return kept_session(NAME, ARGV, ERROR_MARKER).run(script, timeout)
+    return run_script(NAME, ARGV, script + 'print("@@done");\nquit;\n', ".sing", timeout,
+                      ERROR_MARKER)
 
 
 def local_germ_script(system: PolySystem) -> str:

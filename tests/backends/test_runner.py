@@ -106,9 +106,12 @@ def test_the_wait_after_a_kill_is_bounded(tmp_path):
 
 def test_an_end_marker_without_results_is_a_cas_error(tmp_path, monkeypatch, run_cli):
     # fake Singular and M2 that print only the end marker: each method says cas-error
+    # (fresh processes: to a kept Singular session a program that quits is a crash)
     import json
 
+    from pipeline.backends import singular
     from tests.conftest import DATA, REPO
+    monkeypatch.setitem(singular._keep, "running", False)
     _fake_program(tmp_path / "bin", "Singular", "echo @@done\n")
     _fake_program(tmp_path / "bin", "M2", "echo @@done\n")
     monkeypatch.setenv("PATH", f"{tmp_path / 'bin'}:{__import__('os').environ['PATH']}")
