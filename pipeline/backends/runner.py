@@ -137,6 +137,33 @@ def parse_tags(stdout: str) -> dict[str, list[str]]:
     return tags
 
 
+_GROUPS: set[int] = set()   # the process groups of the CAS runs this process has under way
+
+
+def register_group(pid: int) -> None:
+    """Note a CAS started in its own session (its process group is ``pid``) for
+    :func:`kill_running_cas`."""
+    _GROUPS.add(pid)
+
+
+def forget_group(pid: int) -> None:
+    _GROUPS.discard(pid)
+
+
+def kill_running_cas() -> int:
+    """Kill every CAS process group this process has under way (fresh runs and kept
+    sessions) and return how many: what a batch worker does when it is closed or restarted,
+    so that no CAS outlives the worker that waited for it."""
+    groups = list(_GROUPS)
+    for pid in groups:
+        try:
+            os.killpg(pid, signal.SIGKILL)
+        except (ProcessLookupError, PermissionError):
+            pass
+        _GROUPS.discard(pid)
+    return len(groups)
+
+
 POST_KILL_WAIT = 2.0  # seconds to collect the output of a killed CAS (a grandchild that left
                      # its process group may hold the pipes open)
 
@@ -193,6 +220,7 @@ def _run(backend: str, argv: list[str], cwd: str, timeout: float) -> tuple[str, 
         raise CasNotFound(backend, f"{argv[0]} cannot be run ({e.strerror or e}); check PATH") \
             from None
     _limit_cpu(proc.pid, timeout)
+    register_group(proc.pid)
     try:
         out, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
@@ -203,6 +231,8 @@ def _run(backend: str, argv: list[str], cwd: str, timeout: float) -> tuple[str, 
         _kill_group(proc)
         _collect(proc)
         raise
+    finally:
+        forget_group(proc.pid)
     return out, err, proc.returncode, time.perf_counter() - start
 
 

@@ -4,7 +4,8 @@ copies of a template) and which analyses, with their time limit.
 A job file (TOML)::
 
     name = "perturbed flat triangles"
-    timeout = 60                           # seconds, per case and analysis
+    timeout = 60                           # seconds: the limit of each method (each CAS run)
+    deadline = 600                         # seconds a case may run in all (default below)
 
     [[analyses]]
     kind = "order"                         # order | infinitesimal | shakiness | linkage | hierarchy
@@ -55,7 +56,7 @@ from pipeline.io.values import read_toml
 
 KINDS = ("order", "infinitesimal", "shakiness", "linkage", "hierarchy")
 EXPECT_KEYS = ("expect", "expect_bar_joint", "expect_hierarchy")
-TOP_KEYS = {"name", "timeout", "analyses", "inputs", "sweeps", "description"}
+TOP_KEYS = {"name", "timeout", "deadline", "analyses", "inputs", "sweeps", "description"}
 MAX_COPIES = 1_000_000
 HIERARCHY_LEVELS = 3   # V_1 .. V_3: the 32 points of a generic design
 DEFAULT_TIMEOUT = 120.0
@@ -79,6 +80,14 @@ class Analysis:
         if self.kind == "hierarchy":
             return f"hierarchy[levels={self.levels}{',check' if self.check else ''}]"
         return f"{self.kind}[{','.join(self.methods)}]" if self.methods else self.kind
+
+    def default_deadline(self, timeout: float) -> float:
+        """How long one case of this analysis may run in all before the batch stops it (its
+        worker is restarted): twice its time limits plus a minute.  The limits are
+        ``timeout`` for each method of ``order`` (the methods run one after the other) and
+        ``timeout`` for the whole of the other analyses; a case that runs past twice that is
+        stuck outside every limit (a loop in Python, a limit not honoured)."""
+        return 2 * timeout * max(1, len(self.methods)) + 60
 
 
 @dataclass(frozen=True)
@@ -109,6 +118,12 @@ class Job:
     cases: tuple[Case, ...]
     analyses: tuple[Analysis, ...]
     timeout: float
+    deadline: float | None = None
+
+    def deadline_of(self, analysis: Analysis) -> float:
+        """The job file's ``deadline``, else :meth:`Analysis.default_deadline`."""
+        return self.deadline if self.deadline is not None else \
+            analysis.default_deadline(self.timeout)
 
 
 def _fail(file: str, field: str, problem: str) -> DefinitionError:
@@ -289,8 +304,11 @@ def read_job(path: str | Path) -> Job:
     if unknown:
         raise _fail(file, sorted(unknown)[0], f"unknown key (allowed: {', '.join(sorted(TOP_KEYS))})")
     timeout = data.get("timeout", DEFAULT_TIMEOUT)
-    if isinstance(timeout, bool) or not isinstance(timeout, (int, float)) or not 0 < timeout <= 7 * 24 * 3600:
-        raise _fail(file, "timeout", "must be a number of seconds, positive and at most a week")
+    deadline = data.get("deadline")
+    for key, value in (("timeout", timeout), ("deadline", deadline)):
+        if value is not None and (isinstance(value, bool) or not isinstance(value, (int, float))
+                                  or not 0 < value <= 7 * 24 * 3600):
+            raise _fail(file, key, "must be a number of seconds, positive and at most a week")
     base = Path(file).resolve().parent
     cases = _files(file, base, data.get("inputs"))
     sweeps = data.get("sweeps", [])
@@ -304,7 +322,8 @@ def read_job(path: str | Path) -> Job:
     if len(set(ids)) != len(ids):
         raise _fail(file, "inputs", "a definition is named twice")
     return Job(file, str(data.get("name", Path(file).stem)), tuple(cases),
-               _analyses(file, data.get("analyses")), float(timeout))
+               _analyses(file, data.get("analyses")), float(timeout),
+               float(deadline) if deadline is not None else None)
 
 
 def directory_job(directory: str | Path, timeout: float = DEFAULT_TIMEOUT) -> Job:

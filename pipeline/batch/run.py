@@ -2,16 +2,21 @@
 ``LocalCluster`` of single-threaded worker processes by default, a real one with
 ``scheduler``), each result into the store as soon as it arrives, with progress.
 
-The same code path serves both: only how the ``Client`` is made differs.  A worker that
-dies (a CAS that took its process down) is retried by Dask on another worker, then recorded
-as an error row; the batch goes on.
+The same code path serves both: only how the ``Client`` is made differs.  Each worker keeps
+one Singular process for all its cases (:func:`pipeline.backends.singular.keep_running`).  A
+worker that dies (a CAS that took its process down) is retried by Dask on another worker, then
+recorded as an error row; the batch goes on.  A case still running at its deadline
+(:meth:`~pipeline.batch.jobfile.Job.deadline_of`: stuck outside every time limit) is recorded
+as an error row too, and its worker is restarted.
 """
 
 from __future__ import annotations
 
 import logging
 import os
+import threading
 import time
+import uuid
 from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any
@@ -98,15 +103,53 @@ def _client(workers: int, scheduler: str | None):
     return Client(cluster), cluster
 
 
-def _lost_row(case: Case, analysis: Analysis, timeout: float, error: BaseException) -> dict:
+STARTED_TOPIC = "flexion-case-started"
+
+
+def _stop_cas_plugin():
+    """A worker plugin that kills the worker's CAS processes when the worker closes (a
+    restart at a deadline included), so that none runs on without the thread that waited
+    for it."""
+    from distributed import WorkerPlugin
+
+    from pipeline.backends.runner import kill_running_cas
+
+    class StopCasOnClose(WorkerPlugin):
+        name = "flexion-stop-cas"
+
+        def teardown(self, worker) -> None:
+            kill_running_cas()
+
+    return StopCasOnClose()
+
+
+def run_case_on_worker(case: Case, analysis: Analysis, timeout: float, key: str
+                       ) -> dict[str, Any]:
+    """:func:`~pipeline.batch.analyses.run_case` as a batch worker runs it: Singular kept
+    running from case to case, and the start announced to the client (an event of
+    :data:`STARTED_TOPIC` with the task's key and the worker's address) for its deadline."""
+    from pipeline.backends.singular import keep_running
+
+    keep_running()
+    try:
+        from distributed import get_worker
+
+        worker = get_worker()
+        worker.log_event(STARTED_TOPIC, {"key": key, "worker": worker.address})
+    except ValueError:  # not in a worker (a test calling it directly)
+        pass
+    return run_case(case, analysis, timeout)
+
+
+def _failed_row(case: Case, analysis: Analysis, timeout: float, error: str,
+                seconds: float = 0.0, worker: str = "") -> dict:
     from pipeline import __version__
 
     return {"case_id": case.case_id, "analysis": analysis.key,
             "input_hash": case.input_hash(analysis, timeout), "flexion_version": __version__,
             "cas_versions": [], "status": "error", "answer": {}, "evidence": None,
             "input": case.data, "published": None,
-            "seconds": 0.0, "error": f"the worker was lost ({type(error).__name__}: {error})",
-            "worker": ""}
+            "seconds": seconds, "error": error, "worker": worker}
 
 
 def run_batch(job: Job, store: ResultStore, workers: int | None = None,
@@ -136,27 +179,85 @@ def run_batch(job: Job, store: ResultStore, workers: int | None = None,
     return summary
 
 
+CHECK_EVERY = 1.0  # seconds between two looks for cases past their deadline
+
+
+class _StartTimes:
+    """The client's record of when each task started on which worker (the events of
+    :data:`STARTED_TOPIC`, received in the client's event loop)."""
+
+    def __init__(self) -> None:
+        self._lock = threading.Lock()
+        self._started: dict[str, tuple[float, str]] = {}
+
+    def __call__(self, event: tuple[float, dict]) -> None:
+        stamp, message = event
+        with self._lock:
+            self._started[message["key"]] = (stamp, message["worker"])
+
+    def forget(self, key: str) -> None:
+        with self._lock:
+            self._started.pop(key, None)
+
+    def overdue(self, deadlines: dict[str, float]) -> list[tuple[str, float, str]]:
+        """(key, seconds running, worker) of the tasks among ``deadlines`` (key -> seconds)
+        that have run longer than theirs."""
+        now = time.time()
+        with self._lock:
+            return [(key, now - stamp, worker) for key, (stamp, worker) in self._started.items()
+                    if key in deadlines and now - stamp > deadlines[key]]
+
+
 def _compute(job: Job, todo: list[tuple[Case, Analysis]], store: ResultStore, workers: int,
              scheduler: str | None, progress: BatchProgress, counts: Counter) -> None:
-    """Submit every pair, store each result as it arrives."""
-    from distributed import as_completed
+    """Submit every pair, store each result as it arrives; stop a case at its deadline."""
+    from distributed import wait
 
     client, cluster = _client(workers, scheduler)
+    client.register_plugin(_stop_cas_plugin())
+    starts = _StartTimes()
+    client.subscribe_topic(STARTED_TOPIC, starts)
+
+    def record(row: dict) -> None:
+        store.put(row)
+        counts[row["status"]] += 1
+        progress.advance(row, row["status"] in FAILED)
+
     try:
-        futures = {}
+        futures, deadlines = {}, {}
         for case, analysis in todo:
-            fut = client.submit(run_case, case, analysis, job.timeout, pure=False)
-            futures[fut] = (case, analysis)
-        for fut in as_completed(futures):
-            case, analysis = futures.pop(fut)
+            key = f"flexion-case-{uuid.uuid4().hex}"
+            futures[key] = (client.submit(run_case_on_worker, case, analysis, job.timeout, key,
+                                          key=key, pure=False), case, analysis)
+            deadlines[key] = job.deadline_of(analysis)
+        pending = {fut for fut, _, _ in futures.values()}
+        while pending:
             try:
-                row = fut.result()
-            except Exception as e:  # noqa: BLE001 - KilledWorker and the like
-                row = _lost_row(case, analysis, job.timeout, e)
-            store.put(row)
-            counts[row["status"]] += 1
-            progress.advance(row, row["status"] in FAILED)
+                done, pending = wait(pending, timeout=CHECK_EVERY, return_when="FIRST_COMPLETED")
+            except TimeoutError:
+                done = set()
+            for fut in done:
+                _, case, analysis = futures.pop(fut.key)
+                deadlines.pop(fut.key)
+                starts.forget(fut.key)
+                try:
+                    row = fut.result()
+                except Exception as e:  # noqa: BLE001 - KilledWorker and the like
+                    row = _failed_row(case, analysis, job.timeout, "the worker was lost "
+                                      f"({type(e).__name__}: {e})")
+                record(row)
+            for key, seconds, worker in starts.overdue(deadlines):
+                fut, case, analysis = futures.pop(key)
+                deadlines.pop(key)
+                starts.forget(key)
+                pending.discard(fut)
+                fut.cancel()
+                client.restart_workers([worker], raise_for_error=False)
+                record(_failed_row(case, analysis, job.timeout, "stopped at the deadline of "
+                                   f"{job.deadline_of(analysis):g} s (running outside every time "
+                                   "limit); its worker was restarted", seconds, worker))
     finally:
+        client.unsubscribe_topic(STARTED_TOPIC)
         client.close()
         if cluster is not None:
             cluster.close()

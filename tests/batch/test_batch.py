@@ -75,6 +75,8 @@ def test_sweep_copies_are_reproducible_and_move_only_the_named_points(tmp_path):
     ('[[sweeps]]\ntemplate = "{flat}"\ncopies = 2\nperturb = 0.01', "sweeps[0].perturb"),
     ('[[sweeps]]\ntemplate = "{flat}"\ncopies = 2\npoints = ["Z"]', "sweeps[0].points"),
     ('timeout = -1\n[inputs]\nfiles = ["{flat}"]', "timeout"),
+    ('deadline = 0\n[inputs]\nfiles = ["{flat}"]', "deadline"),
+    ('deadline = "1 hour"\n[inputs]\nfiles = ["{flat}"]', "deadline"),
     ('[[sweeps]]\ntemplate = "{sqrt2}"\ncopies = 2\npoints = ["A"]', "sweeps[0].points"),
     ('[[sweeps]]\ntemplate = "{flat}"\ncopies = 2\npoints = [["A"]]', "sweeps[0].points"),
     ('colour = 1\n[inputs]\nfiles = ["{flat}"]', "colour"),
@@ -85,6 +87,15 @@ def test_bad_job_file_one_message_and_status_2(tmp_path, run_cli, text, field):
     code, _, err = run_cli("batch", path, "--out", tmp_path / "out")
     assert code == 2
     assert err.count("\n") == 1 and f"{path}: {field}:" in err
+
+
+def test_default_deadline_is_twice_the_limits_plus_a_minute(tmp_path):
+    job = read_job(_job(tmp_path, 1))                       # timeout 60, methods local, dual
+    assert job.deadline is None and job.deadline_of(job.analyses[0]) == 2 * 60 * 2 + 60
+    path = tmp_path / "deadline.toml"
+    path.write_text(f'timeout = 60\ndeadline = 30\n[inputs]\nfiles = ["{FLAT}"]\n')
+    job = read_job(path)
+    assert job.deadline_of(job.analyses[0]) == 30
 
 
 @needs_singular
@@ -234,3 +245,45 @@ def test_progress_lines_and_estimate():
     assert lines[0] == "batch: 4 to compute, 1 already in the store"
     assert lines[2].startswith("[2/4] b order[local]: error (0.10 s); failed 1")
     assert p.eta() is not None and p.eta() >= 0
+
+
+@needs_singular
+def test_a_case_past_its_deadline_is_stopped_and_the_batch_goes_on(tmp_path, monkeypatch):
+    # the global method needs minutes on this case (README, regression table: over 150 s),
+    # far past the deadline of 3 s; the flat triangle answers in well under a second
+    slow = REPO / "data" / "frameworks" / "rpr_flexion23_bar_joint.toml"
+    path = tmp_path / "job.toml"
+    path.write_text(f'timeout = 60\ndeadline = 3\n[[analyses]]\nkind = "order"\n'
+                    f'methods = ["global"]\n[inputs]\nfiles = ["{slow}", "{FLAT}"]\n')
+    mark = f"deadline-test-{os.getpid()}-{time.time_ns()}"
+    monkeypatch.setenv("FLEXION_TEST_MARK", mark)   # inherited by the workers and their CAS
+    started = time.monotonic()
+    with ResultStore(tmp_path / "out.sqlite") as store:
+        summary = run_batch(read_job(path), store, workers=2)
+        rows = {r["case_id"]: r for r in store.rows()}
+    assert time.monotonic() - started < 45
+    assert summary.done == 2 and summary.failed == 1
+    stuck = rows[os.path.relpath(slow, tmp_path)]
+    assert stuck["status"] == "error" and "deadline of 3 s" in stuck["error"]
+    assert 3 <= stuck["seconds"] < 10
+    assert rows[os.path.relpath(FLAT, tmp_path)]["answer"]["multiplicity"] == 2
+    assert _processes_marked(mark) == []   # the stopped worker's Singular did not outlive it
+
+
+def _processes_marked(mark: str) -> list[str]:
+    """The command lines of the live Singular processes whose environment holds ``mark``."""
+    found = []
+    for entry in os.scandir("/proc"):
+        if not entry.name.isdigit() or int(entry.name) == os.getpid():
+            continue
+        try:
+            with open(f"/proc/{entry.name}/environ", "rb") as f:
+                if mark.encode() not in f.read():
+                    continue
+            with open(f"/proc/{entry.name}/cmdline", "rb") as f:
+                command = f.read().replace(b"\0", b" ").decode(errors="replace")
+            if "Singular" in command:
+                found.append(command)
+        except OSError:
+            continue
+    return found
