@@ -7,7 +7,8 @@
 #
 #   docker build --network host -t flexion .
 #   docker run --rm --network none flexion                      # ./dev regress
-#   docker run --rm -v "$PWD/jobs:/jobs" flexion flexion batch /jobs/job.toml --out /jobs/out
+#   docker run --rm --user "$(id -u):$(id -g)" -v "$PWD/jobs:/jobs" flexion \
+#       flexion batch /jobs/job.toml --out /jobs/out
 #   ./dev docker                                                 # builds, runs both, checks
 FROM debian:12
 ENV DEBIAN_FRONTEND=noninteractive PYTHON=/usr/bin/python3 PATH=/opt/flexion/.venv/bin:$PATH

@@ -31,8 +31,11 @@ seed = 1
 perturb = "1/100"
 points = ["B"]
 JOB
-docker run --rm --network none -v "$work:/jobs" flexion \
+# as the host's user, so that the store comes back owned by them (not by root)
+docker run --rm --network none --user "$(id -u):$(id -g)" -v "$work:/jobs" flexion \
     flexion batch /jobs/job.toml --out /jobs/out --workers 2 --json -q
+owner=$(stat -c %u "$work/out/results.sqlite")
+[ "$owner" -eq "$(id -u)" ] || { echo "docker-check: the store belongs to uid $owner" >&2; exit 1; }
 rows=$(python3 -c 'import sqlite3, sys; db = sqlite3.connect(sys.argv[1]); print(db.execute("SELECT COUNT(*) FROM results WHERE status = '"'ok'"'").fetchone()[0])' "$work/out/results.sqlite")
 [ "$rows" -eq 12 ] || { echo "docker-check: the store in $work/out has $rows ok rows, not 12" >&2; exit 1; }
 echo "docker-check: mounted batch job ok ($rows rows in $work/out/results.sqlite)"
