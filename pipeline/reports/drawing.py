@@ -121,6 +121,36 @@ def _single_point_equations(fw: Framework) -> dict[int, str]:
 
 def draw_framework(fw: Framework, output: str | Path, show_flexes: bool = True) -> Drawing:
     """Draw ``fw`` at X into ``output`` (module docstring)."""
+    import matplotlib.pyplot as plt
+
+    out = Path(output)
+    if suffix_problem(out):
+        raise ValueError(f"output: {suffix_problem(out)}")
+    fig, info = framework_figure(fw, show_flexes, str(out))
+    metadata = {"Date": None} if out.suffix.lower() == ".svg" else None
+    fig.savefig(out, bbox_inches="tight", metadata=metadata)
+    plt.close(fig)
+    return info
+
+
+def framework_svg(fw: Framework, show_flexes: bool = True) -> str:
+    """The drawing of :func:`draw_framework` as the text of an ``<svg>`` element (for a page
+    that embeds it)."""
+    import io
+
+    import matplotlib.pyplot as plt
+
+    fig, _ = framework_figure(fw, show_flexes, "")
+    buf = io.StringIO()
+    fig.savefig(buf, format="svg", bbox_inches="tight", metadata={"Date": None})
+    plt.close(fig)
+    text = buf.getvalue()
+    return text[text.index("<svg"):]
+
+
+def framework_figure(fw: Framework, show_flexes: bool, output: str) -> tuple[Any, Drawing]:
+    """The matplotlib figure of :func:`draw_framework` and what it shows (``output`` is
+    only recorded in the :class:`Drawing`)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -128,14 +158,11 @@ def draw_framework(fw: Framework, output: str | Path, show_flexes: bool = True) 
     import matplotlib.pyplot as plt
     import numpy as np
 
-    out = Path(output)
-    if suffix_problem(out):
-        raise ValueError(f"output: {suffix_problem(out)}")
     names = list(fw.points) + list(fw.derived)
     coords = {p: tuple(fw.field.approx_value(c) for c in fw.coordinates(p)) for p in names}
     proj = {p: _project(c) for p, c in coords.items()}
     pinned = list(fw.pinned or [])
-    info = Drawing(str(fw.file), str(out), fw.dimension, list(fw.points), len(fw.bars), pinned,
+    info = Drawing(str(fw.file), output, fw.dimension, list(fw.points), len(fw.bars), pinned,
                    list(fw.derived))
     xs = [proj[p][0] for p in names]
     ys = [proj[p][1] for p in names]
@@ -177,10 +204,7 @@ def draw_framework(fw: Framework, output: str | Path, show_flexes: bool = True) 
     ax.set_title(title, fontsize=10)
     ax.set_xticks([])
     ax.set_yticks([])
-    metadata = {"Date": None} if out.suffix.lower() == ".svg" else None
-    fig.savefig(out, bbox_inches="tight", metadata=metadata)
-    plt.close(fig)
-    return info
+    return fig, info
 
 
 def _flex_arrows(fw: Framework, ax: Any, info: Drawing, proj: dict, xs: list, ys: list,

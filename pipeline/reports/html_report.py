@@ -161,11 +161,9 @@ def _regression(rows: list[dict[str, Any]]) -> tuple[str, int, int]:
 
 def _drawing(row: dict[str, Any]) -> str:
     """The framework's picture as inline SVG, or "" when it is not a framework."""
-    import tempfile
-
     from pipeline.api import from_dict
     from pipeline.frameworks.model import Framework
-    from pipeline.reports.drawing import draw_framework
+    from pipeline.reports.drawing import framework_svg
 
     data = row.get("input")
     if not isinstance(data, dict) or "points" not in data:
@@ -174,13 +172,9 @@ def _drawing(row: dict[str, Any]) -> str:
         model = from_dict(data, row["case_id"])
         if not isinstance(model, Framework):
             return ""
-        with tempfile.TemporaryDirectory() as tmp:
-            path = Path(tmp) / "case.svg"
-            draw_framework(model, path)
-            svg = path.read_text()
+        return framework_svg(model)
     except ValueError:  # a definition the analysis refused is not drawn either
         return ""
-    return svg[svg.index("<svg"):]
 
 
 def _methods_table(evidence: dict[str, Any]) -> str:
