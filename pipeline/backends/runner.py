@@ -17,6 +17,7 @@ import tempfile
 import time
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 SENTINEL = "@@done"
 
@@ -156,12 +157,48 @@ def kill_running_cas() -> int:
     so that no CAS outlives the worker that waited for it."""
     groups = list(_GROUPS)
     for pid in groups:
-        try:
-            os.killpg(pid, signal.SIGKILL)
-        except (ProcessLookupError, PermissionError):
-            pass
-        _GROUPS.discard(pid)
+        kill_group(pid)
     return len(groups)
+
+
+def kill_group(pid: int) -> None:
+    """Kill the process group ``pid`` (a CAS started in its own session) and forget it."""
+    try:
+        os.killpg(pid, signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass
+    _GROUPS.discard(pid)
+
+
+def start_cas(backend: str, argv: list[str], **popen: Any) -> subprocess.Popen:
+    """``subprocess.Popen(argv, **popen)`` in a session of its own, noted for
+    :func:`kill_running_cas`; a missing or unrunnable program is a :class:`CasNotFound`."""
+    try:
+        proc = subprocess.Popen(argv, start_new_session=True, **popen)
+    except FileNotFoundError:
+        raise CasNotFound(backend, f"{argv[0]} is not installed (run scripts/setup.sh)") from None
+    except OSError as e:  # not executable, not a program, ...
+        raise CasNotFound(backend, f"{argv[0]} cannot be run ({e.strerror or e}); check PATH") \
+            from None
+    register_group(proc.pid)
+    return proc
+
+
+def check_error_lines(backend: str, out: str, error_marker: str | None, extra: str = "") -> None:
+    """Raise :class:`CasScriptError` if ``out`` has a line starting with ``error_marker``
+    (``extra``: more output for the exception)."""
+    if error_marker is not None:
+        errors = [ln for ln in out.splitlines() if ln.startswith(error_marker)]
+        if errors:
+            raise CasScriptError(backend, "reported an error: " + " | ".join(
+                e.strip() for e in errors[:3]), out + extra)
+
+
+def check_sentinel(backend: str, out: str, extra: str = "") -> None:
+    """Raise :class:`CasCrash` if ``out`` lacks the sentinel :data:`SENTINEL`."""
+    if SENTINEL not in out.split():
+        raise CasCrash(backend, "stopped before the end of the script (no sentinel)",
+                       out + extra)
 
 
 POST_KILL_WAIT = 2.0  # seconds to collect the output of a killed CAS (a grandchild that left
@@ -193,42 +230,30 @@ def run_script(backend: str, argv: list[str], script: str, suffix: str, timeout:
         out, err, returncode, seconds = _run(backend, argv + [str(path)], tmp, timeout)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
-    if error_marker is not None:
-        errors = [ln for ln in out.splitlines() if ln.startswith(error_marker)]
-        if errors:
-            raise CasScriptError(backend, "reported an error: " + " | ".join(
-                e.strip() for e in errors[:3]), out + err)
+    check_error_lines(backend, out, error_marker, err)
     if returncode < 0:
         raise CasCrash(backend, f"killed by signal {-returncode}", out + err)
     if returncode != 0:
         first = next((ln for ln in err.splitlines() if ln.strip()), "no message")
         raise CasScriptError(backend, f"exit status {returncode}: {first.strip()}", out + err)
-    if SENTINEL not in out.split():
-        raise CasCrash(backend, "stopped before the end of the script (no sentinel)", out + err)
+    check_sentinel(backend, out, err)
     return CasOutput(parse_tags(out), out, seconds, backend)
 
 
 def _run(backend: str, argv: list[str], cwd: str, timeout: float) -> tuple[str, str, int, float]:
     """Start the CAS in its own session and wait at most ``timeout`` seconds."""
     start = time.perf_counter()
-    try:
-        proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                                errors="replace", cwd=cwd, start_new_session=True)
-    except FileNotFoundError:
-        raise CasNotFound(backend, f"{argv[0]} is not installed (run scripts/setup.sh)") from None
-    except OSError as e:  # not executable, not a program, ...
-        raise CasNotFound(backend, f"{argv[0]} cannot be run ({e.strerror or e}); check PATH") \
-            from None
-    _limit_cpu(proc.pid, timeout)
-    register_group(proc.pid)
+    proc = start_cas(backend, argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                     errors="replace", cwd=cwd)
+    limit_cpu(proc.pid, timeout)
     try:
         out, err = proc.communicate(timeout=timeout)
     except subprocess.TimeoutExpired:
-        _kill_group(proc)
+        kill_group(proc.pid)
         out, _ = _collect(proc)
         raise CasTimeout(backend, f"no answer within the time limit of {timeout:g} s", out) from None
     except BaseException:
-        _kill_group(proc)
+        kill_group(proc.pid)
         _collect(proc)
         raise
     finally:
@@ -236,18 +261,32 @@ def _run(backend: str, argv: list[str], cwd: str, timeout: float) -> tuple[str, 
     return out, err, proc.returncode, time.perf_counter() - start
 
 
-def _limit_cpu(pid: int, timeout: float) -> None:
-    """A CPU-time limit on the CAS as a second line of defence: if the process that waits
-    for it dies (a batch worker killed with SIGKILL), nothing is left to enforce the
-    wall-clock limit, and the CAS, in its own session, would run on.  The limit (the
-    wall-clock limit times the number of cores, plus 10 s) cannot stop a run that the
-    wall-clock limit lets finish: CPU time is at most cores times wall time."""
+def limit_cpu(pid: int, timeout: float, kept: bool = False) -> None:
+    """A CPU-time limit on the CAS for its next ``timeout`` seconds of wall-clock time, as a
+    second line of defence: if the process that waits for it dies (a batch worker killed
+    with SIGKILL), nothing is left to enforce the wall-clock limit, and the CAS, in its own
+    session, would run on.  The soft limit is the CPU time used so far (0 for a fresh
+    process) plus the wall-clock limit times the number of cores plus 10 s, so it cannot stop
+    a run that the wall-clock limit lets finish (CPU time is at most cores times wall time).
+    A fresh process gets the hard limit 5 s above it (SIGKILL if SIGXCPU is ignored); a
+    ``kept`` one keeps its hard limit, so that the soft one can be raised again for its next
+    script without privileges (and never goes above it)."""
     try:
         import resource
 
-        seconds = int(timeout * (os.cpu_count() or 1)) + 10
-        resource.prlimit(pid, resource.RLIMIT_CPU, (seconds, seconds + 5))
-    except (ImportError, AttributeError, OSError, ValueError):
+        used = 0.0
+        if kept:
+            with open(f"/proc/{pid}/stat") as f:
+                fields = f.read().rsplit(")", 1)[1].split()
+            used = (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+        soft = int(used + timeout * (os.cpu_count() or 1)) + 10
+        if kept:
+            _, hard = resource.prlimit(pid, resource.RLIMIT_CPU)
+            limits = (soft if hard == resource.RLIM_INFINITY else min(soft, hard), hard)
+        else:
+            limits = (soft, soft + 5)
+        resource.prlimit(pid, resource.RLIMIT_CPU, limits)
+    except (ImportError, AttributeError, OSError, ValueError, IndexError):
         pass  # not Linux, or the process is already gone: the wall-clock limit still holds
 
 
@@ -268,9 +307,3 @@ def _collect(proc: subprocess.Popen) -> tuple[str, str]:
             pass
         return "", ""
 
-
-def _kill_group(proc: subprocess.Popen) -> None:
-    try:
-        os.killpg(proc.pid, signal.SIGKILL)
-    except (ProcessLookupError, PermissionError):
-        pass

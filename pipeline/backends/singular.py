@@ -19,7 +19,7 @@ from pipeline.backends.runner import (
     run_script,
     scripts_dir,
 )
-from pipeline.backends.singular_session import kept_session
+from pipeline.backends.singular_session import fits_in_a_procedure, kept_session
 from pipeline.systems.polysystem import PolySystem
 
 NAME = "Singular"
@@ -120,15 +120,16 @@ def ideal_text(gens: list[str]) -> str:
 
 def keep_running(enabled: bool = True) -> None:
     """From now on, run this process's Singular scripts one after another in one kept
-    Singular process (:mod:`pipeline.backends.singular_session`) instead of a fresh process
-    each: what a batch worker does.  Also set by ``FLEXION_SINGULAR_SESSION=1``."""
+    Singular process per thread (:mod:`pipeline.backends.singular_session`) instead of a
+    fresh process each: what a batch worker does.  Also set by
+    ``FLEXION_SINGULAR_SESSION=1``."""
     _keep["running"] = enabled
 
 
 def run(script: str, timeout: float) -> CasOutput:
     """Run a Singular script (the sentinel and ``quit;`` are appended) with a time limit, in
     a fresh process or in the kept one (:func:`keep_running`)."""
-    if _keep["running"]:
+    if _keep["running"] and fits_in_a_procedure(script):
         return kept_session(NAME, ARGV, ERROR_MARKER).run(script, timeout)
     return run_script(NAME, ARGV, script + 'print("@@done");\nquit;\n', ".sing", timeout,
                       ERROR_MARKER)

@@ -4,15 +4,20 @@
 Each script runs as the body of a procedure, so that everything it defines (rings, ideals,
 integers) is local and is gone when the procedure returns, and an error leaves only that
 procedure (Singular then goes on with the next line).  The libraries a script loads (its
-``LIB "...";`` lines) are loaded once, at the top level.  After every script the options it
-changed (``option(redSB)``...) are reset to those of a fresh process.  So a script gives the
-same output in a kept process as in a fresh one; ``tests/backends/test_singular_session.py``
-checks this on scripts that fail, time out, change options or kill the process, and the
-whole test suite passes with ``FLEXION_SINGULAR_SESSION=1`` (every Singular call kept).
+``LIB "...";`` lines) are loaded once, at the top level.  After every script the session
+puts back what a script could leave behind at the top level: the options
+(``option(redSB)``...), ``printlevel``, ``degBound`` and ``multBound``, and any name a script
+exported to the top level.  What stays different from a fresh process: the libraries loaded
+by earlier scripts are still there, and inside the procedure ``voice`` is one higher (which
+only makes the libraries' ``dbprint`` debug output quieter).  A script whose text the
+procedure could not hold safely (a comment, unbalanced braces or quotes) runs in a fresh
+process instead (:func:`fits_in_a_procedure`).  ``tests/backends/test_singular_session.py``
+checks these on scripts that fail, time out, change options or kill the process.
 
 A time-out kills the kept process (and its process group); the next script starts a new one.
 The answer is read exactly as :func:`pipeline.backends.runner.run_script` reads that of a
-fresh process: an error line or a missing sentinel is a failure.
+fresh process: an error line or a missing sentinel is a failure.  One session serves one
+thread: :func:`kept_session` gives each thread of a process its own.
 """
 
 from __future__ import annotations
@@ -22,34 +27,128 @@ import os
 import re
 import secrets
 import selectors
-import signal
+import shutil
 import subprocess
+import tempfile
+import threading
 import time
 
 from pipeline.backends.runner import (
     SENTINEL,
     CasCrash,
-    CasNotFound,
     CasOutput,
-    CasScriptError,
     CasTimeout,
-    forget_group,
+    check_error_lines,
+    check_sentinel,
+    kill_group,
+    limit_cpu,
     parse_tags,
-    register_group,
+    start_cas,
 )
 
 _LIB_LINE = re.compile(r'^LIB "[^"]*";\s*$')
-_JOB = "flexionJob"
 MAX_KEPT_MEMORY = 1 << 30   # bytes of resident memory above which a kept process is not kept:
                             # Singular keeps what a large script allocated
+
+# Sent once to a new process: the top-level state to put back after every script.
+_PRELUDE = """intvec flexionOptions = option(get);
+ring flexionRing = 0, x, dp;      // degBound and multBound need a ring
+int flexionDegBound = degBound;
+int flexionMultBound = multBound;
+kill flexionRing;
+option(set, flexionOptions);
+list flexionNames = names(Top);
+proc flexionReset()
+{
+  ring flexionRing = 0, x, dp;    // a ring changes the options: they are set last
+  degBound = flexionDegBound;
+  multBound = flexionMultBound;
+  kill flexionRing;
+  printlevel = 0;
+  list flexionNow = names(Top);   // inside a procedure this lists its locals too
+  int flexionI; int flexionJ; int flexionOld;
+  for (flexionI = 1; flexionI <= size(flexionNow); flexionI++)
+  {
+    flexionOld = (flexionNow[flexionI][1, 7] == "flexion");
+    for (flexionJ = 1; flexionJ <= size(flexionNames) && !flexionOld; flexionJ++)
+    {
+      flexionOld = (flexionNow[flexionI] == flexionNames[flexionJ]);
+    }
+    if (!flexionOld)
+    {
+      if (typeof(`flexionNow[flexionI]`) != "package")
+      {
+        execute("kill Top::" + flexionNow[flexionI] + ";");
+      }
+    }
+  }
+  option(set, flexionOptions);
+}
+"""
+
+
+def job_text(body: str, end: str) -> str:
+    """What the session sends for one script ``body`` (its LIB lines removed): the body as a
+    procedure, its call alone on a line (after an error Singular skips the rest of that
+    line), the reset, and the line ``end``."""
+    return (f"proc flexionJob()\n{{\n{body}print(\"{SENTINEL}\");\n}}\n"
+            "flexionJob();\n"
+            f"kill flexionJob;\nflexionReset();\nprint(\"{end}\");\n")
+
+
+def split_libraries(script: str) -> tuple[list[str], str]:
+    """The ``LIB "...";`` lines of ``script`` (each once) and the rest of it."""
+    lines = script.splitlines()
+    libraries = list(dict.fromkeys(ln.strip() for ln in lines if _LIB_LINE.match(ln)))
+    return libraries, "".join(ln + "\n" for ln in lines if not _LIB_LINE.match(ln))
+
+
+def session_text(scripts: list[str]) -> str:
+    """All that a new kept process receives for ``scripts`` run one after another (without
+    the end-of-job lines): for timing a raw Singular run of the same work
+    (``benchmarks/bench_batch.py``)."""
+    text, loaded = _PRELUDE, set()
+    for script in scripts:
+        libraries, body = split_libraries(script)
+        new = [lib for lib in libraries if lib not in loaded]
+        loaded.update(new)
+        if new:
+            text += "".join(lib + "\n" for lib in new) + "flexionNames = names(Top);\n"
+        text += job_text(body, "@@end-of-job")
+    return text
+
+
+def fits_in_a_procedure(body: str) -> bool:
+    """Whether ``body`` can be the body of a procedure as it stands: no comment (a brace in a
+    comment would count), no backslash outside strings, strings closed, braces balanced.
+    Our generated scripts all pass; a script that does not runs in a fresh process."""
+    depth, in_string, k = 0, False, 0
+    while k < len(body):
+        c = body[k]
+        if in_string:
+            if c == "\\":
+                k += 1
+            elif c == '"':
+                in_string = False
+        elif c == '"':
+            in_string = True
+        elif c == "/" and body[k + 1:k + 2] in ("/", "*"):
+            return False
+        elif c == "{":
+            depth += 1
+        elif c == "}":
+            depth -= 1
+            if depth < 0:
+                return False
+        k += 1
+    return depth == 0 and not in_string
 
 
 class SingularSession:
     """A Singular process that runs one script after another (module docstring).
 
     ``argv`` starts Singular reading commands from its standard input; ``error_marker`` is
-    the prefix of its error lines.  Not thread-safe: one script at a time, as a batch worker
-    runs one case at a time.
+    the prefix of its error lines.  One script at a time: not for sharing between threads.
     """
 
     def __init__(self, backend: str, argv: list[str], error_marker: str) -> None:
@@ -59,37 +158,31 @@ class SingularSession:
         self.scripts_run = 0
         self.processes_started = 0
         self._proc: subprocess.Popen | None = None
+        self._folder: str | None = None
         self._libraries: set[str] = set()
 
     @property
     def pid(self) -> int | None:
-        """The process id of the kept Singular (``None`` before the first script)."""
-        return self._proc.pid if self._proc is not None and self._proc.poll() is None else None
+        """The process id of the kept Singular (``None`` when none runs)."""
+        return self._proc.pid if self._alive() else None
 
     def run(self, script: str, timeout: float) -> CasOutput:
         """Run ``script`` (without the sentinel and ``quit;``) within ``timeout`` seconds of
         wall-clock time; raises the :class:`~pipeline.backends.runner.CasError` a fresh
         process would give."""
-        libraries = [ln.strip() for ln in script.splitlines() if _LIB_LINE.match(ln)]
-        body = "".join(ln + "\n" for ln in script.splitlines() if not _LIB_LINE.match(ln))
-        new = [lib for lib in dict.fromkeys(libraries) if lib not in self._libraries]
+        libraries, body = split_libraries(script)
+        prelude = "" if self._alive() else self._start()
+        new = [lib for lib in libraries if lib not in self._libraries]
         end = f"@@end-of-job {secrets.token_hex(8)}"
-        # the call stands alone on its line: after an error Singular skips the rest of it
-        text = ("".join(lib + "\n" for lib in new) +
-                f"proc {_JOB}()\n{{\n{body}print(\"{SENTINEL}\");\n}}\n"
-                f"{_JOB}();\n"
-                f"kill {_JOB};\noption(set, flexionOptions);\nprint(\"{end}\");\n")
         started = time.perf_counter()
-        out = self._exchange(text, end, timeout)
+        loads = "".join(lib + "\n" for lib in new)
+        if loads:   # the libraries' procedures are top-level names that the reset keeps
+            loads += "flexionNames = names(Top);\n"
+        out = self._exchange(prelude + loads + job_text(body, end), end, timeout)
         seconds = time.perf_counter() - started
         self.scripts_run += 1
-        errors = [ln for ln in out.splitlines() if ln.startswith(self.error_marker)]
-        if errors:
-            raise CasScriptError(self.backend, "reported an error: " + " | ".join(
-                e.strip() for e in errors[:3]), out)
-        if SENTINEL not in out.split():
-            raise CasCrash(self.backend, "stopped before the end of the script (no sentinel)",
-                           out)
+        check_error_lines(self.backend, out, self.error_marker)
+        check_sentinel(self.backend, out)
         self._libraries.update(new)
         if _resident_bytes(self._proc) > MAX_KEPT_MEMORY:
             self.close()
@@ -98,82 +191,78 @@ class SingularSession:
     def close(self) -> None:
         """Stop the kept process (the next :meth:`run` starts a new one)."""
         proc, self._proc = self._proc, None
+        folder, self._folder = self._folder, None
         self._libraries.clear()
-        if proc is None:
-            return
-        forget_group(proc.pid)
-        try:
-            os.killpg(proc.pid, signal.SIGKILL)
-        except (ProcessLookupError, PermissionError):
-            pass
-        for pipe in (proc.stdin, proc.stdout):
+        if proc is not None:
+            kill_group(proc.pid)
+            for pipe in (proc.stdin, proc.stdout):
+                try:
+                    pipe.close()
+                except OSError:
+                    pass
             try:
-                pipe.close()
-            except OSError:
+                proc.wait(timeout=2.0)
+            except subprocess.TimeoutExpired:
                 pass
-        try:
-            proc.wait(timeout=2.0)
-        except subprocess.TimeoutExpired:
-            pass
+        if folder is not None:
+            shutil.rmtree(folder, ignore_errors=True)
 
-    def _start(self) -> subprocess.Popen:
-        try:
-            proc = subprocess.Popen(self.argv, stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                                    stderr=subprocess.STDOUT, bufsize=0,
-                                    start_new_session=True)
-        except FileNotFoundError:
-            raise CasNotFound(self.backend, f"{self.argv[0]} is not installed (run "
-                                            "scripts/setup.sh)") from None
-        except OSError as e:
-            raise CasNotFound(self.backend, f"{self.argv[0]} cannot be run "
-                                            f"({e.strerror or e}); check PATH") from None
-        register_group(proc.pid)
-        self._proc = proc
-        self._libraries.clear()
+    def _alive(self) -> bool:
+        return self._proc is not None and self._proc.poll() is None
+
+    def _start(self) -> str:
+        """Start a new process (in an empty folder of its own, as a fresh run's); return the
+        prelude to send before its first script."""
+        self.close()
+        self._folder = tempfile.mkdtemp(prefix="flexion-kept-")
+        self._proc = start_cas(self.backend, self.argv, stdin=subprocess.PIPE,
+                               stdout=subprocess.PIPE, stderr=subprocess.STDOUT, bufsize=0,
+                               cwd=self._folder)
+        os.set_blocking(self._proc.stdin.fileno(), False)
         self.processes_started += 1
-        return proc
+        return _PRELUDE
 
     def _exchange(self, text: str, end: str, timeout: float) -> str:
-        """Send ``text``, return what Singular printed up to the line ``end``; on a time-out,
-        an interruption or the death of the process, the process is stopped."""
-        proc = self._proc if self._proc is not None and self._proc.poll() is None else None
-        if proc is None:
-            self.close()
-            proc = self._start()
-            text = "intvec flexionOptions = option(get);\n" + text
-        _limit_cpu(proc.pid, timeout)
-        data = text.encode()
+        """Send ``text``, return what Singular printed before the line ``end``; on a
+        time-out, an interruption or the death of the process, the process is stopped."""
+        proc = self._proc
+        limit_cpu(proc.pid, timeout, kept=True)
+        data = memoryview(text.encode())
         received = bytearray()
-        marker = end.encode()
+        marker = end.encode() + b"\n"
         deadline = time.monotonic() + timeout
         try:
             with selectors.DefaultSelector() as sel:
                 sel.register(proc.stdout, selectors.EVENT_READ)
                 sel.register(proc.stdin, selectors.EVENT_WRITE)
-                while marker not in received:
+                while True:
                     left = deadline - time.monotonic()
                     if left <= 0:
                         self.close()
                         raise CasTimeout(self.backend, "no answer within the time limit of "
-                                                       f"{timeout:g} s", received.decode(
-                                                           errors="replace"))
+                                         f"{timeout:g} s", received.decode(errors="replace"))
                     for key, _ in sel.select(left):
                         if key.fileobj is proc.stdin:
-                            sent = os.write(proc.stdin.fileno(), data[:65536])
-                            data = data[sent:]
+                            try:
+                                data = data[os.write(proc.stdin.fileno(), data[:65536]):]
+                            except BlockingIOError:
+                                continue
                             if not data:
                                 sel.unregister(proc.stdin)
-                        else:
-                            chunk = os.read(proc.stdout.fileno(), 65536)
-                            if not chunk:
-                                return self._died(proc, received)
-                            received += chunk
+                            continue
+                        chunk = os.read(proc.stdout.fileno(), 65536)
+                        if not chunk:
+                            return self._died(proc, received)
+                        searched = max(0, len(received) - len(marker))
+                        received += chunk
+                        at = received.find(marker, searched)
+                        if at >= 0:
+                            return received[:at].decode(errors="replace")
         except BrokenPipeError:
             return self._died(proc, received)
         except BaseException:
             self.close()
             raise
-        return received.decode(errors="replace").split(end, 1)[0]
 
     def _died(self, proc: subprocess.Popen, received: bytearray) -> str:
         try:
@@ -198,37 +287,22 @@ def _resident_bytes(proc: subprocess.Popen | None) -> int:
         return 0
 
 
-def _limit_cpu(pid: int, timeout: float) -> None:
-    """As :func:`pipeline.backends.runner._limit_cpu` for a fresh process, for the next script
-    of a kept one: the soft CPU limit is what it has used so far plus the wall-clock limit
-    times the number of cores plus 10 s (the hard limit is left alone, so that the soft one
-    can be raised again for the next script without privileges)."""
-    try:
-        import resource
-
-        with open(f"/proc/{pid}/stat") as f:
-            fields = f.read().rsplit(")", 1)[1].split()
-        used = (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
-        soft = int(used + timeout * (os.cpu_count() or 1)) + 10
-        resource.prlimit(pid, resource.RLIMIT_CPU, (soft, resource.RLIM_INFINITY))
-    except (ImportError, AttributeError, OSError, ValueError, IndexError):
-        pass  # not Linux, or the process is already gone: the wall-clock limit still holds
-
-
-_KEPT: dict[tuple[str, ...], SingularSession] = {}
+_KEPT: dict[tuple[tuple[str, ...], int], SingularSession] = {}
+_KEPT_LOCK = threading.Lock()
 
 
 def kept_session(backend: str, argv: list[str], error_marker: str) -> SingularSession:
-    """This process's kept session for ``argv`` (started by its first script, stopped when
-    the process exits)."""
-    key = tuple(argv)
-    session = _KEPT.get(key)
-    if session is None:
-        session = _KEPT[key] = SingularSession(backend, argv, error_marker)
+    """The calling thread's kept session for ``argv`` (started by its first script, stopped
+    when the process exits)."""
+    key = (tuple(argv), threading.get_ident())
+    with _KEPT_LOCK:
+        session = _KEPT.get(key)
+        if session is None:
+            session = _KEPT[key] = SingularSession(backend, argv, error_marker)
     return session
 
 
 @atexit.register
 def _close_kept() -> None:
-    for session in _KEPT.values():
+    for session in list(_KEPT.values()):
         session.close()

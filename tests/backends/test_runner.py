@@ -128,7 +128,7 @@ def test_an_end_marker_without_results_is_a_cas_error(tmp_path, monkeypatch, run
 
 
 def test_cas_has_a_cpu_limit_that_outlives_its_parent():
-    # the limit an orphaned CAS would die by: wall-clock limit x cores + 10 s (runner._limit_cpu)
+    # the limit an orphaned CAS would die by: wall-clock limit x cores + 10 s (runner.limit_cpu)
     import os
     import sys
 

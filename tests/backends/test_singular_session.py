@@ -1,22 +1,22 @@
 """A kept Singular process gives what a fresh one gives: the same output for the same
-script, and nothing a script did (an error, a time-out, an option, a variable, its own
-death) reaches the next one.  The expected values are those of a fresh process running the
-same script (``singular.run`` without the session) or Singular's documented defaults."""
+script, and nothing a script did (an error, a time-out, an option, a global setting, an
+exported name, its own death) reaches the next one.  The expected values are those of a fresh
+process running the same script (``singular.run`` without the session), or the
+intersection multiplicities computed by hand below."""
 
 from __future__ import annotations
 
 import os
 import signal
+import threading
 import time
 
 import pytest
 
 from pipeline.backends import singular
 from pipeline.backends.runner import CasCrash, CasScriptError, CasTimeout
-from pipeline.backends.singular_session import SingularSession
+from pipeline.backends.singular_session import SingularSession, fits_in_a_procedure, kept_session
 from tests.conftest import needs_singular
-
-pytestmark = needs_singular
 
 
 @pytest.fixture
@@ -27,34 +27,53 @@ def session():
 
 
 def fresh(script: str):
-    singular.keep_running(False)
-    return singular.run(script, 30)
+    """The script's output from a fresh Singular process, whatever the mode of this one."""
+    saved = singular._keep["running"]
+    singular._keep["running"] = False
+    try:
+        return singular.run(script, 30)
+    finally:
+        singular._keep["running"] = saved
 
 
-# the intersection multiplicity of the cusp x^2 = y^3 (parametrised by x = t^3, y = t^2) with
-# x^3 = 0 at the origin: the order of t^9, that is 9
-MULTIPLICITY = ('ring r = 0, (x, y), ds;\nideal i = x2 - y3, x3;\n'
-                'print("@@vdim " + string(vdim(std(i))));\n')
+def multiplicity_script(a: int, b: int) -> str:
+    """The intersection multiplicity at 0 of x^2 = y^3 (x = t^3, y = t^2) with x^a + y^b:
+    the order in t of t^(3a) + t^(2b), i.e. min(3a, 2b) when 3a != 2b."""
+    return (f'ring r = 0, (x, y), ds;\nideal i = x2 - y3, x^{a} + y^{b};\n'
+            'print("@@vdim " + string(vdim(std(i))));\n')
 
 
-def test_same_tags_as_a_fresh_process(session):
-    script = (singular.library_line("flexion_local.lib") + "ring R = 0, (x, y, z), dp;\n"
+MULTIPLICITY = multiplicity_script(3, 7)   # min(9, 14) = 9
+LOCAL_GERM = (singular.library_line("flexion_local.lib") + "ring R = 0, (x, y, z), dp;\n"
               "ideal I = x2 + y2 - z2, x*y, z3;\nideal pt = x, y, z;\n"
               "list answer = localGerm(I, pt);\n"
               'print("@@dim " + string(answer[1]));\nprint("@@vdim " + string(answer[2]));\n')
-    expected = fresh(script).tags
-    assert session.run(script, 30).tags == expected
-    assert session.run(script, 30).tags == expected   # the library is loaded only once now
+SHOW = ('print("@@options " + string(option(get)) + " " + string(printlevel));\n'
+        'print("@@defined " + string(defined(leaked)) + string(defined(leakedRing)) '
+        '+ string(defined(leakedProc)));\nring s = 0, x, dp;\n'
+        'print("@@bounds " + string(degBound) + " " + string(multBound));\n')
+
+
+@needs_singular
+def test_same_tags_as_a_fresh_process(session):
+    expected = fresh(LOCAL_GERM).tags
+    assert session.run(LOCAL_GERM, 30).tags == expected
+    assert session.run(LOCAL_GERM, 30).tags == expected   # the library is loaded only once now
     assert session.processes_started == 1 and session.scripts_run == 2
 
 
+@needs_singular
 def test_an_error_fails_that_script_only(session):
     with pytest.raises(CasScriptError, match="not defined"):
         session.run('int k = undefinedThing + 1;\n', 30)
+    with pytest.raises(CasScriptError, match="`nothing`"):
+        session.run('int i;\nfor (i = 1; i < 3; i++) { if (i == 2) { int k = nothing; } }\n', 30)
     assert session.run(MULTIPLICITY, 30).tags == fresh(MULTIPLICITY).tags
+    assert session.run(MULTIPLICITY, 30).one("vdim") == "9"
     assert session.processes_started == 1
 
 
+@needs_singular
 def test_a_time_out_stops_the_process_and_the_next_script_gets_a_new_one(session):
     session.run(MULTIPLICITY, 30)
     first = session.pid
@@ -68,44 +87,41 @@ def test_a_time_out_stops_the_process_and_the_next_script_gets_a_new_one(session
     assert session.processes_started == 2
 
 
-def test_options_and_variables_do_not_leak(session):
-    show = 'print("@@options " + string(option(get)));\nprint("@@defined " + string(defined(leftover)));\n'
-    before = session.run(show, 30).tags
-    session.run("option(redSB); option(prot); int leftover = 5;\nring s = 0, x, dp;\n"
-                'print("@@inside " + string(defined(leftover)));\n', 30)
-    assert session.run(show, 30).tags == before == fresh(show).tags
-    assert before["defined"] == ["0"]
+@needs_singular
+def test_options_settings_and_exported_names_do_not_leak(session):
+    before = session.run(SHOW, 30).tags
+    session.run("option(redSB); option(prot); printlevel = 3;\nring q = 0, x, dp;\n"
+                "degBound = 5; multBound = 7;\nint leaked = 5; export leaked;\n"
+                "ring leakedRing = 0, y, dp; export leakedRing;\n"
+                "proc leakedProc() { return(1); }\nexport leakedProc;\n", 30)
+    after = session.run(SHOW, 30).tags
+    assert after == before == fresh(SHOW).tags
+    assert before["defined"] == ["000"]
 
 
-def test_a_killed_process_is_a_crash_and_is_replaced(session):
-    session.run(MULTIPLICITY, 30)
+@needs_singular
+def test_a_killed_process_is_a_crash_and_is_replaced_with_its_libraries(session):
+    assert session.run(LOCAL_GERM, 30).tags == fresh(LOCAL_GERM).tags
     os.kill(session.pid, signal.SIGKILL)
     time.sleep(0.2)
-    # the death is noticed when the next script is sent: it runs in a new process
-    assert session.run(MULTIPLICITY, 30).one("vdim") == "9"
+    # the death is noticed before the next script: it goes, with its libraries, to a new one
+    assert session.run(LOCAL_GERM, 30).tags == fresh(LOCAL_GERM).tags
+    assert session.processes_started == 2
     pid = session.pid
     with pytest.raises(CasCrash):
         session.run('system("sh", "kill -9 " + string(system("pid")));\nsleep(5);\n', 30)
     assert session.pid is None and pid is not None
-    assert session.run(MULTIPLICITY, 30).one("vdim") == "9"
+    assert session.run(LOCAL_GERM, 30).tags == fresh(LOCAL_GERM).tags
 
 
+@needs_singular
 def test_missing_sentinel_is_a_crash(session):
     # a script that returns early never reaches the sentinel, as a fresh script that quits
     with pytest.raises(CasCrash, match="no sentinel"):
         session.run('print("@@vdim 1");\nreturn();\n', 30)
 
 
-def test_singular_run_uses_the_kept_process_when_asked():
-    try:
-        singular.keep_running(True)
-        a = singular.run(MULTIPLICITY, 30)
-        b = singular.run(MULTIPLICITY, 30)
-    finally:
-        singular.keep_running(False)
-    assert a.tags == b.tags == fresh(MULTIPLICITY).tags
-
-
+@needs_singular
 def test_a_process_holding_too_much_memory_is_not_kept(session, monkeypatch):
     from pipeline.backends import singular_session
 
@@ -116,3 +132,39 @@ def test_a_process_holding_too_much_memory_is_not_kept(session, monkeypatch):
     assert session.pid is None
     with pytest.raises(ProcessLookupError):
         os.kill(first, 0)
+
+
+def test_which_scripts_fit_in_a_procedure():
+    assert fits_in_a_procedure(LOCAL_GERM) and fits_in_a_procedure(SHOW)
+    assert fits_in_a_procedure('print("} and { in a string");\n')
+    assert fits_in_a_procedure('print("a \\" quote");\n')
+    assert not fits_in_a_procedure("int i; // a } in a comment\n")
+    assert not fits_in_a_procedure("/* { */ int i;\n")
+    assert not fits_in_a_procedure("int i; }\n")
+    assert not fits_in_a_procedure("if (1) {\n")
+    assert not fits_in_a_procedure('print("open);\n')
+
+
+@needs_singular
+def test_singular_run_uses_a_kept_process_per_thread(monkeypatch):
+    monkeypatch.setitem(singular._keep, "running", True)
+    mine = kept_session(singular.NAME, singular.ARGV, singular.ERROR_MARKER)
+    ran = mine.scripts_run
+    assert singular.run(MULTIPLICITY, 30).one("vdim") == "9"
+    assert mine.scripts_run == ran + 1
+    # a script with a comment does not fit in a procedure: it runs in a fresh process
+    assert singular.run("// a comment\n" + MULTIPLICITY, 30).one("vdim") == "9"
+    assert mine.scripts_run == ran + 1
+    # two threads at once, each with its own script and its own kept process
+    answers: dict[int, list[str]] = {7: [], 4: []}
+
+    def work(b: int) -> None:
+        for _ in range(8):
+            answers[b].append(singular.run(multiplicity_script(4, b), 30).one("vdim"))
+
+    threads = [threading.Thread(target=work, args=(b,)) for b in answers]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert answers == {7: ["12"] * 8, 4: ["8"] * 8}   # min(12, 14), min(12, 8)
