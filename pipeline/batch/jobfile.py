@@ -83,11 +83,17 @@ class Analysis:
 
     def default_deadline(self, timeout: float) -> float:
         """How long one case of this analysis may run in all before the batch stops it (its
-        worker is restarted): twice its time limits plus a minute.  The limits are
-        ``timeout`` for each method of ``order`` (the methods run one after the other) and
-        ``timeout`` for the whole of the other analyses; a case that runs past twice that is
-        stuck outside every limit (a loop in Python, a limit not honoured)."""
-        return 2 * timeout * max(1, len(self.methods)) + 60
+        worker is restarted): three times the sum of its time limits plus two minutes.  The
+        limits: ``timeout`` for each method of ``order`` (the methods run one after the
+        other); for ``shakiness`` the Singular run and the engine's checks each get
+        ``timeout``; for ``hierarchy`` with ``check`` the levels and each of the two check
+        methods; ``timeout`` once for the others.  Python's own work (reading, building the
+        systems, minors) is outside every limit: hence the margin.  A case past the deadline
+        is stuck (a loop in Python, a limit not honoured)."""
+        limits = (len(self.methods) if self.kind == "order" else
+                  2 if self.kind == "shakiness" else
+                  3 if self.kind == "hierarchy" and self.check else 1)
+        return 3 * timeout * max(1, limits) + 120
 
 
 @dataclass(frozen=True)

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import logging
 import os
-import threading
 import time
 import uuid
 from collections import Counter
@@ -22,6 +21,13 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from pipeline.batch.analyses import run_case
+from pipeline.batch.deadline import (
+    STARTED_TOPIC,
+    StartTimes,
+    announce_start,
+    free_worker,
+    stop_cas_plugin,
+)
 from pipeline.batch.jobfile import Analysis, Case, Job
 from pipeline.batch.progress import BatchProgress
 from pipeline.batch.store import ResultStore
@@ -103,41 +109,15 @@ def _client(workers: int, scheduler: str | None):
     return Client(cluster), cluster
 
 
-STARTED_TOPIC = "flexion-case-started"
-
-
-def _stop_cas_plugin():
-    """A worker plugin that kills the worker's CAS processes when the worker closes (a
-    restart at a deadline included), so that none runs on without the thread that waited
-    for it."""
-    from distributed import WorkerPlugin
-
-    from pipeline.backends.runner import kill_running_cas
-
-    class StopCasOnClose(WorkerPlugin):
-        name = "flexion-stop-cas"
-
-        def teardown(self, worker) -> None:
-            kill_running_cas()
-
-    return StopCasOnClose()
-
-
 def run_case_on_worker(case: Case, analysis: Analysis, timeout: float, key: str
                        ) -> dict[str, Any]:
     """:func:`~pipeline.batch.analyses.run_case` as a batch worker runs it: Singular kept
-    running from case to case, and the start announced to the client (an event of
-    :data:`STARTED_TOPIC` with the task's key and the worker's address) for its deadline."""
+    running from case to case, and the start announced to the client for the case's
+    deadline (:mod:`pipeline.batch.deadline`)."""
     from pipeline.backends.singular import keep_running
 
     keep_running()
-    try:
-        from distributed import get_worker
-
-        worker = get_worker()
-        worker.log_event(STARTED_TOPIC, {"key": key, "worker": worker.address})
-    except ValueError:  # not in a worker (a test calling it directly)
-        pass
+    announce_start(key)
     return run_case(case, analysis, timeout)
 
 
@@ -182,51 +162,25 @@ def run_batch(job: Job, store: ResultStore, workers: int | None = None,
 CHECK_EVERY = 1.0  # seconds between two looks for cases past their deadline
 
 
-class _StartTimes:
-    """The client's record of when each task started on which worker (the events of
-    :data:`STARTED_TOPIC`, received in the client's event loop)."""
-
-    def __init__(self) -> None:
-        self._lock = threading.Lock()
-        self._started: dict[str, tuple[float, str]] = {}
-
-    def __call__(self, event: tuple[float, dict]) -> None:
-        stamp, message = event
-        with self._lock:
-            self._started[message["key"]] = (stamp, message["worker"])
-
-    def forget(self, key: str) -> None:
-        with self._lock:
-            self._started.pop(key, None)
-
-    def overdue(self, deadlines: dict[str, float]) -> list[tuple[str, float, str]]:
-        """(key, seconds running, worker) of the tasks among ``deadlines`` (key -> seconds)
-        that have run longer than theirs."""
-        now = time.time()
-        with self._lock:
-            return [(key, now - stamp, worker) for key, (stamp, worker) in self._started.items()
-                    if key in deadlines and now - stamp > deadlines[key]]
-
-
 def _compute(job: Job, todo: list[tuple[Case, Analysis]], store: ResultStore, workers: int,
              scheduler: str | None, progress: BatchProgress, counts: Counter) -> None:
     """Submit every pair, store each result as it arrives; stop a case at its deadline."""
     from distributed import wait
-
-    client, cluster = _client(workers, scheduler)
-    client.register_plugin(_stop_cas_plugin())
-    starts = _StartTimes()
-    client.subscribe_topic(STARTED_TOPIC, starts)
 
     def record(row: dict) -> None:
         store.put(row)
         counts[row["status"]] += 1
         progress.advance(row, row["status"] in FAILED)
 
+    client, cluster = _client(workers, scheduler)
+    starts = StartTimes()
     try:
+        client.register_plugin(stop_cas_plugin())
+        client.subscribe_topic(STARTED_TOPIC, starts)
         futures, deadlines = {}, {}
         for case, analysis in todo:
             key = f"flexion-case-{uuid.uuid4().hex}"
+            starts.watch(key)
             futures[key] = (client.submit(run_case_on_worker, case, analysis, job.timeout, key,
                                           key=key, pure=False), case, analysis)
             deadlines[key] = job.deadline_of(analysis)
@@ -247,17 +201,22 @@ def _compute(job: Job, todo: list[tuple[Case, Analysis]], store: ResultStore, wo
                                       f"({type(e).__name__}: {e})")
                 record(row)
             for key, seconds, worker in starts.overdue(deadlines):
-                fut, case, analysis = futures.pop(key)
-                deadlines.pop(key)
+                fut, case, analysis = futures[key]
+                if fut.done():   # it finished after all: the next wait collects it
+                    continue
+                del futures[key], deadlines[key]
                 starts.forget(key)
                 pending.discard(fut)
                 fut.cancel()
-                client.restart_workers([worker], raise_for_error=False)
+                freed = free_worker(client, worker)
                 record(_failed_row(case, analysis, job.timeout, "stopped at the deadline of "
-                                   f"{job.deadline_of(analysis):g} s (running outside every time "
-                                   "limit); its worker was restarted", seconds, worker))
+                                   f"{job.deadline_of(analysis):g} s (running outside every "
+                                   f"time limit); {freed}", seconds, worker))
     finally:
-        client.unsubscribe_topic(STARTED_TOPIC)
+        try:
+            client.unsubscribe_topic(STARTED_TOPIC)
+        except Exception:  # noqa: BLE001 - closing anyway
+            pass
         client.close()
         if cluster is not None:
             cluster.close()

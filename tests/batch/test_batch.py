@@ -89,9 +89,9 @@ def test_bad_job_file_one_message_and_status_2(tmp_path, run_cli, text, field):
     assert err.count("\n") == 1 and f"{path}: {field}:" in err
 
 
-def test_default_deadline_is_twice_the_limits_plus_a_minute(tmp_path):
+def test_default_deadline_is_three_times_the_limits_plus_two_minutes(tmp_path):
     job = read_job(_job(tmp_path, 1))                       # timeout 60, methods local, dual
-    assert job.deadline is None and job.deadline_of(job.analyses[0]) == 2 * 60 * 2 + 60
+    assert job.deadline is None and job.deadline_of(job.analyses[0]) == 3 * 60 * 2 + 120
     path = tmp_path / "deadline.toml"
     path.write_text(f'timeout = 60\ndeadline = 30\n[inputs]\nfiles = ["{FLAT}"]\n')
     job = read_job(path)
@@ -287,3 +287,39 @@ def _processes_marked(mark: str) -> list[str]:
         except OSError:
             continue
     return found
+
+
+def test_the_cas_plugin_kills_only_when_the_worker_closes(monkeypatch):
+    # registering the plugin again (a second batch on the cluster) calls the old one's
+    # teardown on a running worker: its CAS processes must live on
+    from types import SimpleNamespace
+
+    from distributed.core import Status
+
+    from pipeline.backends import runner
+    from pipeline.batch.deadline import stop_cas_plugin
+
+    calls = []
+    monkeypatch.setattr(runner, "kill_running_cas", lambda: calls.append(1) or 0)
+    plugin = stop_cas_plugin()
+    plugin.teardown(SimpleNamespace(status=Status.running))
+    assert calls == []
+    plugin.teardown(SimpleNamespace(status=Status.closing))
+    assert calls == [1]
+
+
+def test_a_worker_without_a_nanny_has_only_its_cas_killed():
+    from pipeline.batch.deadline import free_worker
+
+    class NoNanny:
+        ran = []
+
+        def restart_workers(self, workers, timeout, raise_for_error):
+            raise ValueError("Restarting workers requires a nanny")
+
+        def run(self, function, workers):
+            self.ran.append((function.__name__, workers))
+
+    client = NoNanny()
+    assert "no nanny" in free_worker(client, "tcp://w:1")
+    assert client.ran == [("kill_running_cas", ["tcp://w:1"])]
