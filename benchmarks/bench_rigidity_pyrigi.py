@@ -57,7 +57,7 @@ sys.path.insert(0, str(REPO))
 from pipeline.algebra.linalg import sparse_rank  # noqa: E402
 from pipeline.api import framework, infinitesimal_rigidity  # noqa: E402
 from pipeline.rigidity.matrix import rigidity_matrix  # noqa: E402
-from pipeline.rigidity.numerical import numerical_flexes_and_stresses  # noqa: E402
+from pipeline.rigidity.numerical import numerical_flexes_and_stresses, numerical_rank  # noqa: E402
 
 _PYRIGI_CHILD = r"""
 import json, sys, time
@@ -110,10 +110,13 @@ def ours(edges, pos, numerical: bool) -> dict:
     t0 = time.perf_counter()
     matrix = rigidity_matrix(fw)
     if numerical:
-        nf = numerical_flexes_and_stresses(matrix)
+        nr = numerical_rank(matrix)
+        t1 = time.perf_counter()
+        nf = numerical_flexes_and_stresses(matrix, nr)
         t2 = time.perf_counter()
         full = 2 * len(pos) - 3
-        return {"rank": nf.rank, "rigid": nf.rank == full, "rank_s": t2 - t0, "all_s": t2 - t0}
+        return {"rank": nr.rank, "rigid": nr.rank == full,
+                "rank_s": t1 - t0, "all_s": t2 - t0}
     rank = sparse_rank(list(matrix.rows), matrix.ncols, fw.field)
     t2 = time.perf_counter()
     res = infinitesimal_rigidity(fw)

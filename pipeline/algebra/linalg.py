@@ -174,9 +174,15 @@ def rank_kernel(m: Matrix, ncols: int, field: Field) -> tuple[int, Matrix]:
 
 def independent_rows(rows: Sequence[Sequence[Poly]], field: Field) -> list[int]:
     """Indices of a maximal linearly independent subset of ``rows`` (greedy, in order),
-    by exact Gaussian elimination over ``Q(a)``; entries are field elements."""
+    by exact Gaussian elimination over ``Q(a)``; entries are field elements.  Rows that are
+    independent on a few of the columns are independent: a wide matrix is tried on its first
+    ``4 * len(rows)`` columns first (the trivial motions of a large framework: 3 or 6 rows)."""
     if any(not x.uses_only([0]) for row in rows for x in row):
         return _independent_rows_fraction_free(rows, field)
+    if rows and len(rows[0]) > 4 * len(rows):
+        head = [row[:4 * len(rows)] for row in rows]
+        if len(independent_rows(head, field)) == len(rows):
+            return list(range(len(rows)))
     basis: list[tuple[int, list[Poly]]] = []  # (pivot column, reduced row with 1 at pivot)
     chosen = []
     for k, row in enumerate(rows):

@@ -17,6 +17,7 @@ differences of coordinates); the output says so.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Any
 
 from pipeline.rigidity.matrix import RigidityMatrix
 
@@ -50,21 +51,48 @@ def _error_frobenius(matrix: RigidityMatrix) -> float:
     return total ** 0.5
 
 
-def numerical_flexes_and_stresses(matrix: RigidityMatrix) -> NumericalFlexes:
-    """Rank, nontrivial flexes and stresses of R(X) within the stated tolerance."""
+@dataclass(frozen=True)
+class NumericalRank:
+    """R(X) in doubles (``matrix``, a numpy array), its ``singular_values``, the
+    ``tolerance`` (module docstring) and the ``rank``: the number of singular values above
+    it, a lower bound of the rank for every framework within the accuracy."""
+
+    matrix: Any
+    singular_values: Any
+    tolerance: float
+    rank: int
+
+
+def numerical_rank(matrix: RigidityMatrix) -> NumericalRank:
+    """The rank of R(X) within the stated tolerance, from the singular values alone."""
     import numpy as np
 
     f = matrix.field
     rows, n = len(matrix.rows), matrix.ncols
+    entries = [(i, j, x) for i, row in enumerate(matrix.rows) for j, x in row.items()]
     r = np.zeros((rows, n))
-    for i, row in enumerate(matrix.rows):
-        for j, x in row.items():
-            r[i, j] = f.approx_value(x)
+    if entries:
+        i, j, x = zip(*entries)
+        values = ([float(v.constant_value()) for v in x] if f.is_rational else
+                  [f.approx_value(v) for v in x])
+        r[np.array(i), np.array(j)] = values
     delta = float(matrix.accuracy or 0)
     eps = np.finfo(float).eps
     sigma = np.linalg.svd(r, compute_uv=False) if rows and n else np.zeros(0)
     tol = delta * _error_frobenius(matrix) + max(rows, n) * eps * (sigma[0] if len(sigma) else 0)
-    rank = int(np.sum(sigma > tol))
+    return NumericalRank(r, sigma, float(tol), int(np.sum(sigma > tol)))
+
+
+def numerical_flexes_and_stresses(matrix: RigidityMatrix,
+                                  known: NumericalRank | None = None) -> NumericalFlexes:
+    """Rank, nontrivial flexes and stresses of R(X) within the stated tolerance (``known``:
+    :func:`numerical_rank` of ``matrix`` if it was already computed)."""
+    import numpy as np
+
+    f = matrix.field
+    rows, n = len(matrix.rows), matrix.ncols
+    nr = known or numerical_rank(matrix)
+    r, sigma, tol, rank = nr.matrix, nr.singular_values, nr.tolerance, nr.rank
     trivial = np.array([[f.approx_value(x) for x in t] for t in matrix.trivial]).reshape(-1, n)
     q = np.linalg.qr(trivial.T)[0] if len(trivial) else np.zeros((n, 0))
     # the trivial motions that are flexes within the tolerance: the whole subspace of them,
