@@ -6,13 +6,16 @@ integers) is local and is gone when the procedure returns, and an error leaves o
 procedure (Singular then goes on with the next line).  The libraries a script loads (its
 ``LIB "...";`` lines) are loaded once, at the top level.  After every script the session
 puts back what a script could leave behind at the top level: the options
-(``option(redSB)``...), ``printlevel``, ``degBound`` and ``multBound``, and any name a script
-exported to the top level.  What stays different from a fresh process: the libraries loaded
-by earlier scripts are still there, and inside the procedure ``voice`` is one higher (which
-only makes the libraries' ``dbprint`` debug output quieter).  A script whose text the
-procedure could not hold safely (a comment, unbalanced braces or quotes) runs in a fresh
-process instead (:func:`fits_in_a_procedure`).  ``tests/backends/test_singular_session.py``
-checks these on scripts that fail, time out, change options or kill the process.
+(``option(redSB)``...), ``printlevel``, ``degBound`` and ``multBound``, and any name other
+than a procedure that a script exported to the top level (the libraries' procedures are
+top-level names too).  What stays different from a fresh process: the libraries loaded by
+earlier scripts are still there (a script that loads a library of the same name from another
+file, or from a file changed on disk since, gets a new process), procedures a script exported
+stay, and inside the procedure ``voice`` is one higher (which only makes the libraries'
+``dbprint`` debug output quieter).  A script whose text the procedure could not hold safely
+(a comment, unbalanced braces or quotes) runs in a fresh process instead
+(:func:`fits_in_a_procedure`).  ``tests/backends/test_singular_session.py`` checks these on
+scripts that fail, time out, change options, swap a library or kill the process.
 
 A time-out kills the kept process (and its process group); the next script starts a new one.
 The answer is read exactly as :func:`pipeline.backends.runner.run_script` reads that of a
@@ -76,7 +79,7 @@ proc flexionReset()
     }
     if (!flexionOld)
     {
-      if (typeof(`flexionNow[flexionI]`) != "package")
+      if (typeof(`flexionNow[flexionI]`) != "package" && typeof(`flexionNow[flexionI]`) != "proc")
       {
         execute("kill Top::" + flexionNow[flexionI] + ";");
       }
@@ -159,7 +162,7 @@ class SingularSession:
         self.processes_started = 0
         self._proc: subprocess.Popen | None = None
         self._folder: str | None = None
-        self._libraries: set[str] = set()
+        self._libraries: dict[str, tuple[str, float | None]] = {}   # file name -> stamp
 
     @property
     def pid(self) -> int | None:
@@ -171,8 +174,12 @@ class SingularSession:
         wall-clock time; raises the :class:`~pipeline.backends.runner.CasError` a fresh
         process would give."""
         libraries, body = split_libraries(script)
+        stamps = {lib: _library_stamp(lib) for lib in libraries}
+        if any(self._libraries.get(os.path.basename(stamp[0]), stamp) != stamp
+               for stamp in stamps.values()):
+            self.close()   # a library of that name from another file, or changed on disk
         prelude = "" if self._alive() else self._start()
-        new = [lib for lib in libraries if lib not in self._libraries]
+        new = [lib for lib in libraries if os.path.basename(stamps[lib][0]) not in self._libraries]
         end = f"@@end-of-job {secrets.token_hex(8)}"
         started = time.perf_counter()
         loads = "".join(lib + "\n" for lib in new)
@@ -183,7 +190,7 @@ class SingularSession:
         self.scripts_run += 1
         check_error_lines(self.backend, out, self.error_marker)
         check_sentinel(self.backend, out)
-        self._libraries.update(new)
+        self._libraries.update((os.path.basename(stamps[lib][0]), stamps[lib]) for lib in new)
         if _resident_bytes(self._proc) > MAX_KEPT_MEMORY:
             self.close()
         return CasOutput(parse_tags(out), out, seconds, self.backend)
@@ -274,6 +281,16 @@ class SingularSession:
         if code is not None and code < 0:
             raise CasCrash(self.backend, f"killed by signal {-code}", output)
         raise CasCrash(self.backend, f"the kept process ended (exit status {code})", output)
+
+
+def _library_stamp(line: str) -> tuple[str, float | None]:
+    """The path of the library a ``LIB "...";`` line loads and its modification time
+    (``None`` for one of Singular's own, named without a folder)."""
+    path = line.split('"')[1]
+    try:
+        return path, (os.stat(path).st_mtime if os.sep in path else None)
+    except OSError:
+        return path, None
 
 
 def _resident_bytes(proc: subprocess.Popen | None) -> int:

@@ -95,8 +95,26 @@ def test_options_settings_and_exported_names_do_not_leak(session):
                 "ring leakedRing = 0, y, dp; export leakedRing;\n"
                 "proc leakedProc() { return(1); }\nexport leakedProc;\n", 30)
     after = session.run(SHOW, 30).tags
-    assert after == before == fresh(SHOW).tags
-    assert before["defined"] == ["000"]
+    # an exported procedure stays (library procedures are top-level names too): "001"
+    assert after == dict(fresh(SHOW).tags, defined=["001"])
+    assert before == fresh(SHOW).tags and before["defined"] == ["000"]
+
+
+@needs_singular
+def test_a_library_of_the_same_name_from_another_file_gets_a_new_process(session, tmp_path):
+    # a copy of flexion_local.lib whose localGerm answers 99: the kept process must not keep
+    # the copy's procedures for the scripts that load the real library, nor the real ones
+    # for the copy's
+    real = singular.library_line("flexion_local.lib")
+    text = (singular.scripts_dir() / "flexion_local.lib").read_text()
+    copy = tmp_path / "flexion_local.lib"
+    copy.write_text(text.replace("proc localGerm(", "proc localGermOriginal(", 1) +
+                    "\nproc localGerm(ideal I, ideal pt)\n{\n  return(list(0, 99));\n}\n")
+    with_copy = LOCAL_GERM.replace(real, f'LIB "{copy}";\n')
+    assert session.run(LOCAL_GERM, 30).tags == fresh(LOCAL_GERM).tags
+    assert session.run(with_copy, 30).one("vdim") == "99" == fresh(with_copy).one("vdim")
+    assert session.run(LOCAL_GERM, 30).tags == fresh(LOCAL_GERM).tags
+    assert session.processes_started == 3
 
 
 @needs_singular
