@@ -69,8 +69,10 @@ proc flexionReset()
   kill flexionRing;
   printlevel = 0;
   list flexionNow = names(Top);   // inside a procedure this lists its locals too
-  int flexionI; int flexionJ; int flexionOld;
-  for (flexionI = 1; flexionI <= size(flexionNow); flexionI++)
+  int flexionI = 1; int flexionJ; int flexionOld;
+  // a script that exported nothing leaves the names as they were, and flexionNow itself
+  if (size(flexionNow) == size(flexionNames) + 1) { flexionI = size(flexionNow) + 1; }
+  while (flexionI <= size(flexionNow))
   {
     flexionOld = (flexionNow[flexionI][1, 7] == "flexion");
     for (flexionJ = 1; flexionJ <= size(flexionNames) && !flexionOld; flexionJ++)
@@ -84,9 +86,11 @@ proc flexionReset()
         execute("kill Top::" + flexionNow[flexionI] + ";");
       }
     }
+    flexionI++;
   }
   option(set, flexionOptions);
 }
+flexionNames = names(Top);
 """
 
 

@@ -132,6 +132,16 @@ def _failed_row(case: Case, analysis: Analysis, timeout: float, error: str,
             "seconds": seconds, "error": error, "worker": worker}
 
 
+def _stopped_row(client: Any, fut: Any, case: Case, analysis: Analysis, job: Job,
+                 seconds: float, worker: str) -> dict:
+    """Cancel the task of a case past its deadline, free its worker, and return its row."""
+    fut.cancel()
+    freed = free_worker(client, worker)
+    return _failed_row(case, analysis, job.timeout, "stopped at the deadline of "
+                       f"{job.deadline_of(analysis):g} s (running outside every time limit); "
+                       f"{freed}", seconds, worker)
+
+
 def run_batch(job: Job, store: ResultStore, workers: int | None = None,
               scheduler: str | None = None, resume: bool = False,
               progress: BatchProgress | None = None) -> BatchSummary:
@@ -207,11 +217,7 @@ def _compute(job: Job, todo: list[tuple[Case, Analysis]], store: ResultStore, wo
                 del futures[key], deadlines[key]
                 starts.forget(key)
                 pending.discard(fut)
-                fut.cancel()
-                freed = free_worker(client, worker)
-                record(_failed_row(case, analysis, job.timeout, "stopped at the deadline of "
-                                   f"{job.deadline_of(analysis):g} s (running outside every "
-                                   f"time limit); {freed}", seconds, worker))
+                record(_stopped_row(client, fut, case, analysis, job, seconds, worker))
     finally:
         try:
             client.unsubscribe_topic(STARTED_TOPIC)
