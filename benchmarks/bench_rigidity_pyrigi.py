@@ -15,30 +15,35 @@ The answers (rank, infinitesimally rigid) must be equal; the table says so per r
 not a dependency of flexion: run with an environment that has both::
 
     python3 -m venv /tmp/pyrigi-venv && /tmp/pyrigi-venv/bin/pip install pyrigi==1.3.0 -e .
-    /tmp/pyrigi-venv/bin/python benchmarks/bench_rigidity_pyrigi.py [--limit S] [--quick]
+    /tmp/pyrigi-venv/bin/python benchmarks/bench_rigidity_pyrigi.py [--limit S] [--quick] [--n N]
 
 Measured on this machine kind (2 cores, nothing else running; PyRigi 1.3.0, python-flint
-0.9, ``--limit 100``; seconds; "analysis" is the whole ``infinitesimal_rigidity``: flexes,
-stresses, second order, pebble game):
+0.9; seconds; 2026-12-18; "analysis" is the whole ``infinitesimal_rigidity``: flexes,
+stresses, second order, pebble game; in the numerical rows "rank" is R(X) and its singular
+values, "analysis" adds the flexes and stresses).  Rows of n <= 200 with ``--limit 100``, the
+rows of n = 1000 with ``--limit 300 --n 1000`` (with the limit of 100 s PyRigi timed out there
+and the speed-up read "> 75"):
 
-       n   |x|<=       kind | PyRigi rank inf_rigid | ours rank analysis | speed-up answers
-      30      10      exact |       0.402     0.377 |     0.029    0.027 |      14x equal
-      30 1000000      exact |       4.442     4.405 |     0.005    0.022 |     821x equal
-     100      10      exact |       > 100     > 100 |     0.025    0.123 |  > 3955x
-     100 1000000      exact |       > 100     > 100 |     0.039    0.177 |  > 2549x
-     200      10      exact |       > 100     > 100 |     0.116    0.646 |   > 861x
-     200 1000000      exact |       > 100     > 100 |     0.112    0.431 |   > 897x
-     200      10  numerical |       3.450     3.363 |     0.142    0.142 |      24x equal
-     200 1000000  numerical |       3.838     3.579 |     0.060    0.060 |      64x equal
-    1000      30  numerical |       > 100     > 100 |     3.525    3.525 |    > 28x
-    1000 1000000  numerical |       > 100     > 100 |     1.484    1.484 |    > 67x
+       n   |x|<=      kind | PyRigi rank inf_rigid | ours rank analysis | speed-up answers
+      30      10     exact |       0.511     0.488 |     0.030    0.036 |      17x equal
+      30 1000000     exact |       5.104     5.088 |     0.005    0.024 |    1060x equal
+     100      10     exact |       > 100     > 100 |     0.025    0.179 |  > 3987x
+     100 1000000     exact |       > 100     > 100 |     0.030    0.181 |  > 3293x
+     200      10     exact |       > 100     > 100 |     0.127    0.934 |   > 788x
+     200 1000000     exact |       > 100     > 100 |     0.138    0.711 |   > 727x
+     200      10 numerical |       5.281     5.233 |     0.045    0.099 |     116x equal
+     200 1000000 numerical |       5.408     5.471 |     0.042    0.045 |     130x equal
+    1000      30 numerical |     137.756   135.741 |     1.184    3.469 |     116x equal
+    1000 1000000 numerical |     146.194   138.333 |     1.383    1.437 |     106x equal
 
-    process start-up with the import: PyRigi 1.06 s, flexion 0.12 s
+    process start-up with the import: PyRigi 1.34 s, flexion 0.15 s
 
-The numerical rows miss the 100x of issue 13: our time there is the SVD itself (numpy, the
-full decomposition when the framework has stresses or extra flexes, singular values only
-otherwise) plus 17 ms of building R(X) from exact field elements.  The definitions are in
-``docs/background.md``, "Infinitesimal and second-order rigidity".
+Every row where PyRigi takes over a second is at least 100x faster here (the 30-vertex row
+with small coordinates, where PyRigi takes half a second, is 17x).  Our numerical time is
+building R(X) (exact, then converted to doubles in one step) and numpy's singular values;
+numpy is imported before the timing starts, as PyRigi's child starts its clock after its
+imports.  The definitions are in ``docs/background.md``, "Infinitesimal and second-order
+rigidity".
 """
 
 from __future__ import annotations
@@ -53,6 +58,8 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
+
+import numpy  # noqa: E402, F401 - imported before timing, as PyRigi's child times after its imports
 
 from pipeline.algebra.linalg import sparse_rank  # noqa: E402
 from pipeline.api import framework, infinitesimal_rigidity  # noqa: E402
@@ -115,7 +122,7 @@ def ours(edges, pos, numerical: bool) -> dict:
         nf = numerical_flexes_and_stresses(matrix, nr)
         t2 = time.perf_counter()
         full = 2 * len(pos) - 3
-        return {"rank": nr.rank, "rigid": nr.rank == full,
+        return {"rank": nr.rank, "rigid": nr.rank == full and not nf.flexes,
                 "rank_s": t1 - t0, "all_s": t2 - t0}
     rank = sparse_rank(list(matrix.rows), matrix.ncols, fw.field)
     t2 = time.perf_counter()
@@ -129,12 +136,15 @@ def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--limit", type=float, default=120.0)
     ap.add_argument("--quick", action="store_true", help="only n = 30 and n = 200 numerical")
+    ap.add_argument("--n", type=int, action="append", help="only the rows of this n (repeatable)")
     args = ap.parse_args()
     rows = [(30, 10, False), (30, 10 ** 6, False), (100, 10, False), (100, 10 ** 6, False),
             (200, 10, False), (200, 10 ** 6, False), (200, 10, True), (200, 10 ** 6, True),
             (1000, 30, True), (1000, 10 ** 6, True)]  # |x| <= 10 has only 441 points
     if args.quick:
         rows = [r for r in rows if r[0] == 30 or (r[0] == 200 and r[2])]
+    if args.n:
+        rows = [r for r in rows if r[0] in args.n]
     print(f"{'n':>5} {'|x|<=':>8} {'kind':>9} | {'PyRigi rank':>11} {'inf_rigid':>9} | "
           f"{'ours rank':>9} {'analysis':>8} | {'speed-up':>8} answers")
     for n, size, numerical in rows:
