@@ -110,6 +110,14 @@ def split_libraries(script: str) -> tuple[list[str], str]:
     return libraries, "".join(ln + "\n" for ln in lines if not _LIB_LINE.match(ln))
 
 
+def loading_text(libraries: list[str]) -> str:
+    """The ``LIB`` lines of libraries not yet loaded, then the new list of top-level names
+    to keep (the libraries' procedures are top-level names that the reset must keep)."""
+    if not libraries:
+        return ""
+    return "".join(lib + "\n" for lib in libraries) + "flexionNames = names(Top);\n"
+
+
 def session_text(scripts: list[str]) -> str:
     """All that a new kept process receives for ``scripts`` run one after another (without
     the end-of-job lines): for timing a raw Singular run of the same work
@@ -119,9 +127,7 @@ def session_text(scripts: list[str]) -> str:
         libraries, body = split_libraries(script)
         new = [lib for lib in libraries if lib not in loaded]
         loaded.update(new)
-        if new:
-            text += "".join(lib + "\n" for lib in new) + "flexionNames = names(Top);\n"
-        text += job_text(body, "@@end-of-job")
+        text += loading_text(new) + job_text(body, "@@end-of-job")
     return text
 
 
@@ -178,23 +184,19 @@ class SingularSession:
         wall-clock time; raises the :class:`~pipeline.backends.runner.CasError` a fresh
         process would give."""
         libraries, body = split_libraries(script)
-        stamps = {lib: _library_stamp(lib) for lib in libraries}
-        if any(self._libraries.get(os.path.basename(stamp[0]), stamp) != stamp
-               for stamp in stamps.values()):
+        stamps = {lib: _library_stamp(lib) for lib in libraries}   # line -> (name, stamp)
+        if any(self._libraries.get(name, stamp) != stamp for name, stamp in stamps.values()):
             self.close()   # a library of that name from another file, or changed on disk
         prelude = "" if self._alive() else self._start()
-        new = [lib for lib in libraries if os.path.basename(stamps[lib][0]) not in self._libraries]
+        new = [lib for lib in libraries if stamps[lib][0] not in self._libraries]
         end = f"@@end-of-job {secrets.token_hex(8)}"
         started = time.perf_counter()
-        loads = "".join(lib + "\n" for lib in new)
-        if loads:   # the libraries' procedures are top-level names that the reset keeps
-            loads += "flexionNames = names(Top);\n"
-        out = self._exchange(prelude + loads + job_text(body, end), end, timeout)
+        out = self._exchange(prelude + loading_text(new) + job_text(body, end), end, timeout)
         seconds = time.perf_counter() - started
         self.scripts_run += 1
         check_error_lines(self.backend, out, self.error_marker)
         check_sentinel(self.backend, out)
-        self._libraries.update((os.path.basename(stamps[lib][0]), stamps[lib]) for lib in new)
+        self._libraries.update(stamps[lib] for lib in new)
         if _resident_bytes(self._proc) > MAX_KEPT_MEMORY:
             self.close()
         return CasOutput(parse_tags(out), out, seconds, self.backend)
@@ -287,14 +289,15 @@ class SingularSession:
         raise CasCrash(self.backend, f"the kept process ended (exit status {code})", output)
 
 
-def _library_stamp(line: str) -> tuple[str, float | None]:
-    """The path of the library a ``LIB "...";`` line loads and its modification time
-    (``None`` for one of Singular's own, named without a folder)."""
+def _library_stamp(line: str) -> tuple[str, tuple[str, float | None]]:
+    """The file name of the library a ``LIB "...";`` line loads, and its stamp: its path and
+    modification time (``None`` for one of Singular's own, named without a folder)."""
     path = line.split('"')[1]
     try:
-        return path, (os.stat(path).st_mtime if os.sep in path else None)
+        mtime = os.stat(path).st_mtime if os.sep in path else None
     except OSError:
-        return path, None
+        mtime = None
+    return os.path.basename(path), (path, mtime)
 
 
 def _resident_bytes(proc: subprocess.Popen | None) -> int:
