@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import threading
 import time
-from typing import Any
+from typing import Any, Callable
 
 STARTED_TOPIC = "flexion-case-started"
 RESTART_WAIT = 60.0   # seconds to wait for a worker's restart
@@ -58,13 +58,14 @@ class StartTimes:
             if message["key"] in self._watched:   # a retried task starts its clock again
                 self._started[message["key"]] = (time.monotonic(), message["worker"])
 
-    def overdue(self, deadlines: dict[str, float]) -> list[tuple[str, float, str]]:
+    def overdue(self, deadline: Callable[[str], float]) -> list[tuple[str, float, str]]:
         """(key, seconds running, worker) of the watched tasks that have run longer than
-        their deadline (``deadlines``: key -> seconds)."""
+        their deadline (``deadline``: key -> seconds)."""
         now = time.monotonic()
         with self._lock:
-            return [(key, now - since, worker) for key, (since, worker) in self._started.items()
-                    if key in deadlines and now - since > deadlines[key]]
+            started = list(self._started.items())
+        return [(key, now - since, worker) for key, (since, worker) in started
+                if now - since > deadline(key)]
 
 
 def stop_cas_plugin() -> Any:

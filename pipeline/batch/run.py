@@ -187,13 +187,12 @@ def _compute(job: Job, todo: list[tuple[Case, Analysis]], store: ResultStore, wo
     try:
         client.register_plugin(stop_cas_plugin())
         client.subscribe_topic(STARTED_TOPIC, starts)
-        futures, deadlines = {}, {}
+        futures = {}
         for case, analysis in todo:
             key = f"flexion-case-{uuid.uuid4().hex}"
             starts.watch(key)
             futures[key] = (client.submit(run_case_on_worker, case, analysis, job.timeout, key,
                                           key=key, pure=False), case, analysis)
-            deadlines[key] = job.deadline_of(analysis)
         pending = {fut for fut, _, _ in futures.values()}
         while pending:
             try:
@@ -202,7 +201,6 @@ def _compute(job: Job, todo: list[tuple[Case, Analysis]], store: ResultStore, wo
                 done = set()
             for fut in done:
                 _, case, analysis = futures.pop(fut.key)
-                deadlines.pop(fut.key)
                 starts.forget(fut.key)
                 try:
                     row = fut.result()
@@ -210,11 +208,13 @@ def _compute(job: Job, todo: list[tuple[Case, Analysis]], store: ResultStore, wo
                     row = _failed_row(case, analysis, job.timeout, "the worker was lost "
                                       f"({type(e).__name__}: {e})")
                 record(row)
-            for key, seconds, worker in starts.overdue(deadlines):
+            # the watched keys are those still in futures (forgotten when they leave it)
+            for key, seconds, worker in starts.overdue(
+                    lambda key: job.deadline_of(futures[key][2])):
                 fut, case, analysis = futures[key]
                 if fut.done():   # it finished after all: the next wait collects it
                     continue
-                del futures[key], deadlines[key]
+                del futures[key]
                 starts.forget(key)
                 pending.discard(fut)
                 record(_stopped_row(client, fut, case, analysis, job, seconds, worker))
