@@ -73,9 +73,7 @@ def numerical_rank(matrix: RigidityMatrix) -> NumericalRank:
     r = np.zeros((rows, n))
     if entries:
         i, j, x = zip(*entries)
-        values = ([float(v.constant_value()) for v in x] if f.is_rational else
-                  [f.approx_value(v) for v in x])
-        r[np.array(i), np.array(j)] = values
+        r[np.array(i), np.array(j)] = [f.approx_value(v) for v in x]
     delta = float(matrix.accuracy or 0)
     eps = np.finfo(float).eps
     sigma = np.linalg.svd(r, compute_uv=False) if rows and n else np.zeros(0)
