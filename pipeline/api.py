@@ -200,7 +200,7 @@ def _model(model_or_path: Model | str | Path) -> Model:
 
 def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str] = "local",
                   timeout: float = 120.0, manipulator_model: str = "bar-plate",
-                  system: PolySystem | None = None) -> FlexionResult:
+                  system: PolySystem | None = None, peel: bool = True) -> FlexionResult:
     """Run the flexion-order ``methods`` (a name of ``flexion order --method``, or a list of
     method names) independently on the model's system at X, each within ``timeout`` seconds;
     the result says what each answered, with its evidence, and whether they agree.  A 3-RPR
@@ -208,21 +208,43 @@ def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str
     ``manipulator_model="bar-joint"``, as the framework of :func:`bar_joint_model` (at most
     24).  ``system``: the model's system if it was already built (by
     :func:`polynomial_system`, of the bar-joint model for ``"bar-joint"``), so that a large
-    framework is not built twice."""
+    framework is not built twice.
+
+    ``peel``: for a framework, first remove the points attached by d bars
+    (:func:`~pipeline.frameworks.peel.henneberg_peel`), run the methods on the core and lift
+    their answers (multiplicity times 1 or 2 per point; ``docs/background.md``, "The
+    Henneberg peel"); ``peel=False`` runs them on the whole system.
+
+    >>> chain = framework([(0, 1), (1, 2), (0, 2), (2, 3), (1, 3)],
+    ...                   {0: [0, 0], 1: [1, 0], 2: [2, 0], 3: [3, 0]})
+    >>> res = flexion_order(chain)
+    >>> res.multiplicity, res.peel["factor"], res.peel["core_points"]
+    (4, 4, 2)
+    >>> flexion_order(chain, peel=False).multiplicity
+    4
+    """
     timeout = checked_timeout(timeout)
     if manipulator_model not in MANIPULATOR_MODELS:
         raise ValueError(f"model: must be one of {', '.join(MANIPULATOR_MODELS)}, got "
                          f"{manipulator_model!r}")
     model = _model(model_or_path)
+    names = methods_named(methods)
     if manipulator_model == "bar-joint":
-        fw = bar_joint_model(model)
-        return flexion_order_of_system(fw.file, fw.name, system or framework_system(fw),
-                                       methods_named(methods), timeout, "manipulator-bar-joint")
-    kind = ("constraints" if isinstance(model, ConstraintSpace) else
-            "linkage" if isinstance(model, Linkage) else
-            "manipulator" if isinstance(model, Manipulator) else "framework")
-    return flexion_order_of_system(model.file, model.name, system or polynomial_system(model),
-                                   methods_named(methods), timeout, kind)
+        model, kind = bar_joint_model(model), "manipulator-bar-joint"
+    else:
+        kind = ("constraints" if isinstance(model, ConstraintSpace) else
+                "linkage" if isinstance(model, Linkage) else
+                "manipulator" if isinstance(model, Manipulator) else "framework")
+    system = system or polynomial_system(model)
+    if peel and isinstance(model, Framework):
+        from pipeline.frameworks.peel import henneberg_peel
+
+        peeled = henneberg_peel(model)
+        if peeled.peeled:
+            from pipeline.methods.peeled import peeled_flexion_order
+
+            return peeled_flexion_order(peeled, system, names, timeout, kind)
+    return flexion_order_of_system(model.file, model.name, system, names, timeout, kind)
 
 
 def infinitesimal_rigidity(model_or_path: Framework | str | Path, timeout: float = 60.0,

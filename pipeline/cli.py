@@ -133,6 +133,9 @@ def _add_order(sub: Any) -> None:
                    help="for 3-RPR manipulator files: bar-plate (the platform a rigid plate, "
                         "equations c_1..c_4, at most 6 realizations; default) or bar-joint "
                         "(base and platform as bar triangles, 8 distance equations, at most 24)")
+    o.add_argument("--no-peel", dest="peel", action="store_false",
+                   help="run the methods on the whole framework, without first removing the "
+                        "points attached by d bars (the Henneberg peel, docs/background.md)")
     o.add_argument("--json", action="store_true", help="print one JSON object per file")
     o.add_argument("--timeout", type=float, default=120.0, metavar="S",
                    help="wall-clock limit per method and file in seconds (default 120)")
@@ -310,7 +313,8 @@ def _command(argv: list[str] | None) -> int:
             if problem:
                 print(f"flexion: --plot: {problem}", file=sys.stderr)
                 return 2
-        return _order(args.files, methods, args.timeout, args.json, args.model, args.plot)
+        return _order(args.files, methods, args.timeout, args.json, args.model, args.plot,
+                      args.peel)
     return _regress(args.root, methods, args.timeout, args.json, args.report)
 
 
@@ -350,12 +354,13 @@ def _plot_problem(files: list[str], methods: tuple[str, ...], plot: str) -> str:
 
 
 def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: bool,
-           manipulator_model: str = "bar-plate", plot: str | None = None) -> int:
+           manipulator_model: str = "bar-plate", plot: str | None = None,
+           peel: bool = True) -> int:
     def validate(m: Any) -> Any:
         return polynomial_system(m if manipulator_model == "bar-plate" else bar_joint_model(m))
 
     results = _each_file(files, validate, lambda m, system: flexion_order(
-        m, methods, timeout, manipulator_model, system))
+        m, methods, timeout, manipulator_model, system, peel))
     if results is None:
         return 2
     for res in results:
@@ -368,9 +373,16 @@ def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: 
             print(f"flexion: --plot: nothing drawn, the numeric method made no perturbed solve "
                   f"({numeric.message or numeric.status})", file=sys.stderr)
         else:
+            peel, count = results[0].peel, numeric.multiplicity
+            where = "" if peel is None else " on the core of the Henneberg peel"
+            if count is not None and peel is not None:  # counted on the core
+                count //= peel["factor"]
+            title = (f"{results[0].name}: numeric method{where}, "
+                     + (f"{count} solution{'' if count == 1 else 's'} near X" if count is not None
+                        else "count not decided")
+                     + ("" if peel is None else f" (x {peel['factor']} for the whole)"))
             try:
-                perturbation_plot(numeric.perturbation, plot, f"{results[0].name}: numeric "
-                                  f"method, {numeric.multiplicity} solutions near X")
+                perturbation_plot(numeric.perturbation, plot, title)
             except OSError as e:
                 print(f"flexion: --plot: {plot} cannot be written ({e.strerror or e})",
                       file=sys.stderr)

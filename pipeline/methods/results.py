@@ -84,6 +84,8 @@ class FlexionResult:
     methods: list[MethodResult]
     kind: str = "framework"          # "framework", "linkage" or "constraints"
     unknown_names: tuple[str, ...] = ()
+    peel: dict[str, Any] | None = None  # the Henneberg peel the methods ran after (JSON form)
+    peel_summary: str = ""
 
     @property
     def status(self) -> OrderStatus:
@@ -137,5 +139,6 @@ class FlexionResult:
             "agree": self.agree,
             "real_branch": self.real_branch,
             "system": {"equations": self.equations, "trivial_motions": self.trivial_motions},
+            "peel": self.peel,
             "methods": {m.method: m.to_json() for m in self.methods},
         }

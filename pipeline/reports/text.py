@@ -24,6 +24,8 @@ def flexion_text(res: FlexionResult) -> str:
     out = [f"{res.name}  ({res.file})",
            f"  system: {res.unknowns} unknowns, {res.equations} equations over {res.field}",
            f"  trivial motions: {res.trivial_motions}"]
+    if res.peel_summary:
+        out.append(f"  {res.peel_summary}")
     rows = [[m.method, m.backend or "-", answer_text(m),
              "-" if m.multiplicity is None else str(m.multiplicity), f"{m.seconds:.3f}"]
             for m in res.methods]

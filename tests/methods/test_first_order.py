@@ -19,7 +19,7 @@ FILES = sorted(reference_files(DATA))
 
 @pytest.mark.parametrize("path", FILES, ids=lambda p: p.name)
 def test_never_a_wrong_answer_on_the_reference_files(path):
-    (m,) = flexion_order(load(path), ["first-order"]).methods
+    (m,) = flexion_order(load(path), ["first-order"], peel=False).methods
     published = read_toml(path)["expect"].get("multiplicity")
     order = read_toml(path)["expect"].get("flexion_order")
     if published == 1 or order == 0:
@@ -84,7 +84,7 @@ def test_local_uses_the_first_order_proof_on_large_rigid_systems():
     fw = framework(edges, pos)
     system = polynomial_system(fw)
     assert system.m >= FIRST_ORDER_FROM
-    (m,) = flexion_order(fw, ["local"]).methods
+    (m,) = flexion_order(fw, ["local"], peel=False).methods  # a Henneberg construction peels
     assert m.status == "ok" and m.multiplicity == 1
     assert any("Singular not run" in e for e in m.evidence)
     # the independent check: Singular's local standard basis on the same system
@@ -95,6 +95,6 @@ def test_local_runs_singular_when_first_order_does_not_decide():
     # the last vertex on the line through its two anchors: the Jacobian loses rank, so the
     # first-order proof does not apply and Singular must answer (multiplicity > 1)
     edges, pos = _henneberg(30, seed=2, collinear_last=True)
-    (m,) = flexion_order(framework(edges, pos), ["local"]).methods
+    (m,) = flexion_order(framework(edges, pos), ["local"], peel=False).methods
     assert m.status == "ok" and m.multiplicity > 1
     assert any("rank" in e for e in m.evidence) and not any("Singular not run" in e for e in m.evidence)

@@ -70,10 +70,11 @@ def test_the_real_poses_of_the_seeds_design(tmp_path, run_cli):
 @needs_phcpy
 def test_plot_of_the_numeric_evidence(tmp_path, run_cli):
     # the flat triangle is 2-rigid (seed 001): its cluster has 2 solutions, whose distance to
-    # X shrinks like eps^(1/2)
+    # X shrinks like eps^(1/2) (on the whole system: the peel would leave one bar)
     out = tmp_path / "numeric.png"
     flat = FRAMEWORKS / "flat_triangle.toml"
-    code, stdout, _ = run_cli("order", flat, "--method", "numeric", "--plot", out, "--json")
+    code, stdout, _ = run_cli("order", flat, "--method", "numeric", "--plot", out, "--json",
+                              "--no-peel")
     assert code == 0 and out.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     obj = json.loads(stdout)
     validate_json(obj, "order")
