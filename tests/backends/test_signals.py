@@ -52,7 +52,7 @@ def test_a_signal_stops_the_cas_and_cleans_up(tmp_path, method, signum, status):
     tmpdir.mkdir()
     env = dict(os.environ, TMPDIR=str(tmpdir), PYTHONPATH=str(REPO))
     proc = subprocess.Popen([sys.executable, "-m", "pipeline", "order", str(case), "--method",
-                             method, "--timeout", "600"], stdout=subprocess.PIPE,
+                             method, "--timeout", "600", "--no-peel"], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True, env=env, cwd=tmp_path)
     try:
         deadline = time.time() + 60

@@ -1,6 +1,8 @@
 """The cross-checks of issue 3 against published values and independent facts: the
 U-resultant route, the homotopy perturbation count, the dual space, the nested flat
-triangles (multiplicity 2^depth), and configurations known only to 1e-9."""
+triangles (multiplicity 2^depth), and configurations known only to 1e-9.  Every method runs
+on the whole system (``peel=False``): the Henneberg peel has its own tests
+(tests/frameworks/test_peel.py)."""
 
 from __future__ import annotations
 
@@ -38,7 +40,7 @@ def _check_against_published(m, expect):
 @pytest.mark.parametrize("name", FILES)
 def test_uresultant_route(name):
     fw = load_framework(DATA / name)
-    (m,) = flexion_order(fw, ("uresultant",), timeout=200).methods
+    (m,) = flexion_order(fw, ("uresultant",), timeout=200, peel=False).methods
     if fw.expect.flexion_order == INF:
         # no 0-dimensional component through X: the route must say so, not answer
         assert m.status == "not-applicable" and not m.answered
@@ -53,7 +55,7 @@ def test_plain_u_resultant_of_a_distance_system_is_detected_as_zero():
     # positive-dimensional set of isotropic configurations, so the classical U-resultant of
     # the whole system vanishes identically; it must be reported, never read.
     (m,) = flexion_order(load_framework(DATA / "double_watt_guided.toml"), ("uresultant",),
-                         timeout=200).methods
+                         timeout=200, peel=False).methods
     assert "vanishes identically" in m.evidence[0]
 
 
@@ -71,7 +73,7 @@ def test_generalised_characteristic_polynomial_when_the_resultant_vanishes():
 @pytest.mark.parametrize("name", FILES)
 def test_perturbation_count_and_real_branch(name):
     fw = load_framework(DATA / name)
-    (m,) = flexion_order(fw, ("numeric",), timeout=200).methods
+    (m,) = flexion_order(fw, ("numeric",), timeout=200, peel=False).methods
     _check_against_published(m, fw.expect)
     if fw.expect.flexion_order == INF:
         # every flexible reference file moves in the real plane (a four-bar; the double-Watt
@@ -82,7 +84,7 @@ def test_perturbation_count_and_real_branch(name):
 @pytest.mark.parametrize("name", FILES)
 def test_dual_space(name):
     fw = load_framework(DATA / name)
-    (m,) = flexion_order(fw, ("dual",), timeout=60).methods
+    (m,) = flexion_order(fw, ("dual",), timeout=60, peel=False).methods
     if fw.expect.flexion_order == INF:
         assert not m.answered  # the dual space cannot decide infinity and must not guess
     else:
@@ -97,7 +99,7 @@ SLOW_NESTED = {(4, "global-m2"), (4, "uresultant"), (3, "numeric")}
     for d in (1, 2, 3, 4) for m in METHODS if (d, m) != (4, "numeric")])
 def test_nested_flat_triangles(depth, method):
     fw = framework_from_dict(nested_flat_triangles(depth))
-    (m,) = flexion_order(fw, (method,), timeout=300).methods
+    (m,) = flexion_order(fw, (method,), timeout=300, peel=False).methods
     assert m.status == "ok", m.message
     assert m.multiplicity == 2 ** depth
 
@@ -109,7 +111,7 @@ def test_perturbation_count_does_not_miscount_depth_4():
     # eps = 1e-6, so double precision cannot isolate the cluster (homotopy.py, "Choice of
     # eps").  The method must then say it could not decide, never give another count.
     fw = framework_from_dict(nested_flat_triangles(4))
-    (m,) = flexion_order(fw, ("numeric",), timeout=300).methods
+    (m,) = flexion_order(fw, ("numeric",), timeout=300, peel=False).methods
     assert (m.answered and m.multiplicity == 16) or m.status in ("not-decided", "timeout"), m.message
 
 
@@ -132,7 +134,7 @@ def _perturbed(name: str, size: float, seed: int = 7) -> dict:
                                        ("flat_triangle.toml", 2)])
 def test_configuration_known_to_1e_9(name, mult):
     fw = framework_from_dict(_perturbed(name, 1e-9), f"perturbed {name}")
-    res = flexion_order(fw, METHODS[:4] + ("dual",), timeout=60)
+    res = flexion_order(fw, METHODS[:4] + ("dual",), timeout=60, peel=False)
     by = {m.method: m for m in res.methods}
     assert by["dual"].status == "ok" and by["dual"].multiplicity == mult, by["dual"].evidence
     for exact in METHODS[:4]:

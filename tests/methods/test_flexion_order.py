@@ -24,9 +24,10 @@ FILES = sorted(p.name for p in reference_files(DATA) if "timeout" not in
 @needs_singular
 @pytest.mark.parametrize("name", FILES)
 @pytest.mark.parametrize("method", ["local", "global"])
-def test_singular_methods_match_published(name, method):
+@pytest.mark.parametrize("peel", [True, False], ids=["peel", "whole"])
+def test_singular_methods_match_published(name, method, peel):
     fw = load_framework(DATA / name)
-    res = flexion_order(fw, (method,), timeout=120)
+    res = flexion_order(fw, (method,), timeout=120, peel=peel)
     (m,) = res.methods
     assert m.status == "ok", m.message
     assert m.flexion_order == fw.expect.flexion_order
@@ -36,9 +37,10 @@ def test_singular_methods_match_published(name, method):
 
 @needs_m2
 @pytest.mark.parametrize("name", FILES)
-def test_macaulay2_matches_published(name):
+@pytest.mark.parametrize("peel", [True, False], ids=["peel", "whole"])
+def test_macaulay2_matches_published(name, peel):
     fw = load_framework(DATA / name)
-    (m,) = flexion_order(fw, ("global-m2",), timeout=300).methods
+    (m,) = flexion_order(fw, ("global-m2",), timeout=300, peel=peel).methods
     assert m.status == "ok", m.message
     assert m.flexion_order == fw.expect.flexion_order
 
