@@ -8,13 +8,16 @@ Run by hand::
 Default: ``data/frameworks/triangle.toml`` and ``flat_triangle_sqrt2.toml`` (over Q(sqrt 2)),
 7 repetitions; the table shows the median and the minimum of each column.  "overhead" is the
 median of the command minus the median of the raw Singular run: the cost of Python, the
-imports, reading the file and building the system.  The target is under 0.25 s for the whole
-command on both files (docs/architecture.md, "Start-up").
+imports, reading the file and building the system.  The target is under 0.15 s for the whole
+command on both files (issue 12; docs/architecture.md, "Start-up").  The command runs as users
+run it, with Python's bytecode cache (the first run writes it; ``PYTHONDONTWRITEBYTECODE`` is
+removed from the environment, since with it every start compiles the package again).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import subprocess
 import sys
@@ -32,9 +35,13 @@ from pipeline.reports.text import table  # noqa: E402
 DEFAULT_FILES = ["data/frameworks/triangle.toml", "data/frameworks/flat_triangle_sqrt2.toml"]
 
 
+ENV = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+
+
 def _wall(argv: list[str]) -> float:
     start = time.perf_counter()
-    subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                   env=ENV)
     return time.perf_counter() - start
 
 
@@ -54,6 +61,7 @@ def main() -> int:
             sing.write_text(script)
             raw = [_wall(["Singular", "-q", "--no-warn", "-t", str(sing)])
                    for _ in range(args.repeat)]
+        _wall(flexion + [str(path)])  # writes the bytecode cache if it is missing
         cmd = [_wall(flexion + [str(path)]) for _ in range(args.repeat)]
         rows.append([Path(f).name, f"{statistics.median(cmd):.3f} ({min(cmd):.3f})",
                      f"{statistics.median(raw):.3f} ({min(raw):.3f})",

@@ -17,26 +17,23 @@ from fractions import Fraction
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
 
-from pipeline.cspaces.model import ConstraintSpace
-from pipeline.cspaces.system import cspace_system
 from pipeline.errors import DefinitionError
 from pipeline.frameworks.model import Framework
 from pipeline.frameworks.system import framework_system
-from pipeline.io.definition import Model, load_definition, model_from_dict
+from pipeline.io.definition import load_definition, model_from_dict
 from pipeline.io.framework_file import framework_from_dict
 from pipeline.io.values import is_name
-from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult
-from pipeline.linkages.model import Linkage
-from pipeline.linkages.system import NotAlgebraic, linkage_system
-from pipeline.manipulators.bar_joint import bar_joint_framework
-from pipeline.manipulators.model import Manipulator
-from pipeline.manipulators.regions import bar_joint_region
-from pipeline.manipulators.system import manipulator_system
+from pipeline.kinematics import DEFAULT_MAX_ORDER
 from pipeline.methods.registry import flexion_order_of_system, methods_named
 from pipeline.methods.results import FlexionResult
 from pipeline.systems.polysystem import PolySystem
 
-if TYPE_CHECKING:
+if TYPE_CHECKING:  # the other domains' classes are imported where they are needed
+    from pipeline.cspaces.model import ConstraintSpace
+    from pipeline.io.definition import Model
+    from pipeline.kinematics.results import LinkageResult
+    from pipeline.linkages.model import Linkage
+    from pipeline.manipulators.model import Manipulator
     from pipeline.rigidity.analysis import InfinitesimalResult
     from pipeline.rigidity.classical import ClassicalResult
     from pipeline.rigidity.compare import Comparison
@@ -169,11 +166,15 @@ def polynomial_system(model: Model) -> PolySystem:
     pose."""
     if isinstance(model, Framework):
         return framework_system(model)
-    if isinstance(model, Manipulator):
+    kind = model_kind(model)
+    if kind == "manipulator":
+        from pipeline.manipulators.system import manipulator_system
         return manipulator_system(_with_pose(model, "the flexion order"))
-    if isinstance(model, ConstraintSpace):
+    if kind == "constraints":
+        from pipeline.cspaces.system import cspace_system
         return cspace_system(model)
-    if isinstance(model, Linkage):
+    if kind == "linkage":
+        from pipeline.linkages.system import NotAlgebraic, linkage_system
         try:
             return linkage_system(model)
         except NotAlgebraic as e:
@@ -181,6 +182,27 @@ def polynomial_system(model: Model) -> PolySystem:
                                   f"flexion order needs a polynomial form: {e}") from None
     raise TypeError(f"model: expected a Framework, Linkage, ConstraintSpace or Manipulator, "
                     f"got {type(model).__name__}")
+
+
+def model_kind(model: Any) -> str:
+    """``"framework"``, ``"linkage"``, ``"constraints"`` or ``"manipulator"``: which model
+    ``model`` is, or ``"other"``.  The classes other than :class:`Framework` are imported here
+    only, so that a command on a framework does not load the other domains.
+
+    >>> model_kind(framework([(0, 1)], {0: [0, 0], 1: [1, 0]})), model_kind(3)
+    ('framework', 'other')
+    """
+    if isinstance(model, Framework):
+        return "framework"
+    from pipeline.cspaces.model import ConstraintSpace
+    from pipeline.linkages.model import Linkage
+    from pipeline.manipulators.model import Manipulator
+
+    for cls, kind in ((Linkage, "linkage"), (ConstraintSpace, "constraints"),
+                      (Manipulator, "manipulator")):
+        if isinstance(model, cls):
+            return kind
+    return "other"
 
 
 def _with_pose(man: Manipulator, what: str) -> Manipulator:
@@ -232,9 +254,7 @@ def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str
     if manipulator_model == "bar-joint":
         model, kind = bar_joint_model(model), "manipulator-bar-joint"
     else:
-        kind = ("constraints" if isinstance(model, ConstraintSpace) else
-                "linkage" if isinstance(model, Linkage) else
-                "manipulator" if isinstance(model, Manipulator) else "framework")
+        kind = model_kind(model)
     system = system or polynomial_system(model)
     if peel and isinstance(model, Framework):
         from pipeline.frameworks.peel import henneberg_peel
@@ -374,18 +394,21 @@ def bar_joint_model(model_or_path: Model | str | Path) -> Framework:
     triangles as bar triangles, the legs as bars, M1 and M2 pinned (8 distance equations in
     8 unknowns, seed 001's normalisation; ``docs/background.md``, "3-RPR manipulators").
     Anything else is a :class:`~pipeline.errors.DefinitionError`."""
+    from pipeline.manipulators.bar_joint import bar_joint_framework
+
     return bar_joint_framework(bar_joint_manipulator(model_or_path))
 
 
 def kinematic_analysis(model_or_path: Linkage | ConstraintSpace | str | Path,
-                       order: int = DEFAULT_MAX_ORDER, timeout: float = 120.0) -> LinkageResult:
+                       order: int = DEFAULT_MAX_ORDER, timeout: float = 120.0
+                       ) -> "LinkageResult":
     """The local kinematic analysis (``flexion linkage``) of a linkage at q = 0 or of a
     constraint-equation file at its point: the cones K^1 ⊃ ... ⊃ K^order, δ_diff, δ_loc,
     shakiness, rank strata and the singularity statements (``docs/background.md``,
     "Linkages")."""
     order, timeout = checked_order(order), checked_timeout(timeout)
     model = kinematic_model(model_or_path)
-    if isinstance(model, ConstraintSpace):
+    if model_kind(model) == "constraints":
         from pipeline.kinematics.cspace import cspace_analysis
         return cspace_analysis(model, order, timeout)
     from pipeline.kinematics.cones import linkage_analysis
@@ -396,7 +419,7 @@ def kinematic_model(model_or_path: Model | str | Path) -> Linkage | ConstraintSp
     """The model, if the kinematic analysis applies to it (a linkage or a constraint-equation
     file); a framework file is a :class:`~pipeline.errors.DefinitionError`."""
     model = _model(model_or_path)
-    if isinstance(model, (Linkage, ConstraintSpace)):
+    if model_kind(model) in ("linkage", "constraints"):
         return model
     if isinstance(model, Framework):
         raise DefinitionError(model.file, "", "a framework file: the kinematic analysis needs a "
@@ -459,9 +482,11 @@ def bar_joint_manipulator(model_or_path: Model | str | Path) -> Manipulator:
     """The model, if it is a 3-RPR manipulator with a pose (what the bar-joint model needs);
     anything else is a :class:`~pipeline.errors.DefinitionError`."""
     model = _model(model_or_path)
-    if not isinstance(model, Manipulator):
+    if model_kind(model) != "manipulator":
         raise DefinitionError(model.file, "", "not a 3-RPR manipulator file: the bar-joint "
                                               "model needs base and platform points")
+    from pipeline.manipulators.regions import bar_joint_region
+
     _with_pose(model, "the bar-joint model")
     bar_joint_region(model)  # M1 != M2 (the seed's normalisation needs the bar M1 M2)
     return model
@@ -473,7 +498,7 @@ def hierarchy_model(model_or_path: Model | str | Path) -> Manipulator:
     from pipeline.shakiness.hierarchy import hierarchy_design
 
     model = _model(model_or_path)
-    if not isinstance(model, Manipulator):
+    if model_kind(model) != "manipulator":
         raise DefinitionError(model.file, "", "not a 3-RPR manipulator file: the shakiness "
                                               "hierarchy needs base and platform points")
     hierarchy_design(model)

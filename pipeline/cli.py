@@ -44,14 +44,8 @@ from pipeline.api import (
 )
 from pipeline.errors import DefinitionError
 from pipeline.frameworks.model import Framework
-from pipeline.kinematics.results import DEFAULT_MAX_ORDER
+from pipeline.kinematics import DEFAULT_MAX_ORDER
 from pipeline.methods.registry import METHOD_CHOICES, methods_named
-from pipeline.reports.regression import (
-    REGRESS_SCHEMA,
-    progress_to_stderr,
-    regression_text,
-    run_regression,
-)
 from pipeline.reports.text import flexion_text
 
 
@@ -637,6 +631,12 @@ def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool,
     from pipeline.reports.kinematic_regression import (
         kinematic_regression_text,
         run_kinematic_regression,
+    )
+    from pipeline.reports.regression import (
+        REGRESS_SCHEMA,
+        progress_to_stderr,
+        regression_text,
+        run_regression,
     )
 
     rows = run_regression(root, methods, timeout, progress_to_stderr)

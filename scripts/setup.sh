@@ -53,7 +53,9 @@ if [ ! -x .venv/bin/python ] || [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wa
     echo "$want" > "$stamp"
 fi
 if [ "$mode" != "--deps" ] && [ ! -x .venv/bin/flexion ]; then
-    .venv/bin/pip install -q --no-deps -e . >&2
+    # compat mode: a .pth line with the checkout's path instead of setuptools' import finder,
+    # which costs 15-25 ms at every start of the command (issue 12, start-up)
+    .venv/bin/pip install -q --no-deps -e . --config-settings editable_mode=compat >&2
 fi
 
 # phcpy is not on PyPI for us: Debian's package (built for python3.11) is made visible to the

@@ -19,7 +19,6 @@ from pipeline.backends.runner import (
     run_script,
     scripts_dir,
 )
-from pipeline.backends.singular_session import fits_in_a_procedure, kept_session
 from pipeline.systems.polysystem import PolySystem
 
 NAME = "Singular"
@@ -129,8 +128,11 @@ def keep_running(enabled: bool = True) -> None:
 def run(script: str, timeout: float) -> CasOutput:
     """Run a Singular script (the sentinel and ``quit;`` are appended) with a time limit, in
     a fresh process or in the kept one (:func:`keep_running`)."""
-    if _keep["running"] and fits_in_a_procedure(script):
-        return kept_session(NAME, ARGV, ERROR_MARKER).run(script, timeout)
+    if _keep["running"]:  # imported here: a one-off command never needs it
+        from pipeline.backends.singular_session import fits_in_a_procedure, kept_session
+
+        if fits_in_a_procedure(script):
+            return kept_session(NAME, ARGV, ERROR_MARKER).run(script, timeout)
     return run_script(NAME, ARGV, script + 'print("@@done");\nquit;\n', ".sing", timeout,
                       ERROR_MARKER)
 

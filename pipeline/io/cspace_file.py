@@ -52,11 +52,6 @@ def load_cspace(path: str | Path) -> ConstraintSpace:
     return cspace_from_dict(read_toml(path), str(path))
 
 
-def is_cspace_data(data: dict[str, Any]) -> bool:
-    """A constraint-equation file has ``variables``; a linkage file has ``joints``."""
-    return "variables" in data
-
-
 def cspace_from_dict(data: dict[str, Any], file: str = "<input>") -> ConstraintSpace:
     """Validate parsed TOML data (see :func:`load_cspace`)."""
     name = check_header(file, data, TOP_KEYS)

@@ -8,29 +8,49 @@ file (README, "Definition files").
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any, Union
+from typing import TYPE_CHECKING, Any, Literal, Union
 
-from pipeline.cspaces.model import ConstraintSpace
-from pipeline.frameworks.model import Framework
-from pipeline.io.cspace_file import cspace_from_dict, is_cspace_data
-from pipeline.io.framework_file import framework_from_dict
-from pipeline.io.linkage_file import linkage_from_dict
-from pipeline.io.manipulator_file import is_manipulator_data, manipulator_from_dict
 from pipeline.io.values import read_toml
-from pipeline.linkages.model import Linkage
-from pipeline.manipulators.model import Manipulator
 
-Model = Union[Framework, Linkage, ConstraintSpace, Manipulator]
+if TYPE_CHECKING:  # only the reader of the file's kind is imported at run time
+    from pipeline.cspaces.model import ConstraintSpace
+    from pipeline.frameworks.model import Framework
+    from pipeline.linkages.model import Linkage
+    from pipeline.manipulators.model import Manipulator
+
+Model = Union["Framework", "Linkage", "ConstraintSpace", "Manipulator"]
+DefinitionKind = Literal["constraints", "linkage", "manipulator", "framework"]
+
+
+def definition_kind(data: dict[str, Any]) -> DefinitionKind:
+    """Which kind of definition file parsed to ``data`` (see the module docstring).
+
+    >>> definition_kind({"variables": ["x"]}), definition_kind({"points": {}})
+    ('constraints', 'framework')
+    """
+    if "variables" in data:
+        return "constraints"
+    if "joints" in data:
+        return "linkage"
+    if "base" in data or "platform" in data:
+        return "manipulator"
+    return "framework"
 
 
 def model_from_dict(data: dict[str, Any], file: str = "<input>") -> Model:
-    """The model of parsed definition-file data (the dict a TOML file parses to)."""
-    if is_cspace_data(data):
+    """The model of parsed definition-file data (the dict a TOML file parses to).  Only the
+    reader of its kind is imported (start-up of the command line)."""
+    kind = definition_kind(data)
+    if kind == "constraints":
+        from pipeline.io.cspace_file import cspace_from_dict
         return cspace_from_dict(data, file)
-    if "joints" in data:
+    if kind == "linkage":
+        from pipeline.io.linkage_file import linkage_from_dict
         return linkage_from_dict(data, file)
-    if is_manipulator_data(data):
+    if kind == "manipulator":
+        from pipeline.io.manipulator_file import manipulator_from_dict
         return manipulator_from_dict(data, file)
+    from pipeline.io.framework_file import framework_from_dict
     return framework_from_dict(data, file)
 
 

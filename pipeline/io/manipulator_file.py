@@ -43,11 +43,6 @@ TOP_KEYS = {"name", "source", "description", "base", "platform", "pose", "legs",
             "expect_bar_joint", "expect_hierarchy", "rotation", "position", "parameters"}
 
 
-def is_manipulator_data(data: dict[str, Any]) -> bool:
-    """A manipulator file has ``base`` and ``platform``."""
-    return "base" in data or "platform" in data
-
-
 def load_manipulator(path: str | Path) -> Manipulator:
     """Read and validate a 3-RPR manipulator file."""
     return manipulator_from_dict(read_toml(path), str(path))

@@ -38,14 +38,8 @@ from pipeline.algebra.linalg import echelon
 from pipeline.algebra.poly import Poly
 from pipeline.backends import singular
 from pipeline.backends.runner import CasError
-from pipeline.kinematics.results import (
-    DEFAULT_MAX_ORDER,
-    Cone,
-    ConeComponent,
-    LinkageResult,
-    Verdict,
-    cones_from_data,
-)
+from pipeline.kinematics import DEFAULT_MAX_ORDER
+from pipeline.kinematics.results import Cone, ConeComponent, LinkageResult, Verdict, cones_from_data
 from pipeline.linkages.model import Linkage
 from pipeline.linkages.screws import fundamental_cycles, jacobian_at_zero, mobility_counts, rank
 

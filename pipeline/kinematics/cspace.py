@@ -32,13 +32,14 @@ from pipeline.backends.singular_strata import (
     real_tangent_cone_dimension,
 )
 from pipeline.cspaces.model import ConstraintSpace
+from pipeline.kinematics import DEFAULT_MAX_ORDER
 from pipeline.kinematics.cones import (
     apply_stratification,
     decide_cone_verdicts,
     isolated_redundancy,
 )
 from pipeline.kinematics.plane_curve import real_branches
-from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult, Verdict, cones_from_data
+from pipeline.kinematics.results import LinkageResult, Verdict, cones_from_data
 from pipeline.kinematics.strata import collect_strata
 
 

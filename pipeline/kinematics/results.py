@@ -11,7 +11,6 @@ from typing import Any
 from pipeline.backends.runner import CasError
 from pipeline.linkages.model import Linkage
 
-DEFAULT_MAX_ORDER = 4
 LINKAGE_SCHEMA = "flexion-linkage/1"  # pipeline/reports/schemas/flexion-linkage.schema.json
 STATEMENTS = ("c_space_singularity", "kinematic_singularity", "underconstrained",
               "input_singularity", "output_singularity", "overconstrained", "rank_deficient")

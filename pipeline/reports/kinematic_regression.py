@@ -19,10 +19,10 @@ from pipeline.api import kinematic_analysis
 from pipeline.backends.runner import CasError
 from pipeline.cspaces.model import ConstraintSpace
 from pipeline.errors import DefinitionError
-from pipeline.io.cspace_file import is_cspace_data
-from pipeline.io.definition import model_from_dict
+from pipeline.io.definition import definition_kind, model_from_dict
 from pipeline.io.values import read_toml
-from pipeline.kinematics.results import DEFAULT_MAX_ORDER, LinkageResult, Verdict
+from pipeline.kinematics import DEFAULT_MAX_ORDER
+from pipeline.kinematics.results import LinkageResult, Verdict
 from pipeline.linkages.model import SINGULARITY_FLAGS
 from pipeline.reports.published_cones import same_component_sets
 from pipeline.reports.text import table
@@ -85,7 +85,7 @@ def kinematic_reference_files(root: str | Path) -> list[Path]:
             data = read_toml(path)
         except DefinitionError:
             continue  # the framework part reports unreadable files
-        if "expect" in data and ("joints" in data or is_cspace_data(data)):
+        if "expect" in data and definition_kind(data) in ("linkage", "constraints"):
             out.append(path)
     return out
 
