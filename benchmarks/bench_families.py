@@ -45,11 +45,7 @@ sys.path.insert(0, str(REPO / "benchmarks"))
 import bench_order  # noqa: E402
 
 from pipeline.api import flexion_order, from_dict  # noqa: E402
-from pipeline.frameworks.families import (  # noqa: E402
-    collinear_chain,
-    nested_flat_triangles,
-    random_henneberg,
-)
+from pipeline.frameworks.families import collinear_chain, nested_flat_triangles, random_henneberg  # noqa: E402
 from pipeline.frameworks.peel import henneberg_peel  # noqa: E402
 from pipeline.frameworks.system import framework_system  # noqa: E402
 from pipeline.reports.text import table  # noqa: E402

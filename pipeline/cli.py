@@ -17,7 +17,6 @@ worker), 2 also for a store that already holds results without ``--resume``.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import signal
 import sys
@@ -171,11 +170,39 @@ def _add_rpr(sub: Any) -> None:
                    help="wall-clock limit per method and model in seconds (default 120)")
 
 
-def _parser() -> argparse.ArgumentParser:
+COMMANDS = ("order", "linkage", "infinitesimal", "shakiness", "draw", "report", "batch",
+            "classical", "compare", "rpr", "regress")
+
+
+class _Skipped:
+    """Stands for the parser of a subcommand that was not asked for: every call is ignored
+    and returns it again, so the builders below need not know."""
+
+    def __getattr__(self, name: str) -> Callable[..., "_Skipped"]:
+        return lambda *args, **kwargs: self
+
+
+class _Subcommands:
+    """``add_subparsers()`` of the top parser, building only the subcommand ``wanted`` (all
+    when None: ``flexion -h`` lists them).  Building every subcommand's parser costs about 6 ms
+    at every start of the command (issue 12, start-up)."""
+
+    def __init__(self, subparsers: Any, wanted: str | None) -> None:
+        self.subparsers, self.wanted = subparsers, wanted
+
+    def add_parser(self, name: str, **kwargs: Any) -> Any:
+        if self.wanted is None or name == self.wanted:
+            return self.subparsers.add_parser(name, **kwargs)
+        return _Skipped()
+
+
+def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
+    """The command line's parser; with ``argv``, only the subcommand it names is built."""
     p = argparse.ArgumentParser(prog="flexion", description="Higher-order flexibility and "
                                 "rigidity of frameworks: the exact flexion order of a configuration.")
     p.add_argument("--version", action="version", version=f"flexion {__version__}")
-    sub = p.add_subparsers(dest="command", required=True)
+    wanted = argv[0] if argv and argv[0] in COMMANDS else None
+    sub = _Subcommands(p.add_subparsers(dest="command", required=True), wanted)
 
     _add_order(sub)
 
@@ -237,6 +264,13 @@ def _parser() -> argparse.ArgumentParser:
     return p
 
 
+def _json_line(obj: Any) -> str:
+    """``obj`` as one line of JSON (json is imported only for ``--json``)."""
+    import json
+
+    return json.dumps(obj)
+
+
 def main(argv: list[str] | None = None) -> int:
     """Run one command.  SIGINT, SIGTERM and SIGHUP end it with one line on stderr and exit
     status 128 + the signal number; the running CAS (its whole process group) is killed and
@@ -263,7 +297,8 @@ def main(argv: list[str] | None = None) -> int:
 
 
 def _command(argv: list[str] | None) -> int:
-    args = _parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else argv
+    args = build_parser(argv).parse_args(argv)
     try:
         if args.command != "report":  # no CAS, hence no --timeout
             checked_timeout(args.timeout)
@@ -358,7 +393,7 @@ def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: 
     if results is None:
         return 2
     for res in results:
-        print(json.dumps(res.to_json()) if as_json else flexion_text(res))
+        print(_json_line(res.to_json()) if as_json else flexion_text(res))
     if plot is not None:
         from pipeline.reports.evidence_plot import perturbation_plot
 
@@ -396,7 +431,7 @@ def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int
     if results is None:
         return 2
     for res in results:
-        print(json.dumps(res.to_json()) if as_json else linkage_text(res))
+        print(_json_line(res.to_json()) if as_json else linkage_text(res))
     return 0 if all(r.status == "ok" for r in results) else 3
 
 
@@ -416,7 +451,7 @@ def _infinitesimal(files: list[str], timeout: float, as_json: bool) -> int:
     if results is None:
         return 2
     for res in results:
-        print(json.dumps(res.to_json()) if as_json else infinitesimal_text(res))
+        print(_json_line(res.to_json()) if as_json else infinitesimal_text(res))
     decided = all(r.second_order.second_order_rigid is not None for r in results)
     return 0 if decided else 3
 
@@ -432,7 +467,7 @@ def _shakiness(args: argparse.Namespace) -> int:
     if results is None:
         return 2
     for res in results:
-        print(json.dumps(res.to_json()) if args.json else shakiness_text(res))
+        print(_json_line(res.to_json()) if args.json else shakiness_text(res))
     if any(r.agree is False for r in results):
         return 1
     return 0 if all(r.decided for r in results) else 3
@@ -476,7 +511,7 @@ def _draw(args: argparse.Namespace) -> int:
         return 2
     info = results[0]
     if args.json:
-        print(json.dumps(info.to_json()))
+        print(_json_line(info.to_json()))
     elif info.subject == "design":
         print(f"{info.output}: " + (f"the {info.poses} real poses of V_{info.level}"
                                     if info.level is not None else "the design only")
@@ -512,7 +547,7 @@ def _report(args: argparse.Namespace) -> int:
         print(f"flexion: --html: {output} cannot be written ({e.strerror or e})", file=sys.stderr)
         return 2
     if args.json:
-        print(json.dumps(summary))
+        print(_json_line(summary))
     else:
         print(f"{output}: {summary['rows']} rows, {summary['agree']} of {summary['published']} "
               f"agree with their published values, {summary['drawings']} drawings")
@@ -556,7 +591,7 @@ def _batch(args: argparse.Namespace) -> int:
             return 2
         statuses = store.statuses({(c.case_id, a.key) for c in job.cases for a in job.analyses})
     if args.json:
-        print(json.dumps(summary.to_json()))
+        print(_json_line(summary.to_json()))
     else:
         print(f"{summary.job}: {summary.done} computed, {summary.skipped} already in the store, "
               f"{summary.failed} failed; statuses {summary.by_status}; {summary.seconds:.1f} s; "
@@ -576,7 +611,7 @@ def _classical(args: argparse.Namespace) -> int:
         if results is None:
             return 2
         for res in results:
-            print(json.dumps(res.to_json()) if args.json else classical_text(res))
+            print(_json_line(res.to_json()) if args.json else classical_text(res))
         return 0 if all(r.status == "ok" for r in results) else 3
     methods = METHOD_CHOICES[args.method]
     results = _each_file(args.files, polynomial_system, lambda m, system: compare_definitions(
@@ -584,7 +619,7 @@ def _classical(args: argparse.Namespace) -> int:
     if results is None:
         return 2
     for res in results:
-        print(json.dumps(res.to_json()) if args.json else comparison_text(res))
+        print(_json_line(res.to_json()) if args.json else comparison_text(res))
     if any(not r.order.agree for r in results):
         return 1
     return 0 if all(r.order.answers for r in results) else 3
@@ -598,7 +633,7 @@ def _hierarchy(args: argparse.Namespace) -> int:
     if results is None:
         return 2
     res = results[0]
-    print(json.dumps(res.to_json()) if args.json else hierarchy_text(res))
+    print(_json_line(res.to_json()) if args.json else hierarchy_text(res))
     if res.disagreements:
         return 1
     return 0 if res.status == "ok" and not res.undecided else 3
@@ -611,7 +646,7 @@ def _bar_joint(args: argparse.Namespace) -> int:
     if models is None:
         return 2
     res = bar_joint_rigidity(models, args.methods.split(","), args.timeout)
-    print(json.dumps(res.to_json()) if args.json else bar_joint_text(res))
+    print(_json_line(res.to_json()) if args.json else bar_joint_text(res))
     if res.disagreements:
         return 1
     answered = res.determinant.status == "ok" and all(
@@ -652,12 +687,12 @@ def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool,
             "hierarchy_rows": [r.to_json() for r in hier],
             "all_ok": all(r.status == "ok" for r in rows) and not any(r.failed for r in kin)
             and not any(r.failed for r in hier)}
-    print(json.dumps(data, indent=2) if as_json else text)
+    print(_json_line(data, indent=2) if as_json else text)
     if report:
         try:
             Path(report).parent.mkdir(parents=True, exist_ok=True)
             _write_atomically(Path(report + ".txt"), text + "\n")
-            _write_atomically(Path(report + ".json"), json.dumps(data, indent=2) + "\n")
+            _write_atomically(Path(report + ".json"), _json_line(data, indent=2) + "\n")
         except OSError as e:
             print(f"flexion: --report: cannot write {report}.txt and {report}.json "
                   f"({e.strerror or e}); the table above is complete", file=sys.stderr)

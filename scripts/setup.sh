@@ -54,8 +54,10 @@ if [ ! -x .venv/bin/python ] || [ ! -f "$stamp" ] || [ "$(cat "$stamp")" != "$wa
 fi
 if [ "$mode" != "--deps" ] && [ ! -x .venv/bin/flexion ]; then
     # compat mode: a .pth line with the checkout's path instead of setuptools' import finder,
-    # which costs 15-25 ms at every start of the command (issue 12, start-up)
-    .venv/bin/pip install -q --no-deps -e . --config-settings editable_mode=compat >&2
+    # which costs 15-25 ms at every start of the command (issue 12, start-up).  setuptools
+    # calls the mode transitional; should a later one refuse it, the default mode still works.
+    .venv/bin/pip install -q --no-deps -e . --config-settings editable_mode=compat >&2 2>/dev/null \
+        || .venv/bin/pip install -q --no-deps -e . >&2
 fi
 
 # phcpy is not on PyPI for us: Debian's package (built for python3.11) is made visible to the
