@@ -25,9 +25,10 @@ building included, interpreter start-up excluded: ``bench_startup.py`` measures 
 Singular script (X to the origin, ordering ``ds``, ``vdim(std(I))``, as in
 ``bench_order.py``) on the core's system and on the whole system, timed from start to end of
 the Singular process.  Every method and raw run has the limit ``--timeout`` (default 30 s).
-``expected``: the family's multiplicity where it is known independently of the peel (the
-families' docstrings); a cell that differs from it, or two answers that differ, are listed
-under the table.
+``expected``: the family's multiplicity where it is known (the families' docstrings: for the
+nested triangles from the touching circles of each level, for the chains from the peel
+theorem itself, checked against the full computation up to 7 points by the test suite); a
+cell that differs from it, or two answers that differ, are listed under the table.
 """
 
 from __future__ import annotations
@@ -114,8 +115,9 @@ def main(argv: list[str] | None = None) -> int:
         row.append(core_raw)
         whole_raw, answers["raw whole"] = raw_cell(framework_system(fw))
         row.append(whole_raw)
-        if core_answer is not None:
-            answers["raw core x factor"] = core_answer * peel.factor
+        if core_answer is not None:  # the peel theorem lifts "inf" to "inf"
+            answers["raw core x factor"] = (core_answer * peel.factor
+                                            if isinstance(core_answer, int) else core_answer)
         given = {k: v for k, v in answers.items() if v is not None}
         if len(set(given.values())) > 1:
             problems.append(f"{label}: answers differ: {given}")

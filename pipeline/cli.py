@@ -264,11 +264,11 @@ def build_parser(argv: list[str] | None = None) -> argparse.ArgumentParser:
     return p
 
 
-def _json_line(obj: Any) -> str:
-    """``obj`` as one line of JSON (json is imported only for ``--json``)."""
+def _json_text(obj: Any, **options: Any) -> str:
+    """``json.dumps(obj, **options)``; json is imported only when some output needs it."""
     import json
 
-    return json.dumps(obj)
+    return json.dumps(obj, **options)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -393,7 +393,7 @@ def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: 
     if results is None:
         return 2
     for res in results:
-        print(_json_line(res.to_json()) if as_json else flexion_text(res))
+        print(_json_text(res.to_json()) if as_json else flexion_text(res))
     if plot is not None:
         from pipeline.reports.evidence_plot import perturbation_plot
 
@@ -402,14 +402,14 @@ def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: 
             print(f"flexion: --plot: nothing drawn, the numeric method made no perturbed solve "
                   f"({numeric.message or numeric.status})", file=sys.stderr)
         else:
-            peel, count = results[0].peel, numeric.multiplicity
-            where = "" if peel is None else " on the core of the Henneberg peel"
-            if count is not None and peel is not None:  # counted on the core
-                count //= peel["factor"]
-            title = (f"{results[0].name}: numeric method{where}, "
-                     + (f"{count} solution{'' if count == 1 else 's'} near X" if count is not None
-                        else "count not decided")
-                     + ("" if peel is None else f" (x {peel['factor']} for the whole)"))
+            peeled, count = results[0].peel, numeric.multiplicity
+            where = "" if peeled is None else " on the core of the Henneberg peel"
+            if count is not None and peeled is not None:  # counted on the core
+                count //= peeled["factor"]
+            title = f"{results[0].name}: numeric method{where}, " + (
+                "count not decided" if count is None else
+                f"{count} solution{'' if count == 1 else 's'} near X"
+                + ("" if peeled is None else f" (x {peeled['factor']} for the whole)"))
             try:
                 perturbation_plot(numeric.perturbation, plot, title)
             except OSError as e:
@@ -431,7 +431,7 @@ def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int
     if results is None:
         return 2
     for res in results:
-        print(_json_line(res.to_json()) if as_json else linkage_text(res))
+        print(_json_text(res.to_json()) if as_json else linkage_text(res))
     return 0 if all(r.status == "ok" for r in results) else 3
 
 
@@ -451,7 +451,7 @@ def _infinitesimal(files: list[str], timeout: float, as_json: bool) -> int:
     if results is None:
         return 2
     for res in results:
-        print(_json_line(res.to_json()) if as_json else infinitesimal_text(res))
+        print(_json_text(res.to_json()) if as_json else infinitesimal_text(res))
     decided = all(r.second_order.second_order_rigid is not None for r in results)
     return 0 if decided else 3
 
@@ -467,7 +467,7 @@ def _shakiness(args: argparse.Namespace) -> int:
     if results is None:
         return 2
     for res in results:
-        print(_json_line(res.to_json()) if args.json else shakiness_text(res))
+        print(_json_text(res.to_json()) if args.json else shakiness_text(res))
     if any(r.agree is False for r in results):
         return 1
     return 0 if all(r.decided for r in results) else 3
@@ -511,7 +511,7 @@ def _draw(args: argparse.Namespace) -> int:
         return 2
     info = results[0]
     if args.json:
-        print(_json_line(info.to_json()))
+        print(_json_text(info.to_json()))
     elif info.subject == "design":
         print(f"{info.output}: " + (f"the {info.poses} real poses of V_{info.level}"
                                     if info.level is not None else "the design only")
@@ -547,7 +547,7 @@ def _report(args: argparse.Namespace) -> int:
         print(f"flexion: --html: {output} cannot be written ({e.strerror or e})", file=sys.stderr)
         return 2
     if args.json:
-        print(_json_line(summary))
+        print(_json_text(summary))
     else:
         print(f"{output}: {summary['rows']} rows, {summary['agree']} of {summary['published']} "
               f"agree with their published values, {summary['drawings']} drawings")
@@ -591,7 +591,7 @@ def _batch(args: argparse.Namespace) -> int:
             return 2
         statuses = store.statuses({(c.case_id, a.key) for c in job.cases for a in job.analyses})
     if args.json:
-        print(_json_line(summary.to_json()))
+        print(_json_text(summary.to_json()))
     else:
         print(f"{summary.job}: {summary.done} computed, {summary.skipped} already in the store, "
               f"{summary.failed} failed; statuses {summary.by_status}; {summary.seconds:.1f} s; "
@@ -611,7 +611,7 @@ def _classical(args: argparse.Namespace) -> int:
         if results is None:
             return 2
         for res in results:
-            print(_json_line(res.to_json()) if args.json else classical_text(res))
+            print(_json_text(res.to_json()) if args.json else classical_text(res))
         return 0 if all(r.status == "ok" for r in results) else 3
     methods = METHOD_CHOICES[args.method]
     results = _each_file(args.files, polynomial_system, lambda m, system: compare_definitions(
@@ -619,7 +619,7 @@ def _classical(args: argparse.Namespace) -> int:
     if results is None:
         return 2
     for res in results:
-        print(_json_line(res.to_json()) if args.json else comparison_text(res))
+        print(_json_text(res.to_json()) if args.json else comparison_text(res))
     if any(not r.order.agree for r in results):
         return 1
     return 0 if all(r.order.answers for r in results) else 3
@@ -633,7 +633,7 @@ def _hierarchy(args: argparse.Namespace) -> int:
     if results is None:
         return 2
     res = results[0]
-    print(_json_line(res.to_json()) if args.json else hierarchy_text(res))
+    print(_json_text(res.to_json()) if args.json else hierarchy_text(res))
     if res.disagreements:
         return 1
     return 0 if res.status == "ok" and not res.undecided else 3
@@ -646,7 +646,7 @@ def _bar_joint(args: argparse.Namespace) -> int:
     if models is None:
         return 2
     res = bar_joint_rigidity(models, args.methods.split(","), args.timeout)
-    print(_json_line(res.to_json()) if args.json else bar_joint_text(res))
+    print(_json_text(res.to_json()) if args.json else bar_joint_text(res))
     if res.disagreements:
         return 1
     answered = res.determinant.status == "ok" and all(
@@ -687,12 +687,12 @@ def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool,
             "hierarchy_rows": [r.to_json() for r in hier],
             "all_ok": all(r.status == "ok" for r in rows) and not any(r.failed for r in kin)
             and not any(r.failed for r in hier)}
-    print(_json_line(data, indent=2) if as_json else text)
+    print(_json_text(data, indent=2) if as_json else text)
     if report:
         try:
             Path(report).parent.mkdir(parents=True, exist_ok=True)
             _write_atomically(Path(report + ".txt"), text + "\n")
-            _write_atomically(Path(report + ".json"), _json_line(data, indent=2) + "\n")
+            _write_atomically(Path(report + ".json"), _json_text(data, indent=2) + "\n")
         except OSError as e:
             print(f"flexion: --report: cannot write {report}.txt and {report}.json "
                   f"({e.strerror or e}); the table above is complete", file=sys.stderr)

@@ -87,7 +87,7 @@ def random_henneberg(n: int, dimension: int = 2, seed: int = 0, on_hull: float =
     bars = [[f"P{i}", f"P{j}"] for i in range(dimension) for j in range(i + 1, dimension)]
     for k in range(dimension, n):
         names = list(points)
-        if k > dimension and rng.random() < edge_split:
+        if edge_split > 0 and k > dimension and rng.random() < edge_split:
             bar = bars.pop(rng.randrange(len(bars)))
             others = rng.sample([q for q in names if q not in bar], dimension - 1)
             points[f"P{k}"] = _free_position(rng, size, dimension, points)

@@ -144,8 +144,9 @@ def _blocked(fw: Framework) -> set[str]:
 def henneberg_peel(fw: Framework) -> Peel:
     """Peel peelable points (module docstring) one after another, the last joint of the file
     first, until none is left; a framework with approximate coordinates (``accuracy``) is not
-    peeled, since the degree depends on exact incidences.  The result does not depend on the
-    order of peeling (the theorem holds at each step)."""
+    peeled, since the degree depends on exact incidences.  The multiplicity (factor times the
+    core's) does not depend on the order of peeling, since the theorem holds at each step;
+    which points are peeled, and so the core, can."""
     if fw.accuracy is not None:
         return Peel(fw, fw, ())
     blocked = _blocked(fw)

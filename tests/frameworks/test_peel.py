@@ -15,8 +15,9 @@ import pytest
 from pipeline import flexion_order, framework, from_dict
 from pipeline.frameworks.families import collinear_chain, nested_flat_triangles, random_henneberg
 from pipeline.frameworks.peel import fibre_degree, henneberg_peel
+from tests.conftest import needs_phcpy, needs_singular
 
-pytestmark = pytest.mark.singular
+pytestmark = needs_singular
 DATA = Path(__file__).resolve().parents[2] / "data" / "frameworks"
 
 
@@ -52,7 +53,8 @@ def test_collinear_chains_peel_to_one_bar(n):
 
 
 def test_a_chain_of_20_points_is_immediate():
-    """2^18 from the peel alone; the full local ring is far out of reach (issue 12)."""
+    """2^18 from the peel alone (the theorem, checked against the full computation on the
+    chains up to 7 points above); the whole local ring is far out of reach (issue 12)."""
     res = flexion_order(from_dict(collinear_chain(20)), "local", 30)
     assert res.multiplicity == 2 ** 18 and res.peel["core_points"] == 2
     assert res.methods[0].seconds < 5
@@ -66,9 +68,21 @@ def test_random_henneberg_frameworks(dimension, n, seed, on_hull):
     fw = from_dict(data)
     full, peeled = full_and_peeled(fw)
     assert_same(full, peeled)
-    degrees = [fibre_degree(fw, p.name, p.anchors) for p in henneberg_peel(fw).peeled]
-    assert len(degrees) == n - dimension  # a Henneberg construction peels to its first simplex
-    assert full.multiplicity == 2 ** degrees.count(2)
+    peeled = henneberg_peel(fw).peeled
+    assert len(peeled) == n - dimension  # a Henneberg construction peels to its first simplex
+    on_hull = [_on_hull(data["points"], p.name, p.anchors) for p in peeled]
+    assert [p.degree for p in peeled] == [2 if h else 1 for h in on_hull]
+    assert full.multiplicity == 2 ** sum(on_hull)
+
+
+def _on_hull(points: dict, v: str, anchors: tuple[str, ...]) -> bool:
+    """Is the integer point v on the line (plane) of its integer anchors?  Plain integer
+    determinants, independent of the field arithmetic of :func:`fibre_degree`."""
+    rows = [[x - a for x, a in zip(points[v], points[q])] for q in anchors]
+    if len(rows) == 2:
+        return rows[0][0] * rows[1][1] - rows[0][1] * rows[1][0] == 0
+    (a, b, c), (d, e, f), (g, h, i) = rows
+    return a * (e * i - f * h) - b * (d * i - f * g) + c * (d * h - e * g) == 0
 
 
 @pytest.mark.parametrize("seed", range(4))
@@ -155,6 +169,23 @@ def test_every_framework_file_agrees_with_and_without_the_peel(path):
         pytest.skip("approximate coordinates or a case the local method takes minutes on")
     full, peeled = full_and_peeled(fw)
     assert_same(full, peeled)
+
+
+@needs_phcpy
+def test_the_plot_of_a_peeled_count(tmp_path, run_cli):
+    """With the peel the numeric method counts on the core (one bar: 1 solution near X) and
+    the multiplicity is lifted to 2."""
+    out = tmp_path / "core.svg"
+    code, stdout, err = run_cli("order", DATA / "flat_triangle.toml", "--method", "numeric",
+                                "--plot", out, "--json")
+    import json
+
+    obj = json.loads(stdout)
+    assert code == 0 and out.read_text().lstrip().startswith("<")
+    assert obj["multiplicity"] == 2 and obj["peel"]["factor"] == 2
+    assert {r["count"] for r in obj["methods"]["numeric"]["perturbation"]["runs"]} == {1}
+    assert "on the core of the Henneberg peel, 1 solution near X (x 2 for the whole)" in \
+        out.read_text()
 
 
 def test_json_and_text_show_the_peel(capsys):
