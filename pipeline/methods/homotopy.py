@@ -30,6 +30,12 @@ Perturbation count (:func:`perturbation_count`)
     removes genuine other solutions that happen to lie within ``R(eps)`` (their distance
     does not depend on eps).  The count must be the same for all seeds, else ``unstable``.
 
+    *Endpoint check.*  A finite endpoint is counted only if it solves the perturbed system:
+    its scaled residual ``max_j |p_j(z)| / s_j`` is at most ``eps / 100``
+    (:func:`endpoint_tolerance`: it then solves a perturbation of the same size exactly).  A rejected endpoint within
+    ``R(eps)`` of X counts as a failed path near X (the count is then ``paths-failed``, not
+    decided); one farther away is only reported.
+
     *Choice of eps.*  Default ``(1e-6, 1e-8, 1e-10)``.  Inside a cluster of radius r the
     roots are computed to relative accuracy about ``u / (mu eps)`` (u = 1.1e-16), so double
     precision resolves clusters down to eps ~ 1e-12; eps must also exceed ``1e3 * accuracy``
@@ -234,7 +240,9 @@ class PerturbationRun:
     """One perturbed solve.  ``count`` is the count chosen for the seed (None if none);
     ``candidates`` the cluster sizes with a gap at this eps; ``radius`` = ``d_count``,
     ``next_distance`` = ``d_(count+1)`` (relative to rx; inf if no further finite endpoint);
-    ``failed_near``: failed paths whose last point lies within R(eps)."""
+    ``failed_near``: failed paths whose last point lies within R(eps), endpoints that fail the
+    endpoint check (:func:`endpoint_residuals`) included; ``rejected``: finite endpoints
+    that fail the endpoint check, near X or not (they are not counted)."""
 
     eps: float
     seed: int
@@ -248,11 +256,13 @@ class PerturbationRun:
     failed: int
     failed_near: int
     seconds: float
+    rejected: int = 0
 
     def line(self) -> str:
         return (f"eps={self.eps:.0e} seed={self.seed}: count {_fmt(self.count)}, radius "
                 f"{_fmt(self.radius)}, next {_fmt(self.next_distance)}, candidates "
-                f"{list(self.candidates)}; {self.paths} paths: {self.finite} finite, "
+                f"{list(self.candidates)}; {self.paths} paths: {self.finite} finite "
+                f"({self.rejected} rejected by the endpoint check), "
                 f"{self.infinity} at infinity, {self.failed} failed ({self.failed_near} near X);"
                 f" {self.seconds:.2f} s")
 
@@ -420,7 +430,7 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
             nxt = None if k is None else (float(d[k]) if k < len(d) else math.inf)
             result.runs.append(PerturbationRun(eps, seed, k, run.candidates, radius, nxt,
                                                run.paths, run.finite, run.infinity, run.failed,
-                                               run.failed_near, run.seconds))
+                                               run.failed_near, run.seconds, run.rejected))
         if not usable:
             status = "no-gap"
         elif chosen is None:
@@ -444,11 +454,15 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
         return done("unstable", f"counts differ between seeds: {per_seed}")
     result.count = counts.pop()
     if any(run.failed_near for run in result.runs):
-        return done("paths-failed", "some failed paths ended within R(eps) of X: the count "
-                    "may be too low")
+        return done("paths-failed", "some failed paths, or endpoints that fail the endpoint "
+                    "check, ended within R(eps) of X: the count may be too low")
     failed_total = sum(run.failed for run in result.runs)
     if failed_total:
         ev.append(f"{failed_total} paths failed away from X (they do not affect the count)")
+    rejected = sum(run.rejected for run in result.runs)
+    ev.append(f"endpoint check: every counted endpoint solves its perturbed system with scaled "
+              f"residual max_j |p_j(z)|/s_j <= eps/100; {rejected} endpoint(s) away from X "
+              "failed it")
     if result.count == 0:
         ev.append("no endpoint converges to X: X is not an isolated solution of the system")
     return done("ok")
@@ -471,13 +485,47 @@ def _perturbed_run(fs: FloatSystem, eps: float, seed: int, scales: np.ndarray, u
     r = phc.solve(polys, m, timeout=_left(deadline), seed=seed, tasks=tasks, method=method)
     cap = min(0.5, 2 * eps ** (1 / mu_max))
     kinds = r.kinds(rx)
-    d = np.sort([np.linalg.norm(e.z - fs.point) / rx for e in r.finite(rx)])
+    finite = r.finite(rx)
+    distances = np.array([np.linalg.norm(e.z - fs.point) / rx for e in finite])
+    residuals = endpoint_residuals(polys, m, [e.z for e in finite], scales)
+    good = residuals <= endpoint_tolerance(eps)
+    d = np.sort(distances[good])
     failed_near = sum(1 for e in r.endpoints if e.kind(rx) == "failed" and (
         not np.all(np.isfinite(e.z)) or np.linalg.norm(e.z - fs.point) / rx <= cap))
+    failed_near += int(np.sum(~good & (distances <= cap)))
     run = PerturbationRun(eps, seed, None, tuple(_candidates(d, cap, gap)), None, None,
                           r.paths, kinds["finite"], kinds["infinity"], kinds["failed"],
-                          failed_near, r.seconds)
+                          failed_near, r.seconds, int(np.sum(~good)))
     return d, run, r.version
+
+
+def endpoint_tolerance(eps: float) -> float:
+    """The largest scaled residual of an endpoint that is counted: ``eps / 100``.  An endpoint
+    with ``|p_j(z)| <= eps s_j / 100`` for every j is an exact root of the system whose
+    constants differ from the perturbed ones by at most ``eps s_j / 100``: of the perturbation
+    with ``u_j`` moved by at most 2 % (``|u_j| >= 1/2``), so counting it keeps the count that of
+    a perturbation of size eps.  A refined endpoint has a residual near ``u s_j`` (u the unit
+    roundoff), orders of magnitude below."""
+    return eps / 100
+
+
+def endpoint_residuals(polys: Sequence[FloatPoly], m: int, points: Sequence[np.ndarray],
+                       scales: np.ndarray) -> np.ndarray:
+    """``max_j |p_j(z)| / s_j`` for each point z: the residual of the system ``polys`` scaled
+    by the equation scales ``s_j`` (:func:`equation_scales`, module docstring).
+
+    >>> p = [{(2,): 1 + 0j, (0,): -1 + 0j}]          # z^2 - 1
+    >>> [float(e) for e in endpoint_residuals(p, 1, [np.array([1.0 + 0j]),
+    ...                                               np.array([1.5 + 0j])], np.array([2.0]))]
+    [0.0, 0.625]
+    """
+    if not points:
+        return np.zeros(0)
+    z = np.array(points, dtype=complex).reshape(len(points), m)
+    out = np.zeros(len(points))
+    for p, sj in zip(polys, scales):
+        out = np.maximum(out, np.abs(_Compiled(p, m).value(z)) / max(float(sj), 1e-300))
+    return out
 
 
 # --------------------------------------------------------------------------- (b), (c) slices

@@ -279,3 +279,33 @@ def test_a_neighbouring_cluster_is_not_added(monkeypatch):
         return list(np.linspace(0.3, 1.0, 12) * eps ** 0.5) + y + [1.0, 1.5]
     r = perturbation_count(_fake_runs(monkeypatch, d))
     assert (r.status, r.count) == ("ok", 12), r.evidence
+
+
+def _fake_solve(monkeypatch, extra):
+    """phc.solve that returns the true endpoints of the perturbed {x^2, y} (x = +-sqrt(-c),
+    y = -c') plus ``extra(eps_point)`` endpoints that solve nothing."""
+    real_solve = phc.solve
+
+    def solve(polys, m, **kwargs):
+        r = real_solve(polys, m, **kwargs)
+        fake = [phc.Endpoint(np.array(z, dtype=complex), 1 + 0j, 1e-16, 0.5, 1e-16, 1)
+                for z in extra]
+        return phc.PhcResult(r.endpoints + tuple(fake), r.paths, r.seconds, r.wall_seconds,
+                             r.version, r.seed, r.gamma, r.method)
+    monkeypatch.setattr(phc, "solve", solve)
+
+
+def test_an_endpoint_that_solves_nothing_near_x_is_not_counted(monkeypatch):
+    # {x^2, y}: multiplicity 2 at the origin (basis 1, x).  A bogus endpoint at distance 1e-6
+    # would join the cluster; the endpoint check rejects it and the count is not decided.
+    _fake_solve(monkeypatch, [[1e-6, 0]])
+    r = perturbation_count(system([{(2, 0): 1, (0, 0): 0}, {(0, 1): 1}], [0, 0]))
+    assert r.status == "paths-failed" and r.count == 2, (r.status, r.evidence)
+    assert all(run.rejected == 1 for run in r.runs)
+
+
+def test_an_endpoint_that_solves_nothing_far_away_is_only_reported(monkeypatch):
+    _fake_solve(monkeypatch, [[5, 5]])
+    r = perturbation_count(system([{(2, 0): 1, (0, 0): 0}, {(0, 1): 1}], [0, 0]))
+    assert r.status == "ok" and r.count == 2
+    assert "6 endpoint(s) away from X failed it" in r.evidence[-1]
