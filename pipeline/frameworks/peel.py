@@ -133,11 +133,8 @@ def _blocked(fw: Framework) -> set[str]:
     blocked = set(fw.pinned or ())
     for weights in fw.derived.values():
         blocked.update(weights)
-    for _, tree in fw.equations:
+    for _, tree in fw.equations:  # a derived point's joints are blocked already (above)
         blocked.update(name.partition("_")[2] for name in names_in(tree))
-    for d, weights in fw.derived.items():  # an equation on a derived point uses its joints
-        if d in blocked:
-            blocked.update(weights)
     return blocked
 
 
@@ -155,8 +152,7 @@ def henneberg_peel(fw: Framework) -> Peel:
         for end in bar:
             bars_at[end].append(bar)
     alive = set(fw.points)
-    free = [p for p in fw.points if p not in set(fw.pinned or ())]
-    free_left = len(free)
+    free_left = sum(p not in (fw.pinned or ()) for p in fw.points)
     peeled: list[PeeledPoint] = []
     todo = [p for p in reversed(list(fw.points)) if p not in blocked]
     while todo:
