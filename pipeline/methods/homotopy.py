@@ -201,9 +201,7 @@ def point_scale(fs: FloatSystem) -> float:
 
 def relative_residual(fs: FloatSystem) -> float:
     """``max_j |f_j(X)| / s_j``."""
-    s = equation_scales(fs)
-    vals = [abs(_Compiled(p, fs.m).value(fs.point[None, :])[0]) for p in fs.polys]
-    return max((v / sj for v, sj in zip(vals, s) if sj > 0), default=0.0)
+    return float(scaled_residuals(fs.polys, fs.m, [fs.point], equation_scales(fs))[0])
 
 
 def _fmt(x: float | None) -> str:
@@ -241,7 +239,7 @@ class PerturbationRun:
     ``candidates`` the cluster sizes with a gap at this eps; ``radius`` = ``d_count``,
     ``next_distance`` = ``d_(count+1)`` (relative to rx; inf if no further finite endpoint);
     ``failed_near``: failed paths whose last point lies within R(eps), endpoints that fail the
-    endpoint check (:func:`endpoint_residuals`) included; ``rejected``: finite endpoints
+    endpoint check (:func:`scaled_residuals`) included; ``rejected``: finite endpoints
     that fail the endpoint check, near X or not (they are not counted)."""
 
     eps: float
@@ -487,7 +485,7 @@ def _perturbed_run(fs: FloatSystem, eps: float, seed: int, scales: np.ndarray, u
     kinds = r.kinds(rx)
     finite = r.finite(rx)
     distances = np.array([np.linalg.norm(e.z - fs.point) / rx for e in finite])
-    residuals = endpoint_residuals(polys, m, [e.z for e in finite], scales)
+    residuals = scaled_residuals(polys, m, [e.z for e in finite], scales)
     good = residuals <= endpoint_tolerance(eps)
     d = np.sort(distances[good])
     failed_near = sum(1 for e in r.endpoints if e.kind(rx) == "failed" and (
@@ -509,14 +507,15 @@ def endpoint_tolerance(eps: float) -> float:
     return eps / 100
 
 
-def endpoint_residuals(polys: Sequence[FloatPoly], m: int, points: Sequence[np.ndarray],
-                       scales: np.ndarray) -> np.ndarray:
+def scaled_residuals(polys: Sequence[FloatPoly], m: int, points: Sequence[np.ndarray],
+                     scales: np.ndarray) -> np.ndarray:
     """``max_j |p_j(z)| / s_j`` for each point z: the residual of the system ``polys`` scaled
-    by the equation scales ``s_j`` (:func:`equation_scales`, module docstring).
+    by the equation scales ``s_j`` (:func:`equation_scales`, module docstring); at X, of the
+    unperturbed system, it is :func:`relative_residual`; at endpoints, the endpoint check.
 
     >>> p = [{(2,): 1 + 0j, (0,): -1 + 0j}]          # z^2 - 1
-    >>> [float(e) for e in endpoint_residuals(p, 1, [np.array([1.0 + 0j]),
-    ...                                               np.array([1.5 + 0j])], np.array([2.0]))]
+    >>> [float(e) for e in scaled_residuals(p, 1, [np.array([1.0 + 0j]),
+    ...                                             np.array([1.5 + 0j])], np.array([2.0]))]
     [0.0, 0.625]
     """
     if not points:
