@@ -55,8 +55,9 @@ import os
 import random
 import sys
 import time
-from fractions import Fraction
 from pathlib import Path
+
+import numpy as np
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
@@ -64,6 +65,7 @@ sys.path.insert(0, str(REPO))
 from pipeline.api import from_dict, polynomial_system  # noqa: E402
 from pipeline.frameworks.families import collinear_chain, nested_flat_triangles, random_henneberg  # noqa: E402
 from pipeline.reports.text import table  # noqa: E402
+from pipeline.systems.floatsystem import evaluate, float_system  # noqa: E402
 
 
 def _quiet_phcpy():
@@ -106,21 +108,6 @@ def _track(trackers, dim: int, target: list[str], start: list[str], sols: list[s
     return load_standard_solutions()
 
 
-def evaluate(system, z: list[complex]) -> list[complex]:
-    """The equations at z (rational coefficients: exponent 0 of the field generator)."""
-    out = []
-    for eq in system.equations:
-        v = 0j
-        for e, c in eq.terms.items():
-            term = complex(float(c))
-            for zi, k in zip(z, e[1:]):
-                if k:
-                    term *= zi ** k
-            v += term
-        out.append(v)
-    return out
-
-
 def shifted(texts: list[str], p: list[complex]) -> list[str]:
     """``f_j - p_j = 0`` as phcpy strings."""
     return [f"{t} - ({c.real:.17e} + {c.imag:.17e}*i);" for t, c in zip(texts, p)]
@@ -132,7 +119,8 @@ def fibre_count(system, delta: float, stable: int, seed: int, solutions, tracker
     rnd = random.Random(seed)
     names = system.unknown_names()
     texts = system.equation_texts()
-    x = [complex(float(Fraction(t))) for t in system.point_texts()]  # rational X only
+    fs = float_system(system)
+    x = list(fs.point)
     m = len(names)
 
     def unit(k: int) -> list[complex]:
@@ -160,7 +148,7 @@ def fibre_count(system, delta: float, stable: int, seed: int, solutions, tracker
 
     start_time = time.perf_counter()
     z0 = [xi + 1e-3 * di for xi, di in zip(x, unit(m))]
-    p0 = evaluate(system, z0)
+    p0 = [evaluate(p, np.array(z0)) for p in fs.polys]
     p_star = [delta * c for c in unit(m)]
     fibre = track([z0], p0, p_star)
     paths = 1
