@@ -31,6 +31,11 @@ Methods:
     PHCpack drops the diverging paths, so ``paths`` is ``None`` and endpoints at infinity are
     not reported.
 
+``track`` (:func:`track`)
+    no start system of its own: given points are tracked through a chain of parameter
+    homotopies between systems that differ in their constants (the local fibre count of
+    :mod:`pipeline.methods.local_fibre`), in affine coordinates.
+
 Every path of the first two has its endpoint returned (finite, at infinity, failed) with one
 fixed ``gamma`` derived from the seed.
 
@@ -236,6 +241,56 @@ def solve(polys: Sequence[FloatPoly], m: int, *, timeout: float = 60.0, seed: in
         raise CasScriptError(NAME, f"malformed result ({exc})", out.stdout) from None
     return PhcResult(endpoints, data["paths"], data["seconds"], out.seconds,
                      out.one("version"), int(seed), gamma, method, data.get("root_counts", ""))
+
+
+def track(systems: Sequence[Sequence[FloatPoly]], m: int, start: Sequence[np.ndarray],
+          gammas: Sequence[complex], *, timeout: float = 60.0, seed: int = 1,
+          tasks: int = 0, _module: str = "phcpy") -> PhcResult:
+    """Track the points ``start`` (solutions of ``systems[0]``) through the chain of
+    parameter homotopies ``systems[0] -> systems[1] -> ... -> systems[-1]``, segment k being
+    PHCpack's ``gamma_k (1 - t)^2 G + t^2 F`` (``G = systems[k]``, ``F = systems[k + 1]``),
+    in affine coordinates, in a subprocess like :func:`solve`.
+
+    The endpoints are those on the last system, one per start point, in order; a path that
+    stopped before ``t = 1`` on any segment is ``failed`` (its point was tracked on from
+    where it stopped).  ``paths`` counts the tracked segments of all points.  Every system
+    must be square in ``m`` unknowns, each of which occurs in it.
+    """
+    if len(systems) < 2 or len(gammas) != len(systems) - 1:
+        raise ValueError("track needs at least two systems and one gamma per segment")
+    for polys in systems:
+        if len(polys) != m:
+            raise ValueError(f"PHCpack needs square systems: {len(polys)} equations, "
+                             f"{m} unknowns")
+        used = {k for p in polys for e, c in p.items() if c != 0
+                for k, d in enumerate(e) if d > 0}
+        if len(used) != m:
+            raise ValueError("every unknown must occur in every system of the chain")
+    names = [f"z{k + 1}" for k in range(m)]
+    job = {"names": names, "method": "track", "seed": int(seed), "tasks": int(tasks),
+           "systems": [[phc_polynomial(p, m) for p in polys] for polys in systems],
+           "gammas": [[complex(g).real, complex(g).imag] for g in gammas],
+           "start": [[[complex(c).real, complex(c).imag] for c in z] for z in start],
+           "module": _module}
+    out = run_script(NAME, [sys.executable, "-m", "pipeline.backends.phc_worker"],
+                     json.dumps(job), ".json", timeout)
+    if "notinstalled" in out.tags:
+        raise CasNotFound(NAME, "phcpy cannot be imported (install python3-phcpy, "
+                          "scripts/setup.sh): " + out.one("notinstalled"), out.stdout)
+    try:
+        data = json.loads(out.one("result"))
+        stops = [bool(k) for k in data["stopped"]]
+        ends = [_endpoint(e, False, True) for e in data["endpoints"]]
+    except (KeyError, TypeError, ValueError) as exc:
+        raise CasCrash(NAME, f"no readable result ({exc})", out.stdout) from None
+    if len(ends) != len(start) or len(stops) != len(start):
+        raise CasScriptError(NAME, f"{len(ends)} endpoints for {len(start)} start points",
+                             out.stdout)
+    # a path that stopped on an earlier segment is failed even if a later one reached t = 1
+    ends = [Endpoint(e.z, complex(0.0), e.err, e.rco, e.res, e.phc_multiplicity)
+            if stopped else e for e, stopped in zip(ends, stops)]
+    return PhcResult(tuple(ends), data["paths"], data["seconds"], out.seconds,
+                     out.one("version"), int(seed), complex(gammas[0]), "track", "")
 
 
 def _endpoint(e: dict, projective: bool, reaches_t: bool) -> Endpoint:

@@ -204,6 +204,15 @@ def relative_residual(fs: FloatSystem) -> float:
     return float(scaled_residuals(fs.polys, fs.m, [fs.point], equation_scales(fs))[0])
 
 
+def total_degree(polys: Sequence[FloatPoly]) -> int:
+    """The Bezout number ``prod_j deg f_j``: the number of paths of the total-degree homotopy.
+
+    >>> total_degree([{(2, 0): 1 + 0j}, {(1, 1): 1 + 0j, (0, 0): -1 + 0j}])
+    4
+    """
+    return math.prod(max((sum(e) for e, c in p.items() if c != 0), default=0) for p in polys)
+
+
 def _fmt(x: float | None) -> str:
     return "-" if x is None else ("inf" if x == math.inf else f"{x:.3g}")
 

@@ -1,0 +1,168 @@
+"""The local fibre count (``numeric`` on systems with too many paths) and phc.track.
+
+Expected values are textbook facts, not outputs of the code:
+
+- A loop of p once around 0 swaps the two roots of ``z^2 = p`` (``z = sqrt(p)`` changes sign
+  along ``p = e^(i theta)``, theta from 0 to 2 pi).
+- Multiplicities at 0 are intersection multiplicities (Fulton, *Algebraic Curves*, 3.3:
+  ``I(x^a, y^b) = ab``, ``I(F, GH) = I(F, G) + I(F, H)``, ``I(F, G) = I(F, G + AF)``):
+  ``{x^2, y + x/2}`` 2; ``{x^2, y^2}`` 4; ``{x^2 + y^3, xy}`` = I(y^3, x) + I(x^2, y) = 5;
+  ``{x^3, y^3}`` 9; ``{x^4 + xy, y^4}`` = I(x, y^4) + I(x^3 + y, x^12) = 16.  They are
+  translated to X = (1, 2), so that coordinates are not tiny numbers.
+- A zero is simple (multiplicity 1) iff the Jacobian there is invertible: the circle
+  ``x^2 + y^2 = 2`` and the line ``x = y`` cross transversally at (1, 1).
+- ``{xy, x^2}`` vanishes on the line ``x = 0``: X is not isolated.
+- Generic Laman frameworks are infinitesimally rigid (multiplicity 1); the ``local`` method
+  (Singular) is the independent check on the same system.
+"""
+
+from __future__ import annotations
+
+import cmath
+
+import numpy as np
+import pytest
+
+from pipeline.api import flexion_order, from_dict, polynomial_system
+from pipeline.backends import phc
+from pipeline.frameworks.families import nested_flat_triangles, random_henneberg
+from pipeline.methods import numeric
+from pipeline.methods.homotopy import taylor, total_degree
+from pipeline.methods.local_fibre import CompiledSystem, local_fibre_count, refine
+from pipeline.systems.floatsystem import FloatSystem, float_system
+from tests.conftest import needs_phcpy, needs_singular
+
+X = (1.0, 2.0)
+
+
+def translated(polys, point=X) -> FloatSystem:
+    """``polys`` (zero at the origin) moved so that their zero is ``point``."""
+    moved = tuple({e: c for e, c in taylor({e: complex(c) for e, c in p.items()},
+                                           -np.array(point, dtype=complex)).items() if c != 0}
+                  for p in polys)
+    return FloatSystem(moved, np.array(point, dtype=complex), (True,) * len(moved), 1e-15)
+
+
+SINGULAR = {
+    "x^2, y + x/2": ([{(2, 0): 1}, {(0, 1): 1, (1, 0): 0.5}], 2),
+    "x^2, y^2": ([{(2, 0): 1}, {(0, 2): 1}], 4),
+    "x^2 + y^3, xy": ([{(2, 0): 1, (0, 3): 1}, {(1, 1): 1}], 5),
+    "x^3, y^3": ([{(3, 0): 1}, {(0, 3): 1}], 9),
+    "x^4 + xy, y^4": ([{(4, 0): 1, (1, 1): 1}, {(0, 4): 1}], 16),
+}
+
+
+def test_compiled_system_matches_direct_evaluation():
+    polys = [{(2, 1, 0): 3 - 1j, (0, 0, 3): 2, (0, 0, 0): -1}, {(1, 1, 1): 1j, (0, 2, 0): 0.5},
+             {(1, 0, 0): 1, (0, 1, 0): 1, (0, 0, 1): 1}]
+    z = np.array([0.3 + 0.2j, -1.1, 0.7j])
+    s = CompiledSystem(polys, 3)
+    x, y, w = z
+    assert np.allclose(s.values(z), [(3 - 1j) * x * x * y + 2 * w ** 3 - 1, 1j * x * y * w
+                                     + 0.5 * y * y, x + y + w])
+    jac = [[2 * (3 - 1j) * x * y, (3 - 1j) * x * x, 6 * w * w],
+           [1j * y * w, 1j * x * w + y, 1j * x * y], [1, 1, 1]]
+    assert np.allclose(s.jacobian(z), jac)
+
+
+def test_refine_converges_to_the_root():
+    s = CompiledSystem([{(2, 0): 1, (0, 0): -2}, {(1, 0): 1, (0, 1): -1}], 2)
+    r = refine(s, np.array([1.5 + 0.1j, 1.3 + 0j]), np.zeros(2), np.ones(2))
+    assert np.allclose(r.z, [2 ** 0.5, 2 ** 0.5], atol=1e-15) and r.residual < 1e-15
+
+
+def test_total_degree():
+    assert total_degree([{(2, 0): 1}, {(1, 1): 1, (0, 0): -1}, {(0, 3): 1}]) == 12
+
+
+@needs_phcpy
+def test_track_a_loop_around_zero_swaps_the_square_roots():
+    def system(p):
+        return [{(2, 0): 1 + 0j, (0, 0): -p}, {(0, 1): 1 + 0j, (0, 0): -0.5}]
+    chain = [system(cmath.exp(1j * k * cmath.pi / 2)) for k in range(5)]
+    r = phc.track(chain, 2, [np.array([1 + 0j, 0.5])], [cmath.exp(0.3j)] * 4, timeout=30)
+    assert r.paths == 4 and [e.kind() for e in r.endpoints] == ["finite"]
+    assert np.allclose(r.endpoints[0].z, [-1, 0.5], atol=1e-10)
+    # the same start tracked there and straight back, with the same gamma, stays put
+    back = phc.track([chain[0], chain[1], chain[0]], 2, [np.array([1 + 0j, 0.5])],
+                     [cmath.exp(0.3j)] * 2, timeout=30)
+    assert np.allclose(back.endpoints[0].z, [1, 0.5], atol=1e-10)
+
+
+def test_track_refuses_bad_chains():
+    with pytest.raises(ValueError, match="square"):
+        phc.track([[{(1,): 1}], [{(1,): 1}, {(1,): 2}]], 1, [np.zeros(1)], [1j])
+    with pytest.raises(ValueError, match="one gamma per segment"):
+        phc.track([[{(1,): 1}], [{(1,): 1}]], 1, [np.zeros(1)], [])
+
+
+@needs_phcpy
+def test_simple_zero_is_certified():
+    circle = {(2, 0): 1 + 0j, (0, 2): 1 + 0j, (0, 0): -2 + 0j}
+    line = {(1, 0): 1 + 0j, (0, 1): -1 + 0j}
+    fs = FloatSystem((circle, line), np.array([1 + 0j, 1 + 0j]), (True, True), 1e-15)
+    r = local_fibre_count(fs, 60)
+    assert r.status == "ok" and r.count == 1 and len(r.runs) == 2
+    assert all(run.status == "simple" and all(abs(q - 1) < 1e-3 for q in run.exponents)
+               for run in r.runs)
+
+
+@needs_phcpy
+@pytest.mark.parametrize("name", SINGULAR)
+def test_singular_zero_gives_a_true_lower_bound_and_no_count(name):
+    polys, mu = SINGULAR[name]
+    r = local_fibre_count(translated(polys), 60)
+    assert r.status == "not-decided" and r.count is None
+    assert 2 <= r.lower_bound <= mu, (name, r.lower_bound, r.evidence)
+    assert "lower bound" in r.message and r.runs[0].status == "singular"
+
+
+@needs_phcpy
+def test_lower_bounds_reach_mu_where_every_point_is_found():
+    # measured: loops and new starts find every point of these fibres (not of {x^2 + y^3, xy})
+    for name in ("x^2, y + x/2", "x^2, y^2", "x^3, y^3"):
+        polys, mu = SINGULAR[name]
+        assert local_fibre_count(translated(polys), 60).lower_bound == mu, name
+
+
+@needs_phcpy
+def test_non_isolated_zero_is_never_counted():
+    r = local_fibre_count(translated([{(1, 1): 1}, {(2, 0): 1}]), 60)
+    assert r.status == "not-decided" and r.count is None
+
+
+def test_non_square_system_is_refused():
+    fs = FloatSystem(({(1, 0): 1 + 0j},), np.zeros(2, dtype=complex), (True,), 1e-15)
+    assert local_fibre_count(fs, 5).status == "bad-input"
+
+
+@needs_phcpy
+def test_time_limit_is_kept():
+    r = local_fibre_count(translated(SINGULAR["x^3, y^3"][0]), 0.01)
+    assert r.status == "timeout" and r.count is None
+
+
+@needs_phcpy
+@needs_singular
+def test_numeric_takes_the_local_fibre_count_on_a_large_laman_framework():
+    # 8 points, nothing peels; 13 bars and 3 slice equations: 2^13 = 8192 paths per solve
+    model = from_dict(random_henneberg(8, 2, 8, size=50, edge_split=0.5), "laman 8")
+    assert total_degree(float_system(polynomial_system(model)).polys) > numeric.MAX_COUNT_PATHS
+    result = flexion_order(model, methods=("numeric", "local"), timeout=120, peel=False)
+    by = {m.method: m for m in result.methods}
+    assert by["local"].multiplicity == 1
+    assert by["numeric"].status == "ok" and by["numeric"].multiplicity == 1
+    assert any("local fibre count" in e for e in by["numeric"].evidence)
+
+
+@needs_phcpy
+def test_numeric_on_a_singular_point_says_not_decided_with_the_bound(monkeypatch):
+    # nested flat triangles of depth 2: multiplicity 2^2 = 4 (pipeline.frameworks.families:
+    # two levels of touching circles)
+    monkeypatch.setattr(numeric, "MAX_COUNT_PATHS", 4)
+    system = polynomial_system(from_dict(nested_flat_triangles(2), "nested 2"))
+    r = numeric.numeric_method(system, 60)
+    assert r.status == "not-decided" and r.multiplicity is None
+    assert "multiplicity at least" in r.message and "lower bound only" in r.message
+    bound = int(r.message.split("multiplicity at least ")[1].split()[0])
+    assert 2 <= bound <= 4
