@@ -5,7 +5,8 @@ of the same job beside them.
 
 Run by hand::
 
-    .venv/bin/python benchmarks/bench_families.py [--methods local,dual] [--timeout S]
+    .venv/bin/python benchmarks/bench_families.py [--methods local,dual] [--whole local]
+                                                  [--timeout S]
                                                   [--families laman,nested,chain,3d]
 
 Cases (``pipeline.frameworks.families``; fixed seeds, so every run measures the same
@@ -21,7 +22,8 @@ frameworks):
 Columns: ``peel`` (points removed / factor); each method's answer (multiplicity, ``inf``, or
 why it has none) and its time in this process (``pipeline.api.flexion_order``, reading and
 building included, interpreter start-up excluded: ``bench_startup.py`` measures that);
-``local whole`` the same without the peel; ``raw core`` and ``raw whole`` a hand-written
+``M whole`` the same without the peel, for each method M of ``--whole`` (default
+``local``); ``raw core`` and ``raw whole`` a hand-written
 Singular script (X to the origin, ordering ``ds``, ``vdim(std(I))``, as in
 ``bench_order.py``) on the core's system and on the whole system, timed from start to end of
 the Singular process.  Every method and raw run has the limit ``--timeout`` (default 30 s).
@@ -94,10 +96,13 @@ def raw_cell(system: Any) -> tuple[str, Any]:
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--methods", default="local,dual")
+    ap.add_argument("--whole", default="local",
+                    help="methods also run on the whole system (--no-peel)")
     ap.add_argument("--timeout", type=float, default=30.0)
     ap.add_argument("--families", default=",".join(FAMILIES))
     args = ap.parse_args(argv)
     methods = args.methods.split(",")
+    whole = [m for m in args.whole.split(",") if m]
     bench_order.CAS_TIMEOUT = args.timeout
     rows, problems = [], []
     for label, data, expected in cases(tuple(args.families.split(","))):
@@ -109,8 +114,9 @@ def main(argv: list[str] | None = None) -> int:
         for method in methods:
             cell, answers[method] = method_cell(fw, method, args.timeout, True)
             row.append(cell)
-        cell, answers["local whole"] = method_cell(fw, "local", args.timeout, False)
-        row.append(cell)
+        for method in whole:
+            cell, answers[f"{method} whole"] = method_cell(fw, method, args.timeout, False)
+            row.append(cell)
         core_raw, core_answer = raw_cell(framework_system(peel.core))
         row.append(core_raw)
         whole_raw, answers["raw whole"] = raw_cell(framework_system(fw))
@@ -126,7 +132,7 @@ def main(argv: list[str] | None = None) -> int:
         rows.append(row)
         print(f"  {label} done", file=sys.stderr, flush=True)
     head = (["case", "points", "peel (removed / factor)", "expected"] + methods
-            + ["local whole", "raw core", "raw whole"])
+            + [f"{m} whole" for m in whole] + ["raw core", "raw whole"])
     print(table(rows, head))
     print("\n".join(problems) if problems else "every answer agrees (and with the expected value)")
     return 0

@@ -26,9 +26,12 @@ X shrinks *exactly linearly* proves (numerically) that X is a simple zero: mu = 
 
 Algorithm (one run per seed):
 
-1. *Start.*  ``z0 = X + r0 rx v`` (v a random complex unit vector, ``r0 = 1e-3``) solves
-   ``F(z) = F(z0)``; track it to ``F(z) = p*`` (``|p*| ~ delta = 1e-8``), then to ``p*/100``
-   and ``p*/10^4``.  Every endpoint is refined and checked (below).
+1. *Start.*  ``z0 = X + r0 c v`` (v a random complex unit vector, ``r0 = 1e-3``, ``c`` the
+   largest absolute coordinate of X, at least 1: :func:`coordinate_scale`) solves
+   ``F(z) = F(z0)``; track it to ``F(z) = 100 p*``, then to ``p*`` (``|p*| ~ delta = 1e-8``)
+   and to ``p*/100``.  Every endpoint is refined and checked (below).  (Not smaller: at
+   ``delta / 10^4`` the Newton steps of a point of a moderately conditioned system, about
+   ``u cond(J) |X|``, exceed 1e-3 of its distance to X.)
 2. *Simple point.*  If the distance ``d`` to X shrinks with exponent
    ``q = log(d'/d) / log(1/100)`` within ``0.01`` of 1 on both steps, the count is 1.  (A
    singular zero passes only if ``1 - 1/mu >= 0.99``, mu >= 100, and only by accident of
@@ -37,7 +40,7 @@ Algorithm (one run per seed):
 3. *Singular point: a lower bound.*  Otherwise X is singular and mu >= 2.  Monodromy loops
    ``p* -> p' -> p'' -> p*`` (p', p'' random of the same size, one of them with components
    shrunk by random factors down to 1e-3) through every known point, alternating with new
-   starts ``z1`` at random distances ``10^U(log delta, log 0.3) rx`` tracked from ``F(z1)``
+   starts ``z1`` at random distances ``10^U(log delta, log 0.3) c`` tracked from ``F(z1)``
    to p*, add the endpoints that are new points of the fibre *moving towards X* (tracked to
    p*/100 their distance shrinks with exponent >= 0.005; a point of another sheet of F has
    q ~ 0), until 10 moves in a row add nothing or 60 moves are made.  The k points found
@@ -47,13 +50,16 @@ Algorithm (one run per seed):
    ``|p|^(1/3)``; measured, 60 moves find the first 2 only).
 
 Refinement and the endpoint check: every endpoint is refined by Newton's method on
-``F(z) = p`` (numpy, at most 8 steps) and kept only if its scaled residual
-``max_j |f_j(z) - p_j| / s_j`` is at most ``delta / 100`` (the perturbation count's
-:func:`~pipeline.methods.homotopy.endpoint_tolerance`) and its last Newton step is at most
-``1e-6`` of its distance to X (or ``1e-14 rx``, the rounding level): inside a cluster the
-points are computed to a relative accuracy of about ``u / delta`` = 1e-8.  Two refined points
-are the same if they differ by at most ``1e3`` times the larger last step plus
-``1e-13 rx``.
+``F(z) = p`` (numpy, at most 8 steps, stopped when a step no longer shrinks) and kept only if
+its scaled residual ``max_j |f_j(z) - p_j| / s_j`` is at most ``|p| / 100`` in units of
+delta (the perturbation count's :func:`~pipeline.methods.homotopy.endpoint_tolerance`,
+scaled with p) and its last Newton step, an estimate of its error, is at most ``1e-3`` of
+its distance to X (or ``1e-14 rx``, the rounding level).  Why 1e-3: the error of a refined
+point is about ``u cond(J) |X|`` (u = 1.1e-16), and measured on a random 3-D framework of
+20 points (60 unknowns) it reaches 5e-4 of the distance at ``delta / 100``; an error of 1e-3
+of d changes an exponent q by at most ``2e-3 / log(100)`` = 4e-4, a twentieth of the
+simple-point tolerance.  Two refined points are the same if they differ by at most 10 times
+the larger last step plus ``1e-13 rx``.
 
 The seeds must agree.  The count says nothing about a positive-dimensional component: there
 the fibre does not shrink to X linearly (J is singular on a curve), so the answer is
@@ -85,7 +91,7 @@ MAX_POINTS = 256
 SEED_RADIUS = 0.3
 LOCAL_EXPONENT = 0.005
 NEWTON_STEPS = 8
-STEP_TOLERANCE = 1e-4
+STEP_TOLERANCE = 1e-3
 ROUNDING_STEP = 1e-14
 SAME_POINT = 10.0
 
@@ -242,6 +248,13 @@ def _shifted(polys: Sequence[FloatPoly], m: int, p: np.ndarray) -> list[FloatPol
     return out
 
 
+def coordinate_scale(fs: FloatSystem) -> float:
+    """``max(1, max_i |X_i|)``: the size of one coordinate of X.  The start points are placed
+    at distances relative to it, not to ``rx = max(1, |X|_2)``, which grows with the number
+    of unknowns (a point 1e-4 rx from X is far from it in a 60-point framework)."""
+    return max(1.0, float(np.max(np.abs(fs.point), initial=0.0)))
+
+
 def _exponent(d: float, d_small: float) -> float:
     """``q`` with ``d_small / d = (1 / SHRINK)^q``."""
     if d <= 0 or d_small <= 0:
@@ -349,8 +362,9 @@ def local_fibre_count(fs: FloatSystem, timeout: float = 60.0, *, delta: float = 
                     f"{fs.accuracy:.1g}")
     ev.append(f"fibre of F(z) = p near X, p_j = delta s_j u_j on {sum(fs.perturbable)} of "
               f"{len(fs.polys)} equations, delta = {delta:.0e}, u_j random complex with "
-              f"1/2 <= |u_j| <= 1, tracked from z0 at {START_DISTANCE:g} rx from X, then to "
-              f"p/{SHRINK:g} and p/{SHRINK ** 2:g}; simple zero if the distance shrinks with "
+              f"1/2 <= |u_j| <= 1, tracked from z0 at {START_DISTANCE:g} x "
+              f"{coordinate_scale(fs):.3g} (the largest coordinate) from X to "
+              f"{SHRINK:g} p, p and p/{SHRINK:g}; simple zero if the distance shrinks with "
               f"exponent 1 +- {SIMPLE_TOLERANCE:g} both times; endpoint check: scaled "
               f"residual <= {endpoint_tolerance(delta):.0e}, last Newton step <= "
               f"{STEP_TOLERANCE:g} of the distance to X")
@@ -382,7 +396,7 @@ def _fibre_run(fs: FloatSystem, seed: int, delta: float, tasks: int, deadline: f
                ) -> tuple[FibreRun, str]:
     """One seed: steps 1-3 of the module docstring."""
     t0 = time.perf_counter()
-    m, rx = fs.m, point_scale(fs)
+    m = fs.m
     rng = np.random.default_rng(seed)
     scales = equation_scales(fs)
     mask = np.array(fs.perturbable)
@@ -390,7 +404,7 @@ def _fibre_run(fs: FloatSystem, seed: int, delta: float, tasks: int, deadline: f
     track = _Tracker(fs, seed, tasks, deadline, rng)
     p_star = delta * scales * _unit_perturbation(rng, mask, False)
     v = rng.normal(size=m) + 1j * rng.normal(size=m)
-    z0 = fs.point + START_DISTANCE * rx * v / np.linalg.norm(v)
+    z0 = fs.point + START_DISTANCE * coordinate_scale(fs) * v / np.linalg.norm(v)
     counts = {"rejected": 0, "far": 0, "moves": 0, "last_new": 0}
     exponents: list[float] = []
 
@@ -400,19 +414,20 @@ def _fibre_run(fs: FloatSystem, seed: int, delta: float, tasks: int, deadline: f
                         counts["last_new"], track.paths, counts["rejected"], counts["far"],
                         fibre.separation(), time.perf_counter() - t0, message), track.version
 
-    p = p_star
-    point = fibre.accept(track([z0], [fibre.system.values(z0), p_star])[0], p_star)
+    levels = [p_star * SHRINK, p_star, p_star / SHRINK]     # delta x 100, delta, delta / 100
+    point = fibre.accept(track([z0], [fibre.system.values(z0), levels[0]])[0], levels[0], -1)
     for k in (1, 2):      # the second step only while the point still looks simple
-        smaller = point and fibre.accept(track([point.z], [p, p / SHRINK])[0], p / SHRINK, k)
+        smaller = point and fibre.accept(track([point.z], levels[k - 1:k + 1])[0], levels[k],
+                                         k - 1)
         if not smaller:
             counts["rejected"] += 1
             return run("not-decided", "a tracked point failed the endpoint check")
         exponents.append(_exponent(fibre.distance(point), fibre.distance(smaller)))
         if k == 1:
-            fibre.points.append(point)
+            fibre.points.append(smaller)          # the fibre's first point, over p*
         if abs(exponents[-1] - 1) > SIMPLE_TOLERANCE:
             break
-        p, point = p / SHRINK, smaller
+        point = smaller
     if exponents[0] < LOCAL_EXPONENT:
         return run("not-decided", f"the first point does not move towards X (exponent "
                    f"{exponents[0]:.3g}): X may not be isolated, or z0 was not close enough")
@@ -425,7 +440,7 @@ def _fibre_run(fs: FloatSystem, seed: int, delta: float, tasks: int, deadline: f
 def _search(fibre: _Fibre, track: _Tracker, rng: np.random.Generator, scales: np.ndarray,
             mask: np.ndarray, p_star: np.ndarray, delta: float, counts: dict[str, int]) -> None:
     """Step 3: monodromy loops and new starts, adding the new points that move towards X."""
-    fs, rx = fibre.fs, fibre.rx
+    fs = fibre.fs
     quiet = 0
     while quiet < STABLE_MOVES and counts["moves"] < MAX_MOVES \
             and len(fibre.points) <= MAX_POINTS:
@@ -436,7 +451,7 @@ def _search(fibre: _Fibre, track: _Tracker, rng: np.random.Generator, scales: np
         else:
             v = rng.normal(size=fs.m) + 1j * rng.normal(size=fs.m)
             rho = 10.0 ** rng.uniform(math.log10(delta), math.log10(SEED_RADIUS))
-            z1 = fs.point + rho * rx * v / np.linalg.norm(v)
+            z1 = fs.point + rho * coordinate_scale(fs) * v / np.linalg.norm(v)
             ends = track([z1], [fibre.system.values(z1), p_star])
         new: list[RefinedPoint] = []
         for z in ends:

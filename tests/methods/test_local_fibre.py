@@ -166,3 +166,25 @@ def test_numeric_on_a_singular_point_says_not_decided_with_the_bound(monkeypatch
     assert "multiplicity at least" in r.message and "lower bound only" in r.message
     bound = int(r.message.split("multiplicity at least ")[1].split()[0])
     assert 2 <= bound <= 4
+
+
+@needs_phcpy
+@needs_singular
+@pytest.mark.parametrize("n, dimension, seed", [(6, 3, 202)]
+                         + [pytest.param(n, d, s, marks=pytest.mark.slow) for n, d, s in
+                            [(10, 2, 101), (14, 2, 102), (20, 2, 103), (9, 3, 201),
+                             (9, 3, 202), (12, 3, 202)]])
+def test_numeric_never_contradicts_local_on_random_frameworks(n, dimension, seed):
+    # unpeeled whole systems, all with more than 512 paths per solve; seed 202 in 3-D gives
+    # a double point (local: 2), where the count must give no answer and a bound <= 2
+    model = from_dict(random_henneberg(n, dimension, seed, size=50, edge_split=0.5), "random")
+    result = flexion_order(model, methods=("numeric", "local"), timeout=120, peel=False)
+    by = {m.method: m for m in result.methods}
+    mu = by["local"].multiplicity
+    assert mu is not None
+    if by["numeric"].status == "ok":
+        assert by["numeric"].multiplicity == mu == 1
+    else:
+        assert by["numeric"].status == "not-decided" and mu >= 2
+        bound = int(by["numeric"].message.split("multiplicity at least ")[1].split()[0])
+        assert 2 <= bound <= mu
