@@ -1,5 +1,11 @@
 """Study (issue 12, item 1): can a numerical count find only the solutions near X, at a cost
-that grows with the multiplicity instead of the Bezout number?  Not a method of the tool yet.
+that grows with the multiplicity instead of the Bezout number?  Not a method of the tool: what
+became one is :mod:`pipeline.methods.local_fibre` (the ``numeric`` method's route for systems
+with more than 512 paths per solve), which answers only where it can prove the count (a simple
+zero: the tracked point moves exactly linearly towards X) and otherwise gives a lower bound.
+The method does not use this study's stopping rule as a proof, and it refines every point by
+Newton's method and compares points at the scale of their errors instead of this study's
+fixed 1e-8; the cause of the overcount below (chain 8) was not traced.
 
 Idea.  For a square system F with an isolated zero X of multiplicity mu, the map F is, near
 X, a finite branched covering of degree mu of a neighbourhood of 0 (the local degree of a
