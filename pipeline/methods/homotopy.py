@@ -228,7 +228,9 @@ def _slope(xs: Sequence[float], ys: Sequence[float]) -> float | None:
     return float(np.polyfit(lx, ly, 1)[0])
 
 
-def _error_status(e: Exception) -> str:
+def error_status(e: Exception) -> str:
+    """The status word of a failed solve: the back-end error's kind, ``bad-input`` for a
+    ``ValueError`` (a system the back end refuses)."""
     return e.kind if isinstance(e, CasError) else "bad-input"
 
 
@@ -426,7 +428,7 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
                                                         start + timeout, gap, mu_max, tasks,
                                                         method)
             except (CasError, ValueError) as e:
-                return done(_error_status(e), f"eps={eps:.0e} seed={seed}: {e}")
+                return done(error_status(e), f"eps={eps:.0e} seed={seed}: {e}")
             seed_runs.append((eps, d, run))
         usable, common, chosen, p_chosen = _seed_count(seed, seed_runs, ev)
         per_seed[seed] = chosen
@@ -704,7 +706,7 @@ def _run_slices(fs: FloatSystem, ts: Sequence[float], c: np.ndarray, seed: int,
         try:
             r = phc.solve(slicer.system(t), fs.m, timeout=_left(deadline), seed=seed, tasks=tasks)
         except (CasError, ValueError) as e:
-            result.status, result.message = _error_status(e), f"t={t:+.0e}: {e}"
+            result.status, result.message = error_status(e), f"t={t:+.0e}: {e}"
             result.evidence.append(result.message)
             return False
         result.version = r.version

@@ -1,5 +1,6 @@
-r"""Local fibre count: the solutions of a perturbed system near X, without solving the whole
-system (the ``numeric`` method's route for systems whose total degree is too large).
+r"""Local fibre count: whether X is a simple zero, from solutions of a perturbed system near X
+found without solving the whole system (the ``numeric`` method's count on square systems
+with more than 256 paths per solve, :data:`pipeline.methods.numeric.MAX_COUNT_PATHS`).
 
 Definitions (``docs/background.md``, "Local fibre count").  Let ``F`` be a square system with
 an isolated zero X of multiplicity mu.  Near X, ``F`` is a finite branched covering of degree
@@ -8,21 +9,27 @@ solutions near X, and they tend to X as ``p -> 0`` (seed 001: "by a slight pertu
 the system of equations one also obtains 6 solutions in the neighborhood of X"; the
 perturbation count of :mod:`pipeline.methods.homotopy` finds them by solving the whole
 perturbed system).  Here they are found from X's side, by parameter homotopies that track
-only points near X, so the cost grows with the points found, not with the Bezout number.
-The perturbation is that of the perturbation count: ``p_j = delta s_j u_j`` on the
-perturbable equations (``s_j`` the equation scales, ``u_j`` random complex,
-``1/2 <= |u_j| <= 1``), 0 on the slice that removes the trivial motions.
+only points near X, so the cost grows with the points tracked, not with the Bezout number.
+The perturbation ``p_j = delta s_j u_j`` acts on the perturbable equations (``s_j`` the
+equation scales of the perturbation count, ``u_j`` random *complex* with
+``1/2 <= |u_j| <= 1``, where the count uses real ones) and is 0 on the slice that removes the
+trivial motions: p* ranges over the subspace W of such values.
 
 Theorem (the simple-point certificate).  Let ``z(t)`` be a branch of solutions of
 ``F(z) = t p*`` with ``z(t) -> X`` as ``t -> 0``, so ``z(t) - X ~ c t^q`` (Puiseux, ``q > 0``
-rational with denominator at most mu).  If X is a singular zero (the Jacobian J of F at X is
-singular) and p* is not in the image of J, then ``q < 1``, so ``q <= 1 - 1/mu``.  Proof: if
-``q >= 1``, the coefficient of ``t^1`` in ``F(z(t)) = J (z(t) - X) + O(|z(t) - X|^2)`` is
-``J c_1`` (``c_1`` the coefficient of ``t^1`` in ``z(t) - X``), since the quadratic terms are
-``O(t^(2q))``; it must equal p*, which is not in the image of J.  Conversely at a
-nonsingular zero ``z(t) - X = t J^(-1) p* + O(t^2)``, ``q = 1``, and mu = 1.  A random p* is
-outside the image of a singular J with probability 1.  So one fibre point whose distance to
-X shrinks *exactly linearly* proves (numerically) that X is a simple zero: mu = 1.
+rational).  If the Jacobian J of F at X is singular and p* is not in the image of J, then
+``q <= 1/2``.  Proof: write ``z(t) - X`` as a sum of terms ``c_r t^r``, r >= q.  In
+``F(z(t)) = J (z(t) - X) + O(|z(t) - X|^2) = t p*`` the quadratic and higher terms are
+``O(t^(2q))``.  If ``2q > 1`` they do not reach the order ``t^1``, so the coefficient of
+``t^1`` is ``J c_1`` (``c_1 = 0`` if there is no term ``t^1``), and it must equal p*, which is
+not in the image of J.  Conversely at a nonsingular zero ``z(t) - X = t J^(-1) p* + O(t^2)``:
+``q = 1`` and mu = 1.  Genericity: a random p* in W avoids the image of a singular J with
+probability 1, because W does not lie in it: the slice equations are linear with independent
+rows of J, and if W (the values vanishing on them) lay in the image of J, that image would
+also contain the slice directions, so J would be onto.  (Without this hypothesis the
+theorem fails: ``F = (x, y^2)`` with ``y^2`` unperturbed has q = 1 and mu = 2.)  So a point
+whose distance to X shrinks *exactly linearly* shows that X is a simple zero, mu = 1; one
+that shrinks like ``|p|^(1/2)`` or slower is what a singular zero gives.
 
 Algorithm (one run per seed):
 
@@ -30,40 +37,42 @@ Algorithm (one run per seed):
    largest absolute coordinate of X, at least 1: :func:`coordinate_scale`) solves
    ``F(z) = F(z0)``; track it to ``F(z) = 100 p*``, then to ``p*`` (``|p*| ~ delta = 1e-8``)
    and to ``p*/100``.  Every endpoint is refined and checked (below).  (Not smaller: at
-   ``delta / 10^4`` the Newton steps of a point of a moderately conditioned system, about
-   ``u cond(J) |X|``, exceed 1e-3 of its distance to X.)
-2. *Simple point.*  If the distance ``d`` to X shrinks with exponent
-   ``q = log(d'/d) / log(1/100)`` within ``0.01`` of 1 on both steps, the count is 1.  (A
-   singular zero passes only if ``1 - 1/mu >= 0.99``, mu >= 100, and only by accident of
-   the finite steps; the measured q of a simple point differs from 1 by about
-   ``delta cond(J)^2``.)
-3. *Singular point: a lower bound.*  Otherwise X is singular and mu >= 2.  Monodromy loops
-   ``p* -> p' -> p'' -> p*`` (p', p'' random of the same size, one of them with components
-   shrunk by random factors down to 1e-3) through every known point, alternating with new
-   starts ``z1`` at random distances ``10^U(log delta, log 0.3) c`` tracked from ``F(z1)``
-   to p*, add the endpoints that are new points of the fibre *moving towards X* (tracked to
-   p*/100 their distance shrinks with exponent >= 0.005; a point of another sheet of F has
-   q ~ 0), until 10 moves in a row add nothing or 60 moves are made.  The k points found
-   are distinct solutions near X of one perturbed system: mu >= max(2, k).  The count is
-   *not decided*: random loops and starts can miss points that only rare loops reach (the
-   fibre of ``{x^2 + y^3, xy}`` at 0 has 2 points at distance ``|p|^(1/2)`` and 3 at
-   ``|p|^(1/3)``; measured, 60 moves find the first 2 only).
+   ``delta / 10^4`` the rounding error of a point, about ``u cond(J) |X|``, becomes a
+   sizeable part of its distance to X.)
+2. *Simple point.*  The exponent of each step is ``q = log(d'/d) / log(1/100)``, d the
+   distance to X.  If both are within ``0.01`` of 1, the seed says *simple* (at a simple zero
+   q differs from 1 by about ``delta cond(J)^2``; measured 0.9987..1.0007 on generic
+   frameworks of up to 120 unknowns).  If the first is at most ``1/2 + 0.05``, the seed says
+   *not simple* and goes on with step 3; any other value (between 0.55 and 0.99, or above
+   1.01) fits neither a simple nor a singular zero: *not decided*.  Near-singular simple
+   zeros land there or in "not simple": a circle and a line 10^-4 from tangent gave q = 0.48
+   (the other intersection point is 10^-4 away, so at delta = 1e-8 both look like one double
+   point).
+3. *Not simple: the points near X.*  Monodromy loops ``p* -> p' -> p'' -> p*`` (p', p''
+   random of the same size, one of them with components shrunk by random factors down to
+   1e-3) through every known point, alternating with new starts ``z1`` at random distances
+   ``10^U(log delta, log 0.3) c`` tracked from ``F(z1)`` to p*, add the endpoints that are
+   new points over p* *moving towards X* (tracked to p*/100 their distance shrinks with
+   exponent >= 0.005; a point of another sheet of F has q ~ 0), until 10 moves in a row add
+   nothing, 60 moves are made or 256 points are found.  The k points found are distinct
+   solutions near X of one perturbed system; if X is singular and isolated, mu >= k.  That
+   is reported, with no count: random loops and starts can miss points (the fibre of
+   ``{x^2 + y^3, xy}`` at 0 has 2 points at distance ``|p|^(1/2)`` and 3 at ``|p|^(1/3)``;
+   measured, 60 moves find the first 2 only), and a nearby second zero adds its points.
 
 Refinement and the endpoint check: every endpoint is refined by Newton's method on
 ``F(z) = p`` (numpy, at most 8 steps, stopped when a step no longer shrinks) and kept only if
 its scaled residual ``max_j |f_j(z) - p_j| / s_j`` is at most ``|p| / 100`` in units of
 delta (the perturbation count's :func:`~pipeline.methods.homotopy.endpoint_tolerance`,
-scaled with p) and its last Newton step, an estimate of its error, is at most ``1e-3`` of
-its distance to X (or ``1e-14 rx``, the rounding level).  Why 1e-3: the error of a refined
-point is about ``u cond(J) |X|`` (u = 1.1e-16), and measured on a random 3-D framework of
-20 points (60 unknowns) it reaches 5e-4 of the distance at ``delta / 100``; an error of 1e-3
-of d changes an exponent q by at most ``2e-3 / log(100)`` = 4e-4, a twentieth of the
-simple-point tolerance.  Two refined points are the same if they differ by at most 10 times
-the larger last step plus ``1e-13 rx``.
+scaled with p) and its last Newton step, an estimate of its error, is at most ``1e-4`` of
+its distance to X (or ``1e-14 rx``, the rounding level).  Measured on a random 3-D framework
+of 20 points (60 unknowns) at ``delta / 100``: about 1e-6 of the distance.  An error of 1e-4
+of d changes an exponent q by at most ``2e-4 / log(100)`` = 4e-5.  Two refined points are the
+same if they differ by at most 10 times the larger last step plus ``1e-13 rx``.
 
-The seeds must agree.  The count says nothing about a positive-dimensional component: there
-the fibre does not shrink to X linearly (J is singular on a curve), so the answer is
-never 1, and the first point's exponent is reported.
+The seeds must agree: every seed simple gives the count 1; a seed simple and another not is
+``unstable``.  The count says nothing about a positive-dimensional component: J is singular
+there, so the answer is never 1.
 """
 
 from __future__ import annotations
@@ -78,20 +87,21 @@ import numpy as np
 
 from pipeline.backends import phc
 from pipeline.backends.runner import CasError, CasTimeout
-from pipeline.methods.homotopy import endpoint_tolerance, equation_scales, point_scale
+from pipeline.methods.homotopy import endpoint_tolerance, equation_scales, error_status, point_scale
 from pipeline.systems.floatsystem import FloatPoly, FloatSystem
 
 DELTA = 1e-8
 START_DISTANCE = 1e-3
 SHRINK = 100.0
 SIMPLE_TOLERANCE = 0.01
+SINGULAR_EXPONENT = 0.55
 STABLE_MOVES = 10
 MAX_MOVES = 60
 MAX_POINTS = 256
 SEED_RADIUS = 0.3
 LOCAL_EXPONENT = 0.005
 NEWTON_STEPS = 8
-STEP_TOLERANCE = 1e-3
+STEP_TOLERANCE = 1e-4
 ROUNDING_STEP = 1e-14
 SAME_POINT = 10.0
 
@@ -171,8 +181,9 @@ def refine(system: CompiledSystem, z: np.ndarray, p: np.ndarray, scales: np.ndar
 @dataclass(frozen=True)
 class FibreRun:
     """One seed's run of :func:`local_fibre_count`.  ``status``: ``simple`` (step 2 holds),
-    ``singular`` (it does not: ``found`` points were found in step 3), ``not-decided`` (no
-    usable first point; ``message`` says why).  ``exponents`` are the first point's ``q``
+    ``not-simple`` (the first exponent is at most 0.55: ``found`` points were found in step
+    3), ``not-decided`` (no usable first point, or an exponent that fits neither; ``message``
+    says why).  ``exponents`` are the first point's ``q``
     over the two shrink steps; ``distances`` the ``|z - X| / rx`` of the points over p*."""
 
     seed: int
@@ -205,13 +216,14 @@ class FibreRun:
 @dataclass
 class LocalFibreCount:
     """Result of :func:`local_fibre_count`.  ``status``: ``ok`` (``count`` = 1: every seed
-    certified a simple zero), ``not-decided`` (X is singular: ``lower_bound`` <= mu, from the
-    points found; or no usable point), ``unstable`` (the seeds disagree), ``timeout``,
-    ``bad-input`` or another back-end error kind."""
+    certified a simple zero), ``not-decided`` (not shown simple; ``found``: the points of
+    one perturbed system found near X when the first exponent is that of a singular zero,
+    at most mu if X is singular and isolated), ``unstable`` (one seed simple, another not),
+    ``timeout``, ``bad-input`` or another back-end error kind."""
 
     status: str
     count: int | None
-    lower_bound: int | None = None
+    found: int | None = None
     runs: list[FibreRun] = field(default_factory=list)
     tolerances: dict[str, float] = field(default_factory=dict)
     evidence: list[str] = field(default_factory=list)
@@ -304,7 +316,7 @@ class _Fibre:
             return None
         r = refine(self.system, z, p, self.scales)
         if r.residual > self.tolerance / SHRINK ** shrunk or \
-                not r.step <= max(STEP_TOLERANCE * self.distance(r), ROUNDING_STEP * self.rx):
+                not r.step <= max(STEP_TOLERANCE * self.distance(r), ROUNDING_STEP) * self.rx:
             return None
         return r
 
@@ -325,11 +337,22 @@ class _Fibre:
         return min(pairs) if pairs else None
 
 
+def _tolerances(delta: float) -> dict[str, float]:
+    """Every tolerance of :func:`local_fibre_count` by name, for the result."""
+    return {"delta": delta, "start_distance": START_DISTANCE, "shrink_factor": SHRINK,
+            "simple_exponent_tolerance": SIMPLE_TOLERANCE,
+            "endpoint_tolerance": endpoint_tolerance(delta), "newton_step_max": STEP_TOLERANCE,
+            "singular_exponent_max": SINGULAR_EXPONENT, "local_exponent_min": LOCAL_EXPONENT,
+            "same_point_steps": SAME_POINT, "seed_radius": SEED_RADIUS,
+            "stable_moves": float(STABLE_MOVES), "max_moves": float(MAX_MOVES),
+            "max_points": float(MAX_POINTS)}
+
+
 def local_fibre_count(fs: FloatSystem, timeout: float = 60.0, *, delta: float = DELTA,
                       seeds: Sequence[int] = (1, 2), tasks: int = 2) -> LocalFibreCount:
     """Whether X is a simple zero, by the fibre of a small perturbation tracked from X's
-    side, or a lower bound for its multiplicity (module docstring); ``timeout`` bounds all
-    the runs together.  Example (needs phcpy; ``tests/methods/test_local_fibre.py``)::
+    side, and else how many points of that fibre were found near X (module docstring);
+    ``timeout`` bounds all the runs together.  Example (needs phcpy; ``tests/methods/test_local_fibre.py``)::
 
         circle = {(2, 0): 1 + 0j, (0, 2): 1 + 0j, (0, 0): -2 + 0j}    # x^2 + y^2 = 2
         line = {(1, 0): 1 + 0j, (0, 1): -1 + 0j}                      # x = y
@@ -338,11 +361,7 @@ def local_fibre_count(fs: FloatSystem, timeout: float = 60.0, *, delta: float = 
     """
     start = time.perf_counter()
     deadline = start + timeout
-    tol = {"delta": delta, "start_distance": START_DISTANCE, "shrink_factor": SHRINK,
-           "simple_exponent_tolerance": SIMPLE_TOLERANCE,
-           "endpoint_tolerance": endpoint_tolerance(delta), "newton_step_max": STEP_TOLERANCE,
-           "local_exponent_min": LOCAL_EXPONENT, "stable_moves": float(STABLE_MOVES),
-           "max_moves": float(MAX_MOVES)}
+    tol = _tolerances(delta)
     result = LocalFibreCount("ok", None, tolerances=tol)
     ev = result.evidence
 
@@ -374,22 +393,27 @@ def local_fibre_count(fs: FloatSystem, timeout: float = 60.0, *, delta: float = 
         except CasTimeout:
             return done("timeout", f"seed {seed}: the time limit ({timeout:g} s) was used up")
         except (CasError, ValueError) as e:
-            kind = e.kind if isinstance(e, CasError) else "bad-input"
-            return done(kind, f"seed {seed}: {e}")
+            return done(error_status(e), f"seed {seed}: {e}")
         result.runs.append(run)
+        simple = [r.seed for r in result.runs if r.status == "simple"]
+        if run.status != "simple" and simple:
+            return done("unstable", f"seed {seed} is not simple ({run.status}) where seed(s) "
+                        f"{simple} are: not decided")
         if run.status == "not-decided":
             return done("not-decided", f"seed {seed}: {run.message}")
-        if run.status == "singular":
-            result.lower_bound = max(2, run.found)
-            return done("not-decided", f"seed {seed}: the first point's distance does not "
-                        "shrink linearly, so X is a singular zero (mu >= 2); the search found "
-                        f"{run.found} distinct point(s) near X that move towards it: mu >= "
-                        f"{result.lower_bound}, a lower bound only (random loops and starts "
-                        "can miss points)")
+        if run.status == "not-simple":
+            result.found = run.found
+            return done("not-decided", f"seed {seed}: not shown simple: the first point's "
+                        f"distance shrinks like |p|^{run.exponents[0]:.3g} (a simple zero "
+                        "gives 1, a singular one at most 1/2); the search found "
+                        f"{run.found} distinct point(s) of one perturbed system near X that "
+                        "move towards it (at most mu if X is singular and isolated; random "
+                        "loops and starts can miss points, and a nearby second solution adds "
+                        "its own)")
     result.count = 1
-    ev.append("every seed: one fibre point moving linearly towards X, impossible at a singular "
-              "zero for a generic perturbation, so X is a simple zero: multiplicity 1")
-    return done("ok")
+    return done("ok", "every seed: one fibre point moving linearly towards X, impossible at a "
+                "singular zero for a generic perturbation, so X is a simple zero: "
+                "multiplicity 1")
 
 
 def _fibre_run(fs: FloatSystem, seed: int, delta: float, tasks: int, deadline: float
@@ -433,8 +457,11 @@ def _fibre_run(fs: FloatSystem, seed: int, delta: float, tasks: int, deadline: f
                    f"{exponents[0]:.3g}): X may not be isolated, or z0 was not close enough")
     if len(exponents) == 2 and all(abs(q - 1) <= SIMPLE_TOLERANCE for q in exponents):
         return run("simple")
+    if exponents[-1] > SINGULAR_EXPONENT:
+        return run("not-decided", f"shrink exponent {exponents[-1]:.4f}: neither 1 (a simple "
+                   f"zero) nor at most 1/2 (a singular one)")
     _search(fibre, track, rng, scales, mask, p_star, delta, counts)
-    return run("singular")
+    return run("not-simple")
 
 
 def _search(fibre: _Fibre, track: _Tracker, rng: np.random.Generator, scales: np.ndarray,
@@ -443,7 +470,7 @@ def _search(fibre: _Fibre, track: _Tracker, rng: np.random.Generator, scales: np
     fs = fibre.fs
     quiet = 0
     while quiet < STABLE_MOVES and counts["moves"] < MAX_MOVES \
-            and len(fibre.points) <= MAX_POINTS:
+            and len(fibre.points) < MAX_POINTS:
         counts["moves"] += 1
         if counts["moves"] % 2:
             corners = [delta * scales * _unit_perturbation(rng, mask, k == 1) for k in range(2)]

@@ -10,7 +10,9 @@ flex passes through X ("real flex", "complex only", "not decided").  Every solve
 path per solution of the total-degree start system, so a square system with more than
 :data:`MAX_COUNT_PATHS` such paths takes the local fibre count of
 :func:`~pipeline.methods.local_fibre.local_fibre_count` instead: it tracks only points near
-X, answers 1 when X is a simple zero, and otherwise gives a lower bound and no answer.
+X and answers 1 when X is a simple zero; otherwise it says how many points near X it found,
+and the local dimension test runs as after a count that did not answer, up to twice that
+many paths (its 3 solves then take about as long as the count's 6).
 
 ``dual``: the numerical local multiplicity of :func:`~pipeline.methods.dual_space.local_multiplicity`
 (Macaulay inverse system by Mourrain's integration method), with its Hilbert function.  It
@@ -32,13 +34,14 @@ from pipeline.methods.homotopy import (
 )
 from pipeline.methods.local_fibre import local_fibre_count
 from pipeline.methods.results import MethodResult
-from pipeline.systems.floatsystem import FloatSystem, OutOfDoubleRange, float_system
+from pipeline.systems.floatsystem import OutOfDoubleRange, float_system
 from pipeline.systems.polysystem import PolySystem
 
-#: the most paths per solve for which the perturbation count and the local dimension test run:
-#: measured ~20 ms per path on 2 cores (512 paths, a 6-point Laman framework: 11 s per solve),
-#: and the count makes 6 solves, so 512 paths fit the default limit of 120 s
-MAX_COUNT_PATHS = 512
+#: the most paths per solve for which the perturbation count runs: measured about 20 ms per
+#: path on 2 cores (512 paths, a 6-point Laman framework: 11 s per solve); the count makes 6
+#: solves, so 256 paths take about 30 s, a quarter of the default limit of 120 s, and leave
+#: time for the local dimension test
+MAX_COUNT_PATHS = 256
 
 REAL_BRANCH_WORDS = {"real-flex": "real flex", "complex-only": "complex only",
                      "not-decided": "not decided"}
@@ -59,11 +62,27 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
     # then the evidence says which solve it stopped)
     deadline = start + timeout
     left = lambda: max(0.0, deadline - time.perf_counter())  # noqa: E731
-    count, perturbation = None, None
+    count, perturbation, fibre = None, None, None
     paths = total_degree(fs.polys)
     if len(fs.polys) == fs.m and paths > MAX_COUNT_PATHS:
-        return _local_fibre_answer(fs, paths, left(), start)
-    if len(fs.polys) == fs.m:
+        fibre = local_fibre_count(fs, timeout=left())
+        evidence.append(f"total degree {paths} > {MAX_COUNT_PATHS} paths per solve: the local "
+                        "fibre count (only points near X are tracked) instead of the "
+                        "perturbation count")
+        evidence += [f"local fibre count: {e}" for e in fibre.evidence]
+        if fibre.status == "ok":
+            return MethodResult("numeric", f"PHCpack {fibre.version}".strip(),
+                                multiplicity=fibre.count, local_dimension=0,
+                                seconds=time.perf_counter() - start, evidence=evidence)
+        if paths > 2 * MAX_COUNT_PATHS:   # its 3 solves would not fit either (above)
+            return MethodResult(
+                "numeric", f"PHCpack {fibre.version}".strip(),
+                status="timeout" if fibre.status == "timeout" else "not-decided",
+                seconds=time.perf_counter() - start, evidence=evidence,
+                message=f"the local fibre count gave {fibre.status} ({fibre.message}); with "
+                        f"{paths} paths per solve neither the perturbation count nor the "
+                        "local dimension test is run")
+    elif len(fs.polys) == fs.m:
         count = perturbation_count(fs, timeout=left())
         evidence += [f"perturbation count: {e}" for e in count.evidence]
         backend = count.version
@@ -94,33 +113,13 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
         return result
     status = "timeout" if dim.status == "timeout" else "not-decided"
     why = (f"the perturbation count gave {count.status}" if count else "no perturbation count")
+    if fibre:
+        why = (f"the local fibre count gave {fibre.status} ({fibre.message}; the perturbation "
+               f"count is not run with {paths} paths per solve)")
     return MethodResult("numeric", backend, status=status, seconds=seconds, evidence=evidence,
                         message=f"{why}, and the local dimension test says {dim.status}"
                                 + (f" ({dim.message})" if dim.message else ""),
                         perturbation=perturbation)
-
-
-def _local_fibre_answer(fs: FloatSystem, paths: int, timeout: float, start: float
-                        ) -> MethodResult:
-    """``numeric`` on a square system with more than MAX_COUNT_PATHS paths: the local fibre
-    count; its answer when X is simple, else why not and the lower bound."""
-    fibre = local_fibre_count(fs, timeout=timeout)
-    backend = f"PHCpack {fibre.version}".strip()
-    evidence = [f"total degree {paths} > {MAX_COUNT_PATHS} paths per solve: the local fibre "
-                "count (only points near X are tracked) instead of the perturbation count"]
-    evidence += [f"local fibre count: {e}" for e in fibre.evidence]
-    seconds = time.perf_counter() - start
-    if fibre.status == "ok":
-        return MethodResult("numeric", backend, multiplicity=fibre.count, local_dimension=0,
-                            seconds=seconds, evidence=evidence)
-    status = "timeout" if fibre.status == "timeout" else "not-decided"
-    bound = (f"X is a singular zero with multiplicity at least {fibre.lower_bound} (the "
-             "points found near X), a lower bound only; " if fibre.lower_bound else "")
-    return MethodResult("numeric", backend, status=status, seconds=seconds, evidence=evidence,
-                        message=f"local fibre count: {fibre.status}"
-                                + (f" ({fibre.message})" if fibre.message else "") + "; "
-                                + bound + f"with {paths} paths per solve neither the "
-                                "perturbation count nor the local dimension test is run")
 
 
 def dual_method(system: PolySystem, timeout: float) -> MethodResult:

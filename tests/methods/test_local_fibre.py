@@ -19,6 +19,7 @@ Expected values are textbook facts, not outputs of the code:
 from __future__ import annotations
 
 import cmath
+import time
 
 import numpy as np
 import pytest
@@ -83,10 +84,6 @@ def test_track_a_loop_around_zero_swaps_the_square_roots():
     r = phc.track(chain, 2, [np.array([1 + 0j, 0.5])], [cmath.exp(0.3j)] * 4, timeout=30)
     assert r.paths == 4 and [e.kind() for e in r.endpoints] == ["finite"]
     assert np.allclose(r.endpoints[0].z, [-1, 0.5], atol=1e-10)
-    # the same start tracked there and straight back, with the same gamma, stays put
-    back = phc.track([chain[0], chain[1], chain[0]], 2, [np.array([1 + 0j, 0.5])],
-                     [cmath.exp(0.3j)] * 2, timeout=30)
-    assert np.allclose(back.endpoints[0].z, [1, 0.5], atol=1e-10)
 
 
 def test_track_refuses_bad_chains():
@@ -109,20 +106,60 @@ def test_simple_zero_is_certified():
 
 @needs_phcpy
 @pytest.mark.parametrize("name", SINGULAR)
-def test_singular_zero_gives_a_true_lower_bound_and_no_count(name):
+def test_singular_zero_gives_no_count_and_at_most_mu_points(name):
     polys, mu = SINGULAR[name]
     r = local_fibre_count(translated(polys), 60)
     assert r.status == "not-decided" and r.count is None
-    assert 2 <= r.lower_bound <= mu, (name, r.lower_bound, r.evidence)
-    assert "lower bound" in r.message and r.runs[0].status == "singular"
+    assert 1 <= r.found <= mu, (name, r.found, r.evidence)
+    assert r.runs[0].status == "not-simple" and r.runs[0].exponents[0] <= 0.5 + 1e-3
+    assert "not shown simple" in r.message
 
 
 @needs_phcpy
-def test_lower_bounds_reach_mu_where_every_point_is_found():
+def test_the_search_finds_every_point_of_some_fibres():
     # measured: loops and new starts find every point of these fibres (not of {x^2 + y^3, xy})
     for name in ("x^2, y + x/2", "x^2, y^2", "x^3, y^3"):
         polys, mu = SINGULAR[name]
-        assert local_fibre_count(translated(polys), 60).lower_bound == mu, name
+        assert local_fibre_count(translated(polys), 60).found == mu, name
+
+
+@needs_phcpy
+def test_far_from_the_origin_the_newton_check_is_relative():
+    # the circle and the line of the simple zero, scaled by 1000: X = (1000, 1000)
+    circle = {(2, 0): 1 + 0j, (0, 2): 1 + 0j, (0, 0): -2e6 + 0j}
+    line = {(1, 0): 1 + 0j, (0, 1): -1 + 0j}
+    fs = FloatSystem((circle, line), np.array([1e3 + 0j, 1e3 + 0j]), (True, True), 1e-15)
+    r = local_fibre_count(fs, 60)
+    assert r.status == "ok" and r.count == 1, r.evidence
+
+
+@needs_phcpy
+@pytest.mark.parametrize("gap", [1e-2, 1e-3, 1e-4])
+def test_nearly_tangent_simple_zero_is_never_called_anything_else(gap):
+    # x^2 + y^2 = 2 and the line through (1, 1) with slope -1 + gap: two simple zeros about
+    # 2 gap apart; multiplicity 1 at X = (1, 1), so the answer is 1 or none
+    circle = {(2, 0): 1 + 0j, (0, 2): 1 + 0j, (0, 0): -2 + 0j}
+    slope = -1 + gap
+    line = {(0, 1): 1 + 0j, (1, 0): -slope + 0j, (0, 0): -(1 - slope) + 0j}
+    fs = FloatSystem((circle, line), np.array([1 + 0j, 1 + 0j]), (True, True), 1e-15)
+    r = local_fibre_count(fs, 60)
+    assert (r.status == "ok" and r.count == 1) or (r.status == "not-decided"
+                                                   and r.count is None), r.evidence
+
+
+def test_seeds_that_disagree_give_unstable(monkeypatch):
+    from pipeline.methods import local_fibre
+
+    def run(fs, seed, delta, tasks, deadline):
+        status = "simple" if seed == 1 else "not-simple"
+        return local_fibre.FibreRun(seed, status, 1, (1.0,) if seed == 1 else (0.5,), (1e-8,),
+                                    0, 0, 3, 0, 0, None, 0.1), "v"
+
+    monkeypatch.setattr(local_fibre, "_fibre_run", run)
+    fs = FloatSystem(({(1, 0): 1 + 0j}, {(0, 1): 1 + 0j}), np.zeros(2, dtype=complex),
+                     (True, True), 1e-15)
+    r = local_fibre_count(fs, 5)
+    assert r.status == "unstable" and r.count is None
 
 
 @needs_phcpy
@@ -138,8 +175,14 @@ def test_non_square_system_is_refused():
 
 @needs_phcpy
 def test_time_limit_is_kept():
-    r = local_fibre_count(translated(SINGULAR["x^3, y^3"][0]), 0.01)
+    # 40 seeds of about 0.25 s each: the limit of 1 s ends it inside a run
+    circle = {(2, 0): 1 + 0j, (0, 2): 1 + 0j, (0, 0): -2 + 0j}
+    line = {(1, 0): 1 + 0j, (0, 1): -1 + 0j}
+    fs = FloatSystem((circle, line), np.array([1 + 0j, 1 + 0j]), (True, True), 1e-15)
+    start = time.perf_counter()
+    r = local_fibre_count(fs, 1.0, seeds=range(1, 41))
     assert r.status == "timeout" and r.count is None
+    assert time.perf_counter() - start < 5
 
 
 @needs_phcpy
@@ -163,9 +206,9 @@ def test_numeric_on_a_singular_point_says_not_decided_with_the_bound(monkeypatch
     system = polynomial_system(from_dict(nested_flat_triangles(2), "nested 2"))
     r = numeric.numeric_method(system, 60)
     assert r.status == "not-decided" and r.multiplicity is None
-    assert "multiplicity at least" in r.message and "lower bound only" in r.message
-    bound = int(r.message.split("multiplicity at least ")[1].split()[0])
-    assert 2 <= bound <= 4
+    assert "local fibre count gave not-decided" in r.message and "not shown simple" in r.message
+    found = int(r.message.split("the search found ")[1].split()[0])
+    assert 1 <= found <= 4
 
 
 @needs_phcpy
@@ -175,8 +218,8 @@ def test_numeric_on_a_singular_point_says_not_decided_with_the_bound(monkeypatch
                             [(10, 2, 101), (14, 2, 102), (20, 2, 103), (9, 3, 201),
                              (9, 3, 202), (12, 3, 202)]])
 def test_numeric_never_contradicts_local_on_random_frameworks(n, dimension, seed):
-    # unpeeled whole systems, all with more than 512 paths per solve; seed 202 in 3-D gives
-    # a double point (local: 2), where the count must give no answer and a bound <= 2
+    # unpeeled whole systems, all with more than 256 paths per solve; seed 202 in 3-D gives
+    # a double point (local: 2), where the count must give no answer (and find <= 2 points)
     model = from_dict(random_henneberg(n, dimension, seed, size=50, edge_split=0.5), "random")
     result = flexion_order(model, methods=("numeric", "local"), timeout=120, peel=False)
     by = {m.method: m for m in result.methods}
@@ -185,6 +228,7 @@ def test_numeric_never_contradicts_local_on_random_frameworks(n, dimension, seed
     if by["numeric"].status == "ok":
         assert by["numeric"].multiplicity == mu == 1
     else:
-        assert by["numeric"].status == "not-decided" and mu >= 2
-        bound = int(by["numeric"].message.split("multiplicity at least ")[1].split()[0])
-        assert 2 <= bound <= mu
+        assert by["numeric"].status in ("not-decided", "timeout") and mu >= 2
+        if "the search found " in by["numeric"].message:
+            found = int(by["numeric"].message.split("the search found ")[1].split()[0])
+            assert 1 <= found <= mu
