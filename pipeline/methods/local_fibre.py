@@ -55,8 +55,9 @@ Algorithm (one run per seed):
    new points over p* *moving towards X* (tracked to p*/100 their distance shrinks with
    exponent >= 0.005; a point of another sheet of F has q ~ 0), until 10 moves in a row add
    nothing, 60 moves are made or 256 points are found.  The k points found are distinct
-   solutions near X of one perturbed system; if X is singular and isolated, mu >= k.  That
-   is reported, with no count: random loops and starts can miss points (the fibre of
+   solutions near X of one perturbed system; if X is isolated and no other zero is near it,
+   mu >= k.  That is reported, with no count: random loops and starts can miss points (the
+   fibre of
    ``{x^2 + y^3, xy}`` at 0 has 2 points at distance ``|p|^(1/2)`` and 3 at ``|p|^(1/3)``;
    measured, 60 moves find the first 2 only), and a nearby second zero adds its points.
 
@@ -218,7 +219,7 @@ class LocalFibreCount:
     """Result of :func:`local_fibre_count`.  ``status``: ``ok`` (``count`` = 1: every seed
     certified a simple zero), ``not-decided`` (not shown simple; ``found``: the points of
     one perturbed system found near X when the first exponent is that of a singular zero,
-    at most mu if X is singular and isolated), ``unstable`` (one seed simple, another not),
+    at most mu if X is isolated and no other zero is near it), ``unstable`` (one seed simple, another not),
     ``timeout``, ``bad-input`` or another back-end error kind."""
 
     status: str
@@ -407,9 +408,9 @@ def local_fibre_count(fs: FloatSystem, timeout: float = 60.0, *, delta: float = 
                         f"distance shrinks like |p|^{run.exponents[0]:.3g} (a simple zero "
                         "gives 1, a singular one at most 1/2); the search found "
                         f"{run.found} distinct point(s) of one perturbed system near X that "
-                        "move towards it (at most mu if X is singular and isolated; random "
-                        "loops and starts can miss points, and a nearby second solution adds "
-                        "its own)")
+                        "move towards it (at most mu if X is isolated and no other zero is near "
+                        "it; random loops and starts can miss points, and a nearby second "
+                        "solution adds its own)")
     result.count = 1
     return done("ok", "every seed: one fibre point moving linearly towards X, impossible at a "
                 "singular zero for a generic perturbation, so X is a simple zero: "
