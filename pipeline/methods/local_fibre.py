@@ -57,9 +57,9 @@ Algorithm (one run per seed):
    nothing, 60 moves are made or 256 points are found.  The k points found are distinct
    solutions near X of one perturbed system; if X is isolated and no other zero is near it,
    mu >= k.  That is reported, with no count: random loops and starts can miss points (the
-   fibre of
-   ``{x^2 + y^3, xy}`` at 0 has 2 points at distance ``|p|^(1/2)`` and 3 at ``|p|^(1/3)``;
-   measured, 60 moves find the first 2 only), and a nearby second zero adds its points.
+   fibre of ``{x^2 + y^3, xy}`` at 0 has 2 points at distance ``|p|^(1/2)`` and 3 at
+   ``|p|^(1/3)``; measured, 60 moves find the first 2 only), and a nearby second zero adds
+   its points.
 
 Refinement and the endpoint check: every endpoint is refined by Newton's method on
 ``F(z) = p`` (numpy, at most 8 steps, stopped when a step no longer shrinks) and kept only if
