@@ -32,7 +32,7 @@ from pipeline.methods.homotopy import (
     real_branch_check,
     total_degree,
 )
-from pipeline.methods.local_fibre import local_fibre_count
+from pipeline.methods.local_fibre import LocalFibreCount, local_fibre_count
 from pipeline.methods.results import MethodResult
 from pipeline.systems.floatsystem import OutOfDoubleRange, float_system
 from pipeline.systems.polysystem import PolySystem
@@ -66,22 +66,9 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
     paths = total_degree(fs.polys)
     if len(fs.polys) == fs.m and paths > MAX_COUNT_PATHS:
         fibre = local_fibre_count(fs, timeout=left())
-        evidence.append(f"total degree {paths} > {MAX_COUNT_PATHS} paths per solve: the local "
-                        "fibre count (only points near X are tracked) instead of the "
-                        "perturbation count")
-        evidence += [f"local fibre count: {e}" for e in fibre.evidence]
-        if fibre.status == "ok":
-            return MethodResult("numeric", f"PHCpack {fibre.version}".strip(),
-                                multiplicity=fibre.count, local_dimension=0,
-                                seconds=time.perf_counter() - start, evidence=evidence)
-        if paths > 2 * MAX_COUNT_PATHS:   # its 3 solves would not fit either (above)
-            return MethodResult(
-                "numeric", f"PHCpack {fibre.version}".strip(),
-                status="timeout" if fibre.status == "timeout" else "not-decided",
-                seconds=time.perf_counter() - start, evidence=evidence,
-                message=f"the local fibre count gave {fibre.status} ({fibre.message}); with "
-                        f"{paths} paths per solve neither the perturbation count nor the "
-                        "local dimension test is run")
+        answer = _fibre_answer(fibre, paths, evidence, start)
+        if answer:
+            return answer
     elif len(fs.polys) == fs.m:
         count = perturbation_count(fs, timeout=left())
         evidence += [f"perturbation count: {e}" for e in count.evidence]
@@ -120,6 +107,29 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
                         message=f"{why}, and the local dimension test says {dim.status}"
                                 + (f" ({dim.message})" if dim.message else ""),
                         perturbation=perturbation)
+
+
+def _fibre_answer(fibre: LocalFibreCount, paths: int, evidence: list[str], start: float
+                  ) -> MethodResult | None:
+    """The method's result from the local fibre count (its evidence added to ``evidence``):
+    the answer 1, or no answer when the local dimension test would need more than twice
+    MAX_COUNT_PATHS paths too; None when the local dimension test is to run."""
+    evidence.append(f"total degree {paths} > {MAX_COUNT_PATHS} paths per solve: the local "
+                    "fibre count (only points near X are tracked) instead of the perturbation "
+                    "count")
+    evidence += [f"local fibre count: {e}" for e in fibre.evidence]
+    backend = f"PHCpack {fibre.version}".strip()
+    if fibre.status == "ok":
+        return MethodResult("numeric", backend, multiplicity=fibre.count, local_dimension=0,
+                            seconds=time.perf_counter() - start, evidence=evidence)
+    if paths <= 2 * MAX_COUNT_PATHS:     # the 3 solves of the local dimension test fit
+        return None
+    return MethodResult("numeric", backend,
+                        status="timeout" if fibre.status == "timeout" else "not-decided",
+                        seconds=time.perf_counter() - start, evidence=evidence,
+                        message=f"the local fibre count gave {fibre.status} ({fibre.message}); "
+                                f"with {paths} paths per solve neither the perturbation count "
+                                "nor the local dimension test is run")
 
 
 def dual_method(system: PolySystem, timeout: float) -> MethodResult:
