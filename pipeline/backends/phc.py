@@ -56,7 +56,7 @@ from typing import Sequence
 
 import numpy as np
 
-from pipeline.backends.runner import CasCrash, CasNotFound, CasScriptError, run_script
+from pipeline.backends.runner import CasCrash, CasNotFound, CasOutput, CasScriptError, run_script
 
 NAME = "phcpy"
 FloatPoly = dict[tuple[int, ...], complex]
@@ -194,6 +194,28 @@ def chart(m: int, seed: int) -> FloatPoly:
     return out
 
 
+def _check_square(polys: Sequence[FloatPoly], m: int) -> None:
+    """Raise ``ValueError`` unless ``polys`` is square in ``m`` unknowns, each occurring."""
+    if len(polys) != m:
+        raise ValueError(f"PHCpack needs a square system: {len(polys)} equations, {m} unknowns")
+    used = {k for p in polys for e, c in p.items() if c != 0 for k, d in enumerate(e) if d > 0}
+    missing = [f"z{k + 1}" for k in range(m) if k not in used]
+    if missing:
+        raise ValueError(f"unknowns {', '.join(missing)} occur in no equation "
+                         "(the solution set is not 0-dimensional)")
+
+
+def _run_worker(job: dict, timeout: float) -> CasOutput:
+    """Run :mod:`pipeline.backends.phc_worker` on ``job`` within ``timeout``; its output, or
+    :class:`~pipeline.backends.runner.CasNotFound` when phcpy cannot be imported."""
+    out = run_script(NAME, [sys.executable, "-m", "pipeline.backends.phc_worker"],
+                     json.dumps(job), ".json", timeout)
+    if "notinstalled" in out.tags:
+        raise CasNotFound(NAME, "phcpy cannot be imported (install python3-phcpy, "
+                          "scripts/setup.sh): " + out.one("notinstalled"), out.stdout)
+    return out
+
+
 def solve(polys: Sequence[FloatPoly], m: int, *, timeout: float = 60.0, seed: int = 1,
           gamma: complex | None = None, method: str = "projective", tasks: int = 0,
           _module: str = "phcpy") -> PhcResult:
@@ -203,13 +225,7 @@ def solve(polys: Sequence[FloatPoly], m: int, *, timeout: float = 60.0, seed: in
     a zero polynomial, and :class:`~pipeline.backends.runner.CasError` subclasses on failures
     of the run (``timeout`` kills the worker's process group).
     """
-    if len(polys) != m:
-        raise ValueError(f"PHCpack needs a square system: {len(polys)} equations, {m} unknowns")
-    used = {k for p in polys for e, c in p.items() if c != 0 for k, d in enumerate(e) if d > 0}
-    missing = [f"z{k + 1}" for k in range(m) if k not in used]
-    if missing:
-        raise ValueError(f"unknowns {', '.join(missing)} occur in no equation "
-                         "(the solution set is not 0-dimensional)")
+    _check_square(polys, m)
     if method not in ("projective", "total-degree", "blackbox"):
         raise ValueError(f"unknown method {method!r}")
     gamma = default_gamma(seed) if gamma is None else complex(gamma)
@@ -225,11 +241,7 @@ def solve(polys: Sequence[FloatPoly], m: int, *, timeout: float = 60.0, seed: in
            "method": "blackbox" if method == "blackbox" else "total-degree",
            "seed": int(seed), "gamma": [gamma.real, gamma.imag], "tasks": int(tasks),
            "module": _module}
-    out = run_script(NAME, [sys.executable, "-m", "pipeline.backends.phc_worker"],
-                     json.dumps(job), ".json", timeout)
-    if "notinstalled" in out.tags:
-        raise CasNotFound(NAME, "phcpy cannot be imported (install python3-phcpy, "
-                          "scripts/setup.sh): " + out.one("notinstalled"), out.stdout)
+    out = _run_worker(job, timeout)
     try:
         data = json.loads(out.one("result"))
     except (KeyError, json.JSONDecodeError) as exc:
@@ -259,24 +271,14 @@ def track(systems: Sequence[Sequence[FloatPoly]], m: int, start: Sequence[np.nda
     if len(systems) < 2 or len(gammas) != len(systems) - 1:
         raise ValueError("track needs at least two systems and one gamma per segment")
     for polys in systems:
-        if len(polys) != m:
-            raise ValueError(f"PHCpack needs square systems: {len(polys)} equations, "
-                             f"{m} unknowns")
-        used = {k for p in polys for e, c in p.items() if c != 0
-                for k, d in enumerate(e) if d > 0}
-        if len(used) != m:
-            raise ValueError("every unknown must occur in every system of the chain")
+        _check_square(polys, m)
     names = [f"z{k + 1}" for k in range(m)]
     job = {"names": names, "method": "track", "seed": int(seed), "tasks": int(tasks),
            "systems": [[phc_polynomial(p, m) for p in polys] for polys in systems],
            "gammas": [[complex(g).real, complex(g).imag] for g in gammas],
            "start": [[[complex(c).real, complex(c).imag] for c in z] for z in start],
            "module": _module}
-    out = run_script(NAME, [sys.executable, "-m", "pipeline.backends.phc_worker"],
-                     json.dumps(job), ".json", timeout)
-    if "notinstalled" in out.tags:
-        raise CasNotFound(NAME, "phcpy cannot be imported (install python3-phcpy, "
-                          "scripts/setup.sh): " + out.one("notinstalled"), out.stdout)
+    out = _run_worker(job, timeout)
     try:
         data = json.loads(out.one("result"))
         stops = [bool(k) for k in data["stopped"]]

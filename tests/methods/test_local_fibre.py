@@ -44,6 +44,14 @@ def translated(polys, point=X) -> FloatSystem:
     return FloatSystem(moved, np.array(point, dtype=complex), (True,) * len(moved), 1e-15)
 
 
+def circle_and_line(scale: float = 1.0) -> FloatSystem:
+    """``x^2 + y^2 = 2 scale^2`` and ``x = y``: a transversal, so simple, zero at
+    ``(scale, scale)``."""
+    circle = {(2, 0): 1 + 0j, (0, 2): 1 + 0j, (0, 0): -2 * scale ** 2 + 0j}
+    line = {(1, 0): 1 + 0j, (0, 1): -1 + 0j}
+    return FloatSystem((circle, line), np.array([scale + 0j, scale + 0j]), (True, True), 1e-15)
+
+
 SINGULAR = {
     "x^2, y + x/2": ([{(2, 0): 1}, {(0, 1): 1, (1, 0): 0.5}], 2),
     "x^2, y^2": ([{(2, 0): 1}, {(0, 2): 1}], 4),
@@ -95,9 +103,7 @@ def test_track_refuses_bad_chains():
 
 @needs_phcpy
 def test_simple_zero_is_certified():
-    circle = {(2, 0): 1 + 0j, (0, 2): 1 + 0j, (0, 0): -2 + 0j}
-    line = {(1, 0): 1 + 0j, (0, 1): -1 + 0j}
-    fs = FloatSystem((circle, line), np.array([1 + 0j, 1 + 0j]), (True, True), 1e-15)
+    fs = circle_and_line()
     r = local_fibre_count(fs, 60)
     assert r.status == "ok" and r.count == 1 and len(r.runs) == 2
     assert all(run.status == "simple" and all(abs(q - 1) < 1e-3 for q in run.exponents)
@@ -126,9 +132,7 @@ def test_the_search_finds_every_point_of_some_fibres():
 @needs_phcpy
 def test_far_from_the_origin_the_newton_check_is_relative():
     # the circle and the line of the simple zero, scaled by 1000: X = (1000, 1000)
-    circle = {(2, 0): 1 + 0j, (0, 2): 1 + 0j, (0, 0): -2e6 + 0j}
-    line = {(1, 0): 1 + 0j, (0, 1): -1 + 0j}
-    fs = FloatSystem((circle, line), np.array([1e3 + 0j, 1e3 + 0j]), (True, True), 1e-15)
+    fs = circle_and_line(1e3)
     r = local_fibre_count(fs, 60)
     assert r.status == "ok" and r.count == 1, r.evidence
 
@@ -176,9 +180,7 @@ def test_non_square_system_is_refused():
 @needs_phcpy
 def test_time_limit_is_kept():
     # 40 seeds of about 0.25 s each: the limit of 1 s ends it inside a run
-    circle = {(2, 0): 1 + 0j, (0, 2): 1 + 0j, (0, 0): -2 + 0j}
-    line = {(1, 0): 1 + 0j, (0, 1): -1 + 0j}
-    fs = FloatSystem((circle, line), np.array([1 + 0j, 1 + 0j]), (True, True), 1e-15)
+    fs = circle_and_line()
     start = time.perf_counter()
     r = local_fibre_count(fs, 1.0, seeds=range(1, 41))
     assert r.status == "timeout" and r.count is None
