@@ -240,6 +240,39 @@ def run_script(backend: str, argv: list[str], script: str, suffix: str, timeout:
     return CasOutput(parse_tags(out), out, seconds, backend)
 
 
+def run_with_files(backend: str, argv: list[str], input_text: str, timeout: float
+                   ) -> tuple[str, str, float]:
+    """Run a program that reads an input file and writes an output file (msolve): ``argv``
+    with the placeholders ``{input}`` and ``{output}`` replaced by paths in a temporary
+    folder, with the same wall-clock limit, process-group handling and clean-up as
+    :func:`run_script`.  Returns the output file's text (empty if the program wrote none),
+    the program's stdout and stderr together, and the wall time."""
+    try:
+        tmp = tempfile.mkdtemp(prefix="flexion-")
+    except OSError as e:
+        raise CasScriptError(backend, f"cannot create a temporary folder ({e.strerror}); set "
+                                      "TMPDIR to a writable folder with free space") from None
+    try:
+        src, dst = Path(tmp) / "input.txt", Path(tmp) / "output.txt"
+        try:
+            src.write_text(input_text)
+        except OSError as e:
+            raise CasScriptError(backend, f"cannot write the input to {tmp} ({e.strerror}); "
+                                          "set TMPDIR to a folder with free space") from None
+        args = [a.format(input=src, output=dst) for a in argv]
+        out, err, returncode, seconds = _run(backend, args, tmp, timeout)
+        if returncode < 0:
+            raise CasCrash(backend, f"killed by signal {-returncode}", out + err)
+        if returncode != 0:
+            first = next((ln for ln in (err + out).splitlines() if ln.strip()), "no message")
+            raise CasScriptError(backend, f"exit status {returncode}: {first.strip()}",
+                                 out + err)
+        text = dst.read_text(errors="replace") if dst.exists() else ""
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+    return text, out + err, seconds
+
+
 def _run(backend: str, argv: list[str], cwd: str, timeout: float) -> tuple[str, str, int, float]:
     """Start the CAS in its own session and wait at most ``timeout`` seconds."""
     start = time.perf_counter()

@@ -13,7 +13,7 @@ from typing import Sequence
 from pipeline.methods.results import FlexionResult, MethodResult
 from pipeline.systems.polysystem import PolySystem
 
-METHODS = ("local", "global", "global-m2", "uresultant", "numeric", "dual")
+METHODS = ("local", "global", "global-m2", "uresultant", "modular", "numeric", "dual")
 EXACT_METHODS = METHODS[:4]
 SHORTCUTS = ("first-order",)   # by name only: not a cross-check, so not in "all" or "exact"
 METHOD_CHOICES = {m: (m,) for m in METHODS + SHORTCUTS}
@@ -32,6 +32,9 @@ def run_method(method: str, system: PolySystem, timeout: float) -> MethodResult:
     if method == "uresultant":
         from pipeline.methods.uresultant import uresultant_method
         return uresultant_method(system, timeout)
+    if method == "modular":
+        from pipeline.methods.modular import modular_method
+        return modular_method(system, timeout)
     if method == "numeric":
         from pipeline.methods.numeric import numeric_method
         return numeric_method(system, timeout)

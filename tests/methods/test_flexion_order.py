@@ -55,7 +55,7 @@ def test_json_output_keys(run_cli):
     for m in obj["methods"].values():
         assert {"flexion_order", "multiplicity", "seconds", "backend", "status",
                 "real_branch"} <= set(m)
-        assert m["backend"].split()[0] in ("Singular", "Macaulay2", "PHCpack", "numpy")
+        assert m["backend"].split()[0] in ("Singular", "Macaulay2", "PHCpack", "msolve", "numpy")
 
 
 @needs_singular
