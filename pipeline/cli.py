@@ -119,7 +119,8 @@ def _add_order(sub: Any) -> None:
     o.add_argument("--method", choices=sorted(METHOD_CHOICES), default="local",
                    help="local (Singular, local standard basis), global (Singular primdecGTZ), "
                         "global-m2 (Macaulay2 primaryDecomposition), uresultant (U-resultant "
-                        "route), numeric (phcpy perturbation count, local dimension, real "
+                        "route), modular (msolve bases modulo primes: an upper bound, certified "
+                        "at 1), numeric (phcpy perturbation count, local dimension, real "
                         "branch), dual (numerical dual space), exact (the first four) or all "
                         "(default: local)")
     o.add_argument("--model", choices=MANIPULATOR_MODELS, default="bar-plate",

@@ -23,8 +23,8 @@ dense slice of the trivial motions; it is replaced by a coordinate slice (z_j = 
 coordinates j on which the trivial motions are independent), which is also transversal to the
 orbit of X, so the local algebra is the same (``docs/background.md``, "Henneberg peel",
 step (3) on slices), and the Groebner bases are much cheaper (``docs/backends.md``,
-"msolve").  Over a number field the method does not apply (yet): it would need a prime where
-the minimal polynomial has a root.
+"msolve").  Over a number field Q(a) the reduction is modulo a prime of degree 1: a -> r for
+a simple root r of the minimal polynomial mod p (primes without one are skipped).
 """
 
 from __future__ import annotations
@@ -33,6 +33,7 @@ import random
 import time
 from dataclasses import dataclass
 from fractions import Fraction
+from typing import Iterator
 
 from pipeline.algebra.poly import Poly
 from pipeline.backends import msolve
@@ -42,83 +43,138 @@ from pipeline.methods.results import MethodResult
 from pipeline.systems.polysystem import PolySystem
 
 METHOD = "modular"
-#: the primes of the two draws, in order (the largest below 2^31, which msolve accepts);
-#: one dividing a denominator of the system or of X is skipped
+#: the first primes tried for the draws (the largest below 2^31, which msolve accepts); after
+#: them come the next smaller primes, up to :data:`MAX_PRIMES` in all (over Q(a) about half of
+#: the primes or more have no simple root of the minimal polynomial and are skipped)
 PRIMES = (2147483647, 2147483629, 2147483587, 2147483579, 2147483563, 2147483549)
+MAX_PRIMES = 200
 DRAWS = 2
 
 
 @dataclass(frozen=True)
-class AffineSystem:
-    """Equations over Q in unknowns ``y_1..y_n`` (exponent tuples of length n) and the point
-    X, after the coordinate slice; ``pinned`` lists the original unknowns fixed at X."""
+class ReducedSystem:
+    """The system modulo a prime, after the coordinate slice: equations over F_p in unknowns
+    ``y_1..y_n`` (exponent tuple -> coefficient in 1..p-1), the point X mod p, the prime,
+    the image ``r`` of the field generator (``None`` over Q) and the original unknowns fixed
+    at X (indices from 0)."""
 
-    equations: tuple[dict[tuple[int, ...], Fraction], ...]
-    point: tuple[Fraction, ...]
+    equations: tuple[dict[tuple[int, ...], int], ...]
+    point: tuple[int, ...]
+    prime: int
+    root: int | None
     pinned: tuple[int, ...]
 
 
-def coordinate_slice(system: PolySystem) -> AffineSystem:
-    """The system with its slice of the trivial motions replaced by ``z_j = X_j`` for the
-    first coordinates j on which the slice's motion vectors are independent (pivot columns
-    of the slice's coefficient matrix), those unknowns substituted by their values.
+def candidate_primes() -> Iterator[int]:
+    """:data:`PRIMES`, then the next smaller primes, :data:`MAX_PRIMES` in all.
+
+    >>> list(candidate_primes())[6:8]
+    [2147483543, 2147483497]
+    """
+    import flint
+
+    yield from PRIMES
+    n, count = PRIMES[-1] - 2, len(PRIMES)
+    while count < MAX_PRIMES:
+        if flint.fmpz(n).is_prime():
+            yield n
+            count += 1
+        n -= 2
+
+
+def reduce_modulo(system: PolySystem, p: int) -> ReducedSystem | None:
+    """``system`` modulo the prime p (over Q(a): modulo a prime of degree 1 over p, a -> r
+    for the smallest simple root r of the minimal polynomial mod p), with its slice of the
+    trivial motions replaced by ``z_j = X_j`` for the pivot columns j of the slice's
+    coefficient matrix mod p; ``None`` when p is not good for the system (it divides a
+    denominator, the minimal polynomial has no simple root mod p, or an equation vanishes).
 
     The slice equations are ``sum_i t_i (z_i - X_i) = 0`` for a basis t of the trivial
     motions at X (``pipeline.frameworks.system``); fixing coordinates J is transversal to
-    the orbit exactly when the motions restricted to J are independent, which the pivot
-    columns guarantee.
+    the orbit exactly when the motions restricted to J are independent.  Their minor is
+    nonzero mod p, so it is nonzero in the field: transversal over Q or Q(a).
     """
-    m, k = system.m, system.slice_equations
-    point = [Fraction(x.constant_value()) for x in system.point]
-    rows = [[Fraction(f.terms.get(_unit(system.nvars, i + 1), 0)) for i in range(m)]
-            for f in system.equations[len(system.equations) - k:]] if k else []
-    pinned = _pivot_columns(rows, m)
-    values: list[Poly | None] = [None] * system.nvars
-    for j in pinned:
-        values[j + 1] = Poly.const(system.nvars, point[j])
-    free = [i for i in range(m) if i not in pinned]
-    equations = []
-    for f in system.equations[: len(system.equations) - k]:
-        g = f.substitute(values) if pinned else f
-        equations.append({tuple(e[i + 1] for i in free): c for e, c in g.terms.items()})
-    return AffineSystem(tuple(equations), tuple(point[i] for i in free), tuple(pinned))
+    root = None if system.field.is_rational else _simple_root(system.field.minpoly, p)
+    if root is False:
+        return None
+    try:
+        point = [_value(x, p, root) for x in system.point]
+        k = system.slice_equations
+        body = system.equations[: len(system.equations) - k]
+        rows = [[_value(_coefficient(f, i + 1), p, root) for i in range(system.m)]
+                for f in system.equations[len(body):]]
+        pinned = _pivot_columns(rows, system.m, p)
+        free = [i for i in range(system.m) if i not in pinned]
+        equations = []
+        for f in body:
+            g: dict[tuple[int, ...], int] = {}
+            for e, c in f.terms.items():
+                v = _mod(c, p) * pow(root or 0, e[0], p) % p if e[0] else _mod(c, p)
+                for j in pinned:
+                    v = v * pow(point[j], e[j + 1], p) % p
+                key = tuple(e[i + 1] for i in free)
+                g[key] = (g.get(key, 0) + v) % p
+            g = {e: c for e, c in g.items() if c}
+            if not g:
+                return None
+            equations.append(g)
+    except ZeroDivisionError:
+        return None
+    return ReducedSystem(tuple(equations), tuple(point[i] for i in free), p, root,
+                         tuple(pinned))
 
 
-def _unit(nvars: int, i: int) -> tuple[int, ...]:
-    return tuple(1 if j == i else 0 for j in range(nvars))
+def _coefficient(f: Poly, i: int) -> Poly:
+    """The coefficient of variable i in the linear polynomial f, as a field element."""
+    terms = {(e[0],) + (0,) * (f.nvars - 1): c for e, c in f.terms.items()
+             if e[i] == 1 and sum(e[1:]) == 1}
+    return Poly(f.nvars, terms)
 
 
-def _pivot_columns(rows: list[list[Fraction]], m: int) -> list[int]:
-    """The pivot columns of ``rows`` (Gaussian elimination over Q, columns in order)."""
+def _simple_root(minpoly: tuple[Fraction, ...], p: int) -> int | bool:
+    """The smallest simple root of the minimal polynomial mod p, or ``False``."""
+    import flint
+
+    if any(c.denominator % p == 0 for c in minpoly) or minpoly[-1].numerator % p == 0:
+        return False
+    poly = flint.nmod_poly([_mod(c, p) for c in minpoly], p)
+    simple = sorted(int(r) for r, mult in poly.roots() if mult == 1)
+    return simple[0] if simple else False
+
+
+def _value(x: Poly, p: int, root: int | None) -> int:
+    """A field element (a polynomial in variable 0) mod p, with a -> root."""
+    return sum(_mod(c, p) * pow(root or 0, e[0], p) if e[0] else _mod(c, p)
+               for e, c in x.terms.items()) % p
+
+
+def _pivot_columns(rows: list[list[int]], m: int, p: int) -> list[int]:
+    """The pivot columns of ``rows`` (Gaussian elimination over F_p, columns in order)."""
     rows = [list(r) for r in rows]
     pivots: list[int] = []
     r = 0
     for col in range(m):
-        pick = next((i for i in range(r, len(rows)) if rows[i][col] != 0), None)
+        if r == len(rows):
+            break
+        pick = next((i for i in range(r, len(rows)) if rows[i][col]), None)
         if pick is None:
             continue
         rows[r], rows[pick] = rows[pick], rows[r]
+        inv = pow(rows[r][col], -1, p)
         for i in range(len(rows)):
-            if i != r and rows[i][col] != 0:
-                q = rows[i][col] / rows[r][col]
-                rows[i] = [a - q * b for a, b in zip(rows[i], rows[r])]
+            if i != r and rows[i][col]:
+                q = rows[i][col] * inv % p
+                rows[i] = [(a - q * b) % p for a, b in zip(rows[i], rows[r])]
         pivots.append(col)
         r += 1
-        if r == len(rows):
-            break
     return pivots
 
 
 def _mod(c: Fraction, p: int) -> int:
+    """A rational number mod p (``ZeroDivisionError`` if p divides its denominator)."""
+    if c.denominator % p == 0:
+        raise ZeroDivisionError(p)
     return c.numerator * pow(c.denominator, -1, p) % p
-
-
-def _good_prime(s: AffineSystem, p: int) -> bool:
-    """p divides no denominator, and no equation vanishes modulo p."""
-    fractions = [c for f in s.equations for c in f.values()] + list(s.point)
-    if any(c.denominator % p == 0 for c in fractions):
-        return False
-    return all(any(_mod(c, p) for c in f.values()) for f in s.equations)
 
 
 @dataclass(frozen=True)
@@ -137,25 +193,25 @@ class Draw:
         return self.quotient - self.localised
 
 
-def _draw(s: AffineSystem, p: int, seed: int, deadline: float) -> Draw:
-    """Both quotient dimensions for the prime ``p`` and a linear form drawn with ``seed``."""
-    n = len(s.point)
+def _draw(s: ReducedSystem, seed: int, deadline: float) -> Draw:
+    """Both quotient dimensions for the prime of ``s`` and a linear form drawn with ``seed``."""
+    n, p = len(s.point), s.prime
     names = [f"y{i}" for i in range(1, n + 1)]
-    polys = [{e: _mod(c, p) for e, c in f.items() if _mod(c, p)} for f in s.equations]
-    whole = msolve.quotient_over_prime(names, polys, p, _left(deadline))
+    whole = msolve.quotient_over_prime(names, s.equations, p, _left(deadline))
     if whole.dimension is None:
         return Draw(p, None, None, whole.seconds)
     rng = random.Random(seed)
     c = [rng.randrange(1, p) for _ in range(n)]
-    at_x = sum(ci * _mod(x, p) for ci, x in zip(c, s.point)) % p
+    at_x = sum(ci * x for ci, x in zip(c, s.point)) % p
     # 1 - s * sum_i c_i (y_i - X_i), in the unknowns y_1..y_n, s
     rab: dict[tuple[int, ...], int] = {(0,) * (n + 1): 1}
     for i, ci in enumerate(c):
         e = [0] * (n + 1)
         e[i], e[n] = 1, 1
         rab[tuple(e)] = -ci % p
-    rab[(0,) * n + (1,)] = at_x
-    extended = [{e + (0,): v for e, v in f.items()} for f in polys] + [rab]
+    if at_x:
+        rab[(0,) * n + (1,)] = at_x
+    extended = [{e + (0,): v for e, v in f.items()} for f in s.equations] + [rab]
     local = msolve.quotient_over_prime(names + ["s"], extended, p, _left(deadline))
     return Draw(p, whole.dimension, local.dimension, whole.seconds + local.seconds)
 
@@ -169,29 +225,33 @@ def modular_method(system: PolySystem, timeout: float) -> MethodResult:
     is 1, or when two draws give the same bound; otherwise ``not-decided`` with the bounds."""
     if not system.exact:
         return not_applicable(METHOD, APPROXIMATE)
-    if not system.field.is_rational:
-        return not_applicable(METHOD, "the system is over a number field; the modular count "
-                              "works over Q (it would need a prime where the minimal "
-                              "polynomial has a root); use local or global")
     start = time.perf_counter()
     deadline = start + timeout
-    s = coordinate_slice(system)
+    reduced = []
+    for p in candidate_primes():
+        r = reduce_modulo(system, p)
+        if r is not None:
+            reduced.append(r)
+        if len(reduced) == DRAWS:
+            break
+    if len(reduced) < DRAWS:
+        return not_applicable(METHOD, f"fewer than {DRAWS} of the {MAX_PRIMES} largest primes "
+                              "below 2^31 are good for this system (a denominator, no simple "
+                              "root of the minimal polynomial, or an equation vanishing mod p)",
+                              time.perf_counter() - start)
     evidence = []
-    if s.pinned:
-        names = ", ".join(system.unknown_labels[j] for j in s.pinned)
+    if reduced[0].pinned:
+        names = ", ".join(system.unknown_labels[j] for j in reduced[0].pinned)
         evidence.append(f"coordinate slice: {names} fixed at X instead of the slice of the "
                         f"trivial motions (transversal: the motions are independent there)")
-    if not s.point:
+    if not reduced[0].point:
         return not_applicable(METHOD, "no unknown is left after the coordinate slice",
                               time.perf_counter() - start, evidence, msolve.BACKEND)
-    primes = [p for p in PRIMES if _good_prime(s, p)][:DRAWS]
-    if len(primes) < DRAWS:
-        return not_applicable(METHOD, f"fewer than {DRAWS} of the primes {PRIMES} are good "
-                              "for this system", time.perf_counter() - start, evidence)
     draws: list[Draw] = []
     try:
-        for k, p in enumerate(primes):
-            draw = _draw(s, p, k, deadline)
+        for k, red in enumerate(reduced):
+            p = red.prime
+            draw = _draw(red, k, deadline)
             draws.append(draw)
             evidence.append(_draw_line(draw))
             if draw.bound is None:

@@ -21,7 +21,7 @@ from pipeline.backends import msolve
 from pipeline.frameworks.families import collinear_chain, random_henneberg
 from pipeline.frameworks.system import framework_system
 from pipeline.io.framework_file import load_framework
-from pipeline.methods.modular import PRIMES, coordinate_slice, modular_method
+from pipeline.methods.modular import PRIMES, candidate_primes, modular_method, reduce_modulo
 from pipeline.methods.results import INF
 from pipeline.systems.polysystem import PolySystem
 from tests.conftest import DATA, needs_singular
@@ -85,10 +85,21 @@ def test_positive_dimensional_ideal_is_not_decided():
     assert m.status == "not-decided" and "positive-dimensional" in m.message
 
 
-def test_number_field_and_approximate_input_do_not_apply():
+def test_number_field_reduces_modulo_a_prime_of_degree_one():
+    # Q(sqrt 2): only primes where 2 is a square mod p are used (a -> a root r of a^2 - 2)
     (m,) = flexion_order(load_framework(DATA / "flat_triangle_sqrt2.toml"), ("modular",), 30,
                          peel=False).methods
-    assert m.status == "not-applicable" and "number field" in m.message
+    assert m.status == "ok" and m.multiplicity == 2, m.message
+    system = framework_system(load_framework(DATA / "flat_triangle_sqrt2.toml"))
+    for p in list(candidate_primes())[:20]:
+        red = reduce_modulo(system, p)
+        if p % 8 in (3, 5):  # 2 is not a square mod p
+            assert red is None
+        else:
+            assert red is not None and (red.root ** 2 - 2) % p == 0
+
+
+def test_approximate_input_does_not_apply():
     fw = from_dict({"name": "approximate triangle", "dimension": 2, "accuracy": 1e-9,
                     "points": {"A": [0, 0], "B": [1.0000000001, 0], "C": [1, 1]},
                     "bars": [["A", "B"], ["B", "C"], ["A", "C"]]}, "approximate")
@@ -102,9 +113,7 @@ def test_published_values(name):
     # ideal, which the method must not count
     fw = load_framework(DATA / name)
     (m,) = flexion_order(fw, ("modular",), timeout=120, peel=False).methods
-    if not fw.field.is_rational:
-        assert m.status == "not-applicable"
-    elif fw.expect.flexion_order == INF:
+    if fw.expect.flexion_order == INF:
         assert not m.answered and m.status == "not-decided", m.message
     else:
         assert m.status == "ok", m.message
@@ -130,14 +139,14 @@ def test_input_never_carries_a_zero_term():
 
 def test_coordinate_slice_is_transversal_and_removes_the_slice():
     system = framework_system(from_dict(collinear_chain(5), "chain 5"))
-    s = coordinate_slice(system)
-    assert len(s.pinned) == system.slice_equations == 3
-    assert len(s.equations) == len(system.equations) - 3
-    assert len(s.point) == system.m - 3
-    # the motions restricted to the pinned coordinates are independent (pivot columns)
+    red = reduce_modulo(system, PRIMES[0])
+    assert len(red.pinned) == system.slice_equations == 3
+    assert len(red.equations) == len(system.equations) - 3
+    assert len(red.point) == system.m - 3
+    # the motions restricted to the pinned coordinates are independent over Q
     rows = system.equations[-3:]
     minor = [[f.terms.get(tuple(1 if j == c + 1 else 0 for j in range(system.nvars)), 0)
-              for c in s.pinned] for f in rows]
+              for c in red.pinned] for f in rows]
     import sympy
     assert sympy.Matrix(minor).det() != 0
 
