@@ -259,7 +259,7 @@ def run_with_files(backend: str, argv: list[str], input_text: str, timeout: floa
         except OSError as e:
             raise CasScriptError(backend, f"cannot write the input to {tmp} ({e.strerror}); "
                                           "set TMPDIR to a folder with free space") from None
-        args = [a.format(input=src, output=dst) for a in argv]
+        args = [a.replace("{input}", str(src)).replace("{output}", str(dst)) for a in argv]
         out, err, returncode, seconds = _run(backend, args, tmp, timeout)
         if returncode < 0:
             raise CasCrash(backend, f"killed by signal {-returncode}", out + err)

@@ -10,13 +10,16 @@ the zeros off the hyperplane l = 0).  Then
     mu(X) <= mu_p(X mod p) <= D - D',
 
 the first inequality because the multiplicity can only grow under reduction modulo p (the
-local algebra at X over Z_(p) is finite over the p-adic integers; its generic rank is at
-least mu(X) and at most the dimension of its special fibre), the second because D - D' is the
+completed local algebra at X over Z_(p) is finite over the p-adic integers; its generic rank
+is at least mu(X) and at most the dimension of its special fibre), the second because D - D' is the
 sum of the multiplicities of the zeros mod p on the hyperplane, X among them.  Both are
 equalities unless p is one of finitely many unlucky primes or l vanishes at another zero.
-So a bound of 1 is the multiplicity (X is a zero); a larger bound is given as the
+So a bound of 1 is the multiplicity (X is a zero), which the Jacobian at X mod p (of full
+rank exactly when mu_p = 1) confirms independently of msolve; a larger bound is given as the
 multiplicity only when a second draw (another prime, another l) gives the same bound, and
-the evidence says that equality then rests on neither draw being unlucky.
+the evidence says that equality then rests on the two draws not both being unlucky: it is
+not certified.  The primes and forms are fixed (reproducible runs), so a system built to make
+both unlucky (a zero at distance p_1 p_2 from X) would fool it; `local` is the check.
 
 Groebner bases by msolve's F4 (:mod:`pipeline.backends.msolve`).  Framework systems carry a
 dense slice of the trivial motions; it is replaced by a coordinate slice (z_j = X_j for
@@ -87,7 +90,8 @@ def reduce_modulo(system: PolySystem, p: int) -> ReducedSystem | None:
     for the smallest simple root r of the minimal polynomial mod p), with its slice of the
     trivial motions replaced by ``z_j = X_j`` for the pivot columns j of the slice's
     coefficient matrix mod p; ``None`` when p is not good for the system (it divides a
-    denominator, the minimal polynomial has no simple root mod p, or an equation vanishes).
+    denominator, the minimal polynomial has no simple root mod p, the slice's motions lose
+    rank mod p, or an equation vanishes).
 
     The slice equations are ``sum_i t_i (z_i - X_i) = 0`` for a basis t of the trivial
     motions at X (``pipeline.frameworks.system``); fixing coordinates J is transversal to
@@ -104,6 +108,8 @@ def reduce_modulo(system: PolySystem, p: int) -> ReducedSystem | None:
         rows = [[_value(_coefficient(f, i + 1), p, root) for i in range(system.m)]
                 for f in system.equations[len(body):]]
         pinned = _pivot_columns(rows, system.m, p)
+        if len(pinned) < len(rows):  # the motions lose rank mod p: no transversal slice
+            return None
         free = [i for i in range(system.m) if i not in pinned]
         equations = []
         for f in body:
@@ -122,6 +128,26 @@ def reduce_modulo(system: PolySystem, p: int) -> ReducedSystem | None:
         return None
     return ReducedSystem(tuple(equations), tuple(point[i] for i in free), p, root,
                          tuple(pinned))
+
+
+def jacobian_rank_mod_p(s: ReducedSystem) -> int:
+    """The rank over F_p of the Jacobian of the reduced equations at X mod p.  It is n
+    exactly when X mod p is a simple zero (mu_p = 1), so it checks a bound of 1 without
+    msolve."""
+    n, p = len(s.point), s.prime
+    rows = []
+    for f in s.equations:
+        row = [0] * n
+        for e, c in f.items():
+            for i in range(n):
+                if e[i]:
+                    v = c * e[i] * pow(s.point[i], e[i] - 1, p)
+                    for j in range(n):
+                        if j != i and e[j]:
+                            v = v * pow(s.point[j], e[j], p)
+                    row[i] = (row[i] + v) % p
+        rows.append(row)
+    return len(_pivot_columns(rows, n, p))
 
 
 def _coefficient(f: Poly, i: int) -> Poly:
@@ -226,6 +252,9 @@ def modular_method(system: PolySystem, timeout: float) -> MethodResult:
     if not system.exact:
         return not_applicable(METHOD, APPROXIMATE)
     start = time.perf_counter()
+    if any(not system.field.is_zero(v) for v in system.residuals()):
+        return MethodResult(METHOD, status="not-a-zero",
+                            message="X does not satisfy the equations exactly")
     deadline = start + timeout
     reduced = []
     for p in candidate_primes():
@@ -254,24 +283,30 @@ def modular_method(system: PolySystem, timeout: float) -> MethodResult:
             draw = _draw(red, k, deadline)
             draws.append(draw)
             evidence.append(_draw_line(draw))
-            if draw.bound is None:
+            if draw.quotient is None:
                 return _result("not-decided", evidence, start, message=(
                     f"I modulo {p} is positive-dimensional: the modular count needs finitely "
                     "many zeros (X may still be isolated; local and global decide)"))
-            if draw.bound < 1:
+            if draw.bound is None or draw.bound < 1:
                 return _result("cas-error", evidence, start, message=(
-                    f"D - D' = {draw.bound} < 1 modulo {p}, although X is a zero: "
-                    "msolve's bases are inconsistent"))
+                    f"D = {draw.quotient} and D' = {draw.localised} modulo {p}, although X is "
+                    "a zero (D - D' >= 1): msolve's bases are inconsistent"))
             if draw.bound == 1:
-                evidence.append("mu <= 1 and X is a zero: multiplicity 1 (certified by this "
-                                "bound alone)")
+                rank = jacobian_rank_mod_p(red)
+                if rank < len(red.point):
+                    return _result("cas-error", evidence, start, message=(
+                        f"D - D' = 1 modulo {p}, but the Jacobian at X mod p has rank {rank} < "
+                        f"{len(red.point)}, so mu_p > 1: msolve's bases are inconsistent"))
+                evidence.append(f"mu <= 1 and X is a zero: multiplicity 1, certified (consistent "
+                                f"with the Jacobian at X mod p, of full rank {rank})")
                 return _result("ok", evidence, start, multiplicity=1)
     except CasError as e:
         return failed(METHOD, e, time.perf_counter() - start, evidence)
     bounds = [d.bound for d in draws]
     if len(set(bounds)) == 1:
-        evidence.append(f"both draws give mu <= {bounds[0]}; equal to mu unless both primes or "
-                        "both linear forms are unlucky (docs/background.md, 'Modular count')")
+        evidence.append(f"both draws give mu <= {bounds[0]}; equal to mu unless both draws are "
+                        "unlucky (a prime or a linear form each; docs/background.md, 'Modular "
+                        "count'), so this value is not certified")
         return _result("ok", evidence, start, multiplicity=bounds[0])
     return _result("not-decided", evidence, start, message=(
         f"the draws give different bounds {bounds}: mu <= {min(bounds)}, and at least one "

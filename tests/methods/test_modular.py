@@ -167,3 +167,43 @@ def test_agrees_with_local_on_generic_frameworks(n, dimension):
     local, modular = res.methods
     assert local.status == "ok" and modular.status == "ok", (local.message, modular.message)
     assert modular.multiplicity == local.multiplicity
+
+
+def test_a_point_that_is_not_a_zero_is_refused():
+    # the residual u - p1 at X is divisible by p1: without the exact check, the reduction mod
+    # p1 would make X a zero and "certify" multiplicity 1
+    m = modular_method(plane_system(lambda u, v: u - PRIMES[0], lambda u, v: v), 60)
+    assert m.status == "not-a-zero" and m.multiplicity is None
+
+
+def test_primes_that_break_the_slice_or_a_denominator_are_skipped():
+    p1 = PRIMES[0]
+    # B - A = (p1, 0): the rotation's component on B's coordinates vanishes mod p1, so the
+    # trivial motions lose rank there and no coordinate slice mod p1 is transversal
+    fw = from_dict({"name": "long bar", "dimension": 2, "points": {"A": [0, 0], "B": [p1, 0]},
+                    "bars": [["A", "B"]]}, "long bar")
+    system = framework_system(fw)
+    assert reduce_modulo(system, p1) is None
+    (m,) = flexion_order(fw, ("modular",), 30, peel=False).methods
+    assert m.status == "ok" and m.multiplicity == 1, m.message
+    assert str(p1) not in " ".join(m.evidence)
+    # a coefficient 1/p1 cannot be reduced mod p1
+    s = plane_system(lambda u, v: u ** 2 * Fraction(1, p1), lambda u, v: v)
+    assert reduce_modulo(s, p1) is None
+    assert modular_method(s, 60).multiplicity == 2
+
+
+def test_a_bound_of_one_contradicted_by_the_jacobian_is_a_back_end_error(monkeypatch):
+    # mu = 2 at X, so the Jacobian mod p is singular; an msolve that answered D - D' = 1
+    # (as the zero-term misreading did, docs/backends.md) must be caught, not certified
+    real = msolve.quotient_over_prime
+
+    def one_too_many(names, polys, p, timeout, threads=None):
+        run = real(names, polys, p, timeout, threads)
+        if "s" in names:
+            return msolve.QuotientRun(run.dimension + 1, run.seconds, run.prime)
+        return run
+
+    monkeypatch.setattr(msolve, "quotient_over_prime", one_too_many)
+    m = modular_method(plane_system(lambda u, v: u ** 2 * (u - 2), lambda u, v: v), 60)
+    assert m.status == "cas-error" and "Jacobian" in m.message
