@@ -215,27 +215,15 @@ def run_script(backend: str, argv: list[str], script: str, suffix: str, timeout:
     prefix by which the program reports errors on stdout.  Raises a :class:`CasError`
     subclass on every failure of the CAS or of the temporary folder (no space, not writable).
     """
-    try:
-        tmp = tempfile.mkdtemp(prefix="flexion-")
-    except OSError as e:
-        raise CasScriptError(backend, f"cannot create a temporary folder ({e.strerror}); set "
-                                      "TMPDIR to a writable folder with free space") from None
+    tmp = _temporary_folder(backend)
     try:
         path = Path(tmp) / f"job{suffix}"
-        try:
-            path.write_text(script)
-        except OSError as e:
-            raise CasScriptError(backend, f"cannot write the script to {tmp} ({e.strerror}); "
-                                          "set TMPDIR to a folder with free space") from None
+        _write(backend, path, script, tmp, "the script")
         out, err, returncode, seconds = _run(backend, argv + [str(path)], tmp, timeout)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     check_error_lines(backend, out, error_marker, err)
-    if returncode < 0:
-        raise CasCrash(backend, f"killed by signal {-returncode}", out + err)
-    if returncode != 0:
-        first = next((ln for ln in err.splitlines() if ln.strip()), "no message")
-        raise CasScriptError(backend, f"exit status {returncode}: {first.strip()}", out + err)
+    _check_exit(backend, returncode, out, err, err)
     check_sentinel(backend, out, err)
     return CasOutput(parse_tags(out), out, seconds, backend)
 
@@ -247,30 +235,43 @@ def run_with_files(backend: str, argv: list[str], input_text: str, timeout: floa
     folder, with the same wall-clock limit, process-group handling and clean-up as
     :func:`run_script`.  Returns the output file's text (empty if the program wrote none),
     the program's stdout and stderr together, and the wall time."""
-    try:
-        tmp = tempfile.mkdtemp(prefix="flexion-")
-    except OSError as e:
-        raise CasScriptError(backend, f"cannot create a temporary folder ({e.strerror}); set "
-                                      "TMPDIR to a writable folder with free space") from None
+    tmp = _temporary_folder(backend)
     try:
         src, dst = Path(tmp) / "input.txt", Path(tmp) / "output.txt"
-        try:
-            src.write_text(input_text)
-        except OSError as e:
-            raise CasScriptError(backend, f"cannot write the input to {tmp} ({e.strerror}); "
-                                          "set TMPDIR to a folder with free space") from None
+        _write(backend, src, input_text, tmp, "the input")
         args = [a.replace("{input}", str(src)).replace("{output}", str(dst)) for a in argv]
         out, err, returncode, seconds = _run(backend, args, tmp, timeout)
-        if returncode < 0:
-            raise CasCrash(backend, f"killed by signal {-returncode}", out + err)
-        if returncode != 0:
-            first = next((ln for ln in (err + out).splitlines() if ln.strip()), "no message")
-            raise CasScriptError(backend, f"exit status {returncode}: {first.strip()}",
-                                 out + err)
+        _check_exit(backend, returncode, out, err, err + out)
         text = dst.read_text(errors="replace") if dst.exists() else ""
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     return text, out + err, seconds
+
+
+def _temporary_folder(backend: str) -> str:
+    try:
+        return tempfile.mkdtemp(prefix="flexion-")
+    except OSError as e:
+        raise CasScriptError(backend, f"cannot create a temporary folder ({e.strerror}); set "
+                                      "TMPDIR to a writable folder with free space") from None
+
+
+def _write(backend: str, path: Path, text: str, tmp: str, what: str) -> None:
+    try:
+        path.write_text(text)
+    except OSError as e:
+        raise CasScriptError(backend, f"cannot write {what} to {tmp} ({e.strerror}); "
+                                      "set TMPDIR to a folder with free space") from None
+
+
+def _check_exit(backend: str, returncode: int, out: str, err: str, messages: str) -> None:
+    """A program killed by a signal is a :class:`CasCrash`; another nonzero exit status a
+    :class:`CasScriptError` quoting the first line of ``messages``."""
+    if returncode < 0:
+        raise CasCrash(backend, f"killed by signal {-returncode}", out + err)
+    if returncode != 0:
+        first = next((ln for ln in messages.splitlines() if ln.strip()), "no message")
+        raise CasScriptError(backend, f"exit status {returncode}: {first.strip()}", out + err)
 
 
 def _run(backend: str, argv: list[str], cwd: str, timeout: float) -> tuple[str, str, int, float]:
