@@ -150,12 +150,14 @@ class QuotientRun:
 def quotient_over_prime(names: Sequence[str], polys: Sequence[ModPoly], p: int,
                         timeout: float, threads: int | None = None) -> QuotientRun:
     """``dim F_p[x]/(polys)`` by msolve's Groebner basis (``-g 1``), within ``timeout``
-    seconds, on ``threads`` threads (default 1: on 2 cores, 2 threads made msolve 6-10 times slower, docs/backends.md)."""
+    seconds, on ``threads`` threads (default 1: on 2 cores, 2 threads made msolve 6-10 times
+    slower, docs/backends.md)."""
     threads = threads or 1
     argv = [program(), "-f", "{input}", "-o", "{output}", "-g", "1", "-t", str(threads)]
     text, log, seconds = run_with_files(BACKEND, argv, input_text(names, polys, p), timeout)
     try:
         leading = parse_leading_ideal(text, names)
     except CasScriptError as e:
-        raise CasScriptError(BACKEND, str(e).split(": ", 1)[1], text + log) from None
+        e.output = text + log  # msolve's own messages help more than its output file alone
+        raise
     return QuotientRun(quotient_dimension(leading, len(names)), seconds, p)

@@ -11,8 +11,8 @@ the zeros off the hyperplane l = 0).  Then
 
 the first inequality because the multiplicity can only grow under reduction modulo p (the
 completed local algebra at X over Z_(p) is finite over the p-adic integers; its generic rank
-is at least mu(X) and at most the dimension of its special fibre), the second because D - D' is the
-sum of the multiplicities of the zeros mod p on the hyperplane, X among them.  Both are
+is at least mu(X) and at most the dimension of its special fibre), the second because
+D - D' is the sum of the multiplicities of the zeros mod p on the hyperplane, X among them.  Both are
 equalities unless p is one of finitely many unlucky primes or l vanishes at another zero.
 So a bound of 1 is the multiplicity (X is a zero), which the Jacobian at X mod p (of full
 rank exactly when mu_p = 1) confirms independently of msolve; a larger bound is given as the
@@ -115,7 +115,7 @@ def reduce_modulo(system: PolySystem, p: int) -> ReducedSystem | None:
         for f in body:
             g: dict[tuple[int, ...], int] = {}
             for e, c in f.terms.items():
-                v = _mod(c, p) * pow(root or 0, e[0], p) % p if e[0] else _mod(c, p)
+                v = _scalar(c, e[0], p, root)
                 for j in pinned:
                     v = v * pow(point[j], e[j + 1], p) % p
                 key = tuple(e[i + 1] for i in free)
@@ -170,30 +170,23 @@ def _simple_root(minpoly: tuple[Fraction, ...], p: int) -> int | bool:
 
 def _value(x: Poly, p: int, root: int | None) -> int:
     """A field element (a polynomial in variable 0) mod p, with a -> root."""
-    return sum(_mod(c, p) * pow(root or 0, e[0], p) if e[0] else _mod(c, p)
-               for e, c in x.terms.items()) % p
+    return sum(_scalar(c, e[0], p, root) for e, c in x.terms.items()) % p
+
+
+def _scalar(c: Fraction, k: int, p: int, root: int | None) -> int:
+    """``c * a^k`` mod p with a -> root (``a^0 = 1``, also over Q where root is None)."""
+    return _mod(c, p) * pow(root or 0, k, p) % p
 
 
 def _pivot_columns(rows: list[list[int]], m: int, p: int) -> list[int]:
-    """The pivot columns of ``rows`` (Gaussian elimination over F_p, columns in order)."""
-    rows = [list(r) for r in rows]
-    pivots: list[int] = []
-    r = 0
-    for col in range(m):
-        if r == len(rows):
-            break
-        pick = next((i for i in range(r, len(rows)) if rows[i][col]), None)
-        if pick is None:
-            continue
-        rows[r], rows[pick] = rows[pick], rows[r]
-        inv = pow(rows[r][col], -1, p)
-        for i in range(len(rows)):
-            if i != r and rows[i][col]:
-                q = rows[i][col] * inv % p
-                rows[i] = [(a - q * b) % p for a, b in zip(rows[i], rows[r])]
-        pivots.append(col)
-        r += 1
-    return pivots
+    """The pivot columns of ``rows`` over F_p (their reduced row echelon form, by
+    python-flint as in ``pipeline.rigidity.pebble``), in increasing order."""
+    if not rows:
+        return []
+    import flint
+
+    reduced, rank = flint.nmod_mat(rows, p).rref()
+    return [next(j for j in range(m) if int(reduced[i, j])) for i in range(rank)]
 
 
 def _mod(c: Fraction, p: int) -> int:
