@@ -52,7 +52,7 @@ import math
 import random
 import sys
 from dataclasses import dataclass
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -140,14 +140,38 @@ def _number(x: float) -> str:
     return f"{x:.17E}"
 
 
-def phc_coefficient(c: complex) -> str:
-    """``(re+im*i)`` with both parts in ``%.17E`` (round-trips a double)."""
-    c = complex(c)
-    if not (math.isfinite(c.real) and math.isfinite(c.imag)):
-        raise ValueError(f"coefficient {c} is not finite")
-    im = _number(c.imag)
-    sign = "" if im.startswith("-") else "+"
-    return f"({_number(c.real)}{sign}{im}*i)"
+#: significant digits of a coefficient printed for a double-double or quad-double run
+PRECISE_DIGITS = 66
+
+
+def _precise_number(x: Any) -> str:
+    """An mpmath number in exponent notation with :data:`PRECISE_DIGITS` digits."""
+    text = x.context.nstr(x, PRECISE_DIGITS, min_fixed=1, max_fixed=0, strip_zeros=False)
+    return text.upper()
+
+
+def phc_coefficient(c: Any) -> str:
+    """``(re+im*i)``: a Python number with both parts in ``%.17E`` (round-trips a double); an
+    ``mpmath`` number (for the double-double and quad-double runs of :func:`track_levels`)
+    with :data:`PRECISE_DIGITS` significant digits.
+
+    >>> import mpmath
+    >>> phc_coefficient(mpmath.mpc(0.25, -2))  # doctest: +ELLIPSIS
+    '(2.500000000...000E-1-2.000000000...000*i)'
+    >>> len(phc_coefficient(mpmath.mpc(0.25, -2)))   # 66 digits each: 70 + 68 + "(", "*i)"
+    142
+    """
+    if hasattr(c, "context"):
+        if not (c.context.isfinite(c.real) and c.context.isfinite(c.imag)):
+            raise ValueError(f"coefficient {c} is not finite")
+        re_text, im_text = _precise_number(c.real), _precise_number(c.imag)
+    else:
+        c = complex(c)
+        if not (math.isfinite(c.real) and math.isfinite(c.imag)):
+            raise ValueError(f"coefficient {c} is not finite")
+        re_text, im_text = _number(c.real), _number(c.imag)
+    sign = "" if im_text.startswith("-") else "+"
+    return f"({re_text}{sign}{im_text}*i)"
 
 
 def phc_polynomial(poly: FloatPoly, m: int, first: int = 1) -> str:
@@ -293,6 +317,74 @@ def track(systems: Sequence[Sequence[FloatPoly]], m: int, start: Sequence[np.nda
             if stopped else e for e, stopped in zip(ends, stops)]
     return PhcResult(tuple(ends), data["paths"], data["seconds"], out.seconds,
                      out.one("version"), int(seed), complex(gammas[0]), "track", "")
+
+
+@dataclass(frozen=True)
+class PreciseEndpoint:
+    """The end of one path of :func:`track_levels` on one system of the chain: ``digits``,
+    the coordinates as the decimal strings PHCpack printed (``(re, im)`` per unknown, about
+    32 digits in double double, 64 in quad double); ``failed`` if the path stopped before
+    t = 1 on this or an earlier segment, or a coordinate is not a number."""
+
+    digits: tuple[tuple[str, str], ...]
+    failed: bool
+    err: float
+    rco: float
+
+
+@dataclass(frozen=True)
+class LevelTrack:
+    """Result of :func:`track_levels`: the endpoints on each target system (``levels[k]`` on
+    ``systems[k + 1]``, one per start point, in order), the version string, the time spent
+    tracking inside the worker and the time of the whole subprocess."""
+
+    levels: tuple[tuple[PreciseEndpoint, ...], ...]
+    version: str
+    seconds: float
+    wall_seconds: float
+
+
+def track_levels(systems: Sequence[Sequence[Any]], m: int, start: Sequence[np.ndarray],
+                 gammas: Sequence[complex], *, precision: str = "qd", newton: int = 2,
+                 timeout: float = 60.0, seed: int = 1, tasks: int = 2,
+                 _module: str = "phcpy") -> LevelTrack:
+    """Track the points ``start`` (double precision solutions of ``systems[0]``) through the
+    chain of parameter homotopies ``systems[0] -> systems[1] -> ...`` as :func:`track` does,
+    in ``precision`` (``"dd"`` or ``"qd"``), with ``newton`` Newton steps on each target
+    system, and return the endpoints on *every* target system with all their digits.  The
+    polynomials may have ``mpmath`` coefficients (printed with :data:`PRECISE_DIGITS` digits).
+    ``tasks`` is at least 1 (docs/backends.md, "PHCpack through phcpy": with no multitasking,
+    PHCpack's double-double and quad-double trackers leave every path at t = 0).
+    """
+    if precision not in ("dd", "qd"):
+        raise ValueError(f"unknown precision {precision!r} (dd or qd)")
+    if len(systems) < 2 or len(gammas) != len(systems) - 1:
+        raise ValueError("track_levels needs at least two systems and one gamma per segment")
+    for polys in systems:
+        _check_square(polys, m)
+    job = {"names": [f"z{k + 1}" for k in range(m)], "method": "track", "seed": int(seed),
+           "tasks": max(1, int(tasks)), "precision": precision, "newton": int(newton),
+           "levels": True,
+           "systems": [[phc_polynomial(p, m) for p in polys] for polys in systems],
+           "gammas": [[complex(g).real, complex(g).imag] for g in gammas],
+           "start": [[[complex(c).real, complex(c).imag] for c in z] for z in start],
+           "module": _module}
+    out = _run_worker(job, timeout)
+    try:
+        data = json.loads(out.one("result"))
+        levels = tuple(tuple(PreciseEndpoint(tuple((str(a), str(b)) for a, b in e["digits"]),
+                                             bool(stopped) or not all(
+                                                 math.isfinite(x) for c in e["z"] for x in c),
+                                             float(e["err"]), float(e["rco"]))
+                             for e, stopped in zip(level["endpoints"], level["stopped"]))
+                       for level in data["levels"])
+    except (KeyError, TypeError, ValueError) as exc:
+        raise CasCrash(NAME, f"no readable result ({exc})", out.stdout) from None
+    if len(levels) != len(systems) - 1 or any(len(level) != len(start) for level in levels):
+        raise CasScriptError(NAME, f"{[len(level) for level in levels]} endpoints on the "
+                             f"{len(systems) - 1} target systems for {len(start)} start points",
+                             out.stdout)
+    return LevelTrack(levels, out.one("version"), data["seconds"], out.seconds)
 
 
 def _endpoint(e: dict, projective: bool, reaches_t: bool) -> Endpoint:

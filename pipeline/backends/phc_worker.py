@@ -9,7 +9,8 @@ The job file is JSON::
 or, for a chain of parameter homotopies (``method: "track"``)::
 
     {"names": [...], "method": "track", "systems": [["...;", ...], ...],
-     "gammas": [[re, im], ...], "start": [[[re, im], ...], ...], "seed": int, "tasks": int}
+     "gammas": [[re, im], ...], "start": [[[re, im], ...], ...], "seed": int, "tasks": int,
+     "precision": "d" | "dd" | "qd", "newton": int, "levels": bool}
 
 which tracks the ``start`` points (coordinates in the order of ``names``, solutions of
 ``systems[0]``) from ``systems[k]`` to ``systems[k + 1]`` with ``gammas[k]``, for every k in
@@ -33,6 +34,7 @@ Importing this module does nothing (pytest collects it for doctests).
 from __future__ import annotations
 
 import json
+import math
 import os
 import re
 import sys
@@ -40,79 +42,170 @@ import time
 import traceback
 
 
-def _parse_solution(text: str, names: list[str]) -> dict:
+def _parse_solution(text: str, names: list[str], keep_text: bool = False) -> dict:
     """One PHCpack solution string -> plain data (``z`` as ``[[re, im], ...]`` in the order of
-    ``names``).  Falls back to ``float()`` parsing when ``strsol2dict`` cannot read a field
-    (it uses ``literal_eval``, which rejects ``NaN``), so failed paths are kept, not dropped.
+    ``names``; with ``keep_text`` also ``digits``, the same coordinates as the decimal strings
+    PHCpack printed, for double-double and quad-double solutions).  Falls back to ``float()``
+    parsing when ``strsol2dict`` cannot read a field (it uses ``literal_eval``, which rejects
+    ``NaN``), so failed paths are kept, not dropped.
 
     >>> s = ('t :  1.00000000000000E+00   0.00000000000000E+00\\nm : 1\\n'
     ...      'the solution for t :\\n z2 :  2.0E+00   0.0E+00\\n z1 : NaN  1.0E+00\\n'
     ...      '== err :  1.0E-16 = rco :  5.0E-01 = res :  0.0E+00 =')
-    >>> d = _parse_solution(s, ["z1", "z2"])
-    >>> d["z"][1], d["t"], d["rco"], str(d["z"][0][0])
-    ([2.0, 0.0], [1.0, 0.0], 0.5, 'nan')
+    >>> d = _parse_solution(s, ["z1", "z2"], keep_text=True)
+    >>> d["z"][1], d["t"], d["rco"], str(d["z"][0][0]), d["digits"][1]
+    ([2.0, 0.0], [1.0, 0.0], 0.5, 'nan', ['2.0E+00', '0.0E+00'])
+    >>> _parse_solution("", ["z1"])["z"]
+    [[nan, nan]]
     """
-    def cplx(field: str) -> list[float]:
-        parts = field.split()
-        return [float(parts[0]), float(parts[-1])]
+    def parts(field: str) -> list[str]:
+        words = field.split()
+        return [words[0], words[-1]]
 
-    head, _, rest = text.partition("the solution for t :")
-    coords: dict[str, list[float]] = {}
+    head, found_body, rest = text.partition("the solution for t :")
+    nan = ["NaN", "NaN"]
+    if not found_body or not head.strip():
+        # PHCpack 2.4.86 occasionally hands back an empty solution string from its
+        # quad-double container: a failed path, not a crash of the whole run
+        out = {"z": [[math.nan, math.nan] for _ in names], "t": [math.nan, math.nan], "m": 0,
+               "err": math.nan, "rco": math.nan, "res": math.nan}
+        if keep_text:
+            out["digits"] = [nan for _ in names]
+        return out
+    coords: dict[str, list[str]] = {}
     body, _, diag = rest.partition("==")
     for line in body.splitlines():
         if ":" in line:
             name, _, value = line.partition(":")
-            coords[name.strip()] = cplx(value)
+            coords[name.strip()] = parts(value)
     lines = head.splitlines()
-    t = cplx(lines[0].partition(":")[2])
+    t = [float(x) for x in parts(lines[0].partition(":")[2])]
     mult = int(lines[1].partition(":")[2]) if len(lines) > 1 else 0
     diagnostics = {}
     for key in ("err", "rco", "res"):
         found = re.search(key + r"\s*:\s*(\S+)", diag)
         diagnostics[key] = float(found.group(1)) if found else float("nan")
-    nan = [float("nan"), float("nan")]
-    return {"z": [coords.get(n, nan) for n in names], "t": t, "m": mult, **diagnostics}
+    texts = [coords.get(n, nan) for n in names]
+    out = {"z": [[float(x) for x in c] for c in texts], "t": t, "m": mult, **diagnostics}
+    if keep_text:
+        out["digits"] = texts
+    return out
+
+
+#: PHCpack's name of each precision in the functions of phcpy2c3 and phcpy.interface
+PRECISIONS = {"d": "standard", "dd": "dobldobl", "qd": "quaddobl"}
+
+
+def _load_solutions(c: object, prefix: str) -> list[str]:
+    """The solution strings of PHCpack's container of precision ``prefix``, by index.
+
+    Trap (PHCpack 2.4.86 in Debian 12): now and then a quad-double solution string comes
+    back as bytes that are not text (``UnicodeDecodeError`` in phcpy's own loader, which
+    then loses every solution of the run); such a string is returned empty here, which
+    :func:`_parse_solution` reads as a failed path."""
+    count = getattr(c, f"py2c_solcon_number_of_{prefix}_solutions")()
+    length = getattr(c, f"py2c_solcon_length_{prefix}_solution_string")
+    write = getattr(c, f"py2c_solcon_write_{prefix}_solution_string")
+    out = []
+    for k in range(1, count + 1):
+        try:
+            out.append(write(k, length(k)))
+        except UnicodeDecodeError:
+            out.append("")
+    return out
+
+
+def _unreadable_as_stopped(new: list[str], old: list[str], stopped: list[bool],
+                           names: list[str]) -> tuple[list[str], list[bool]]:
+    """The solutions after a step of the chain, with the stopped flags: a path that did not
+    reach t = 1, or whose solution came back unreadable (:func:`_load_solutions`) or missing,
+    is stopped; an unreadable one keeps its previous string, so that the container can be
+    filled again for the next segment (an empty string would leave it empty)."""
+    if len(new) != len(old):
+        return list(old), [True] * len(old)
+    sols, flags = [], []
+    for was, before, after in zip(stopped, old, new):
+        t = _parse_solution(after, names)["t"][0]
+        if not after.strip() or not math.isfinite(t):
+            sols.append(before)
+            flags.append(True)
+        else:
+            sols.append(after)
+            flags.append(was or abs(t - 1) > 1e-8)
+    return sols, flags
 
 
 def _track_chain(job: dict) -> dict:
     """Track ``job["start"]`` along the chain of systems (module docstring): each segment is
     PHCpack's homotopy ``gamma (1 - t)^2 G + t^2 F`` from ``G = systems[k]`` to ``F =
-    systems[k + 1]`` (the ``pwt = 2`` of ``standard_double_track``)."""
+    systems[k + 1]`` (the ``pwt = 2`` of ``standard_double_track``), in the precision
+    ``job["precision"]`` (``d``, ``dd`` or ``qd``; default ``d``).  After each segment the
+    endpoints get ``job["newton"]`` Newton steps on its target system (default 0).  With
+    ``job["levels"]`` the endpoints on every target system are returned (``levels``), else on
+    the last one only.
+
+    Trap (PHCpack 2.4.86 in Debian 12): in double-double and quad-double precision,
+    ``py2c_solve_by_..._homotopy_continuation(0)`` (no multitasking) returns failure code 1
+    and leaves every path at t = 0 on systems of two or more unknowns; with one task or more
+    it tracks them.  So those precisions always run with at least one task."""
+    import phcpy.interface as interface
     from phcpy import phcpy2c3 as c
-    from phcpy.interface import (
-        load_standard_solutions,
-        store_standard_solutions,
-        store_standard_system,
-    )
     from phcpy.solutions import make_solution
 
+    precision = job.get("precision", "d")
+    prefix = PRECISIONS[precision]
+    fn = lambda name: getattr(c, name.replace("PREC", prefix))  # noqa: E731
+    store_system = getattr(interface, f"store_{prefix}_system")
+    store_solutions = getattr(interface, f"store_{prefix}_solutions")
+    load_solutions = lambda: _load_solutions(c, prefix)  # noqa: E731
+    tasks = int(job.get("tasks", 0))
+    if precision != "d":
+        tasks = max(tasks, 1)
     names, systems = job["names"], job["systems"]
     m = len(names)
-    store_standard_system(systems[0], nbvar=m)
+    store_system(systems[0], nbvar=m)
     symbols = c.py2c_syscon_string_of_symbols().split()
     if sorted(symbols) != sorted(names):
         raise ValueError(f"symbol table {symbols} differs from the unknowns {names}")
     where = [names.index(s) for s in symbols]
     sols = [make_solution(symbols, [complex(*z[k]) for k in where]) for z in job["start"]]
     stopped = [False] * len(sols)
+    keep = precision != "d"
+    levels = []
+    shown = sols
     for (gre, gim), start, target in zip(job["gammas"], systems, systems[1:]):
-        store_standard_system(target, nbvar=m)
-        c.py2c_copy_standard_container_to_target_system()
-        store_standard_system(start, nbvar=m)
-        c.py2c_copy_standard_container_to_start_system()
-        c.py2c_create_standard_homotopy_with_gamma(gre, gim, 2)
-        store_standard_solutions(m, sols)
-        c.py2c_copy_standard_container_to_start_solutions()
-        c.py2c_solve_by_standard_homotopy_continuation(int(job.get("tasks", 0)))
-        c.py2c_solcon_clear_standard_solutions()
-        c.py2c_copy_standard_target_solutions_to_container()
-        c.py2c_clear_standard_homotopy()
-        c.py2c_clear_standard_operations_data()
-        sols = load_standard_solutions()
-        stopped = [was or abs(_parse_solution(s, names)["t"][0] - 1) > 1e-8
-                   for was, s in zip(stopped, sols)]
-    return {"paths": len(job["start"]) * (len(systems) - 1), "stopped": stopped,
-            "endpoints": [_parse_solution(s, names) for s in sols]}
+        store_system(target, nbvar=m)
+        fn("py2c_copy_PREC_container_to_target_system")()
+        store_system(start, nbvar=m)
+        fn("py2c_copy_PREC_container_to_start_system")()
+        fn("py2c_create_PREC_homotopy_with_gamma")(gre, gim, 2)
+        store_solutions(m, sols)
+        fn("py2c_copy_PREC_container_to_start_solutions")()
+        fn("py2c_solve_by_PREC_homotopy_continuation")(tasks)
+        fn("py2c_solcon_clear_PREC_solutions")()
+        fn("py2c_copy_PREC_target_solutions_to_container")()
+        fn("py2c_clear_PREC_homotopy")()
+        clear = getattr(c, f"py2c_clear_{prefix}_operations_data", None)   # no dobldobl one
+        if clear:
+            clear()
+        sols, stopped = _unreadable_as_stopped(load_solutions(), sols, stopped, names)
+        shown = sols
+        if job.get("newton"):
+            # the refined points are reported; the next segment starts from the tracker's
+            # own endpoints (started from Newton's output, PHCpack 2.4.86 tracked nothing)
+            store_system(target, nbvar=m)
+            store_solutions(m, sols)
+            for _ in range(int(job["newton"])):
+                fn("py2c_PREC_Newton_step")()
+            shown, stopped = _unreadable_as_stopped(load_solutions(), sols, stopped, names)
+        if job.get("levels"):
+            levels.append({"stopped": list(stopped),
+                           "endpoints": [_parse_solution(s, names, keep) for s in shown]})
+    out = {"paths": len(job["start"]) * (len(systems) - 1), "stopped": stopped,
+           "endpoints": [_parse_solution(s, names, keep) for s in shown]}
+    if job.get("levels"):
+        out["levels"] = levels
+    return out
 
 
 def _solve(job: dict) -> dict:

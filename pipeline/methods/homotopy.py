@@ -112,7 +112,7 @@ import math
 import time
 from dataclasses import dataclass, field
 from math import comb
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -121,6 +121,7 @@ from pipeline.backends.runner import CasError, CasTimeout
 from pipeline.systems.floatsystem import FloatPoly, FloatSystem
 
 GAP = 10.0
+PRECISION_WORDS = {"d": "double", "qd": "quad double"}
 MU_MAX = 16
 ETA_TOL = 1e-10
 ETA_FAR = 1e-3
@@ -251,7 +252,9 @@ class PerturbationRun:
     ``next_distance`` = ``d_(count+1)`` (relative to rx; inf if no further finite endpoint);
     ``failed_near``: failed paths whose last point lies within R(eps), endpoints that fail the
     endpoint check (:func:`scaled_residuals`) included; ``rejected``: finite endpoints
-    that fail the endpoint check, near X or not (they are not counted)."""
+    that fail the endpoint check, near X or not (they are not counted); ``precision``:
+    ``d`` (double), or ``qd`` for the quad-double continuation of
+    :mod:`pipeline.methods.precise_count`."""
 
     eps: float
     seed: int
@@ -266,9 +269,11 @@ class PerturbationRun:
     failed_near: int
     seconds: float
     rejected: int = 0
+    precision: str = "d"
 
     def line(self) -> str:
-        return (f"eps={self.eps:.0e} seed={self.seed}: count {_fmt(self.count)}, radius "
+        where = "" if self.precision == "d" else f" ({PRECISION_WORDS[self.precision]})"
+        return (f"eps={self.eps:.0e}{where} seed={self.seed}: count {_fmt(self.count)}, radius "
                 f"{_fmt(self.radius)}, next {_fmt(self.next_distance)}, candidates "
                 f"{list(self.candidates)}; {self.paths} paths: {self.finite} finite "
                 f"({self.rejected} rejected by the endpoint check), "
@@ -282,7 +287,9 @@ class PerturbationCount:
     between seeds or eps, or no cluster shrinks), ``no-gap`` (no separated cluster),
     ``paths-failed`` (a failed path ended near X), ``not-decided`` (no usable eps),
     ``bad-input`` or a back-end error kind (``timeout``, ``crash``, ``not-installed``...).
-    ``exponents[seed]`` is the fitted p of ``radius ~ eps^p``."""
+    ``exponents[seed]`` is the fitted p of ``radius ~ eps^p``.  ``start_points[seed]``: the
+    largest eps solved and the endpoints there that passed the endpoint check (where the
+    quad-double continuation starts)."""
 
     status: str
     count: int | None
@@ -293,6 +300,8 @@ class PerturbationCount:
     seconds: float = 0.0
     version: str = ""
     message: str = ""
+    start_points: dict[int, tuple[float, list[np.ndarray]]] = field(default_factory=dict,
+                                                                    repr=False)
 
     def plot_data(self) -> dict[str, Any] | None:
         """The solves in JSON form (``perturbation`` of a method's JSON; what
@@ -302,12 +311,13 @@ class PerturbationCount:
             return None
         finite = lambda x: None if x is None or not math.isfinite(x) else x  # noqa: E731
         return {"runs": [{"eps": r.eps, "seed": r.seed, "count": r.count,
-                          "radius": finite(r.radius), "next_distance": finite(r.next_distance)}
+                          "radius": finite(r.radius), "next_distance": finite(r.next_distance),
+                          "precision": r.precision}
                          for r in self.runs],
                 "exponents": {str(k): finite(v) for k, v in self.exponents.items()}}
 
 
-def _candidates(d: np.ndarray, radius_cap: float, gap: float) -> list[int]:
+def cluster_candidates(d: np.ndarray, radius_cap: float, gap: float) -> list[int]:
     """Cluster sizes k with ``d_k <= radius_cap`` and ``d_(k+1) >= gap d_k``; ``[0]`` when no
     endpoint lies within ``radius_cap``."""
     if len(d) == 0 or d[0] > radius_cap:
@@ -419,39 +429,67 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
 
     per_seed: dict[int, int | None] = {}
     for seed in seeds:
-        rng = np.random.default_rng(seed)
-        u = rng.uniform(0.5, 1.0, len(fs.polys)) * rng.choice([-1.0, 1.0], len(fs.polys))
+        u = perturbation_directions(seed, len(fs.polys))
         seed_runs: list[tuple[float, np.ndarray, PerturbationRun]] = []
         for eps in eps_used:
             try:
-                d, run, result.version = _perturbed_run(fs, eps, seed, scales, u,
-                                                        start + timeout, gap, mu_max, tasks,
-                                                        method)
+                d, run, result.version, good = _perturbed_run(fs, eps, seed, scales, u,
+                                                              start + timeout, gap, mu_max,
+                                                              tasks, method)
             except (CasError, ValueError) as e:
                 return done(error_status(e), f"eps={eps:.0e} seed={seed}: {e}")
             seed_runs.append((eps, d, run))
-        usable, common, chosen, p_chosen = _seed_count(seed, seed_runs, ev)
-        per_seed[seed] = chosen
-        result.exponents[seed] = p_chosen
-        for eps, d, run in seed_runs:
-            k = chosen
-            radius = float(d[k - 1]) if k else None
-            nxt = None if k is None else (float(d[k]) if k < len(d) else math.inf)
-            result.runs.append(PerturbationRun(eps, seed, k, run.candidates, radius, nxt,
-                                               run.paths, run.finite, run.infinity, run.failed,
-                                               run.failed_near, run.seconds, run.rejected))
-        if not usable:
-            status = "no-gap"
-        elif chosen is None:
-            status = "unstable"
-        else:
-            status = "ok"
-        if status != "ok":
-            ev.extend(run.line() for run in result.runs if run.seed == seed)
-            return done(status, f"seed {seed}: " + {
-                "no-gap": "no cluster around X is separated by a gap at enough eps",
-                "unstable": "the cluster sizes differ between eps, or none shrinks with eps "
-                            f"(common candidates {sorted(common)})"}[status])
+            if seed not in result.start_points:
+                result.start_points[seed] = (eps, good)
+        failure = judge_seed(result, seed, seed_runs, per_seed)
+        if failure:
+            return done(*failure)
+    return conclude(result, per_seed, done)
+
+
+def perturbation_directions(seed: int, n: int) -> np.ndarray:
+    """The perturbation directions ``u_j`` of a seed: random real, ``1/2 <= |u_j| <= 1``."""
+    rng = np.random.default_rng(seed)
+    return rng.uniform(0.5, 1.0, n) * rng.choice([-1.0, 1.0], n)
+
+
+def judge_seed(result: PerturbationCount, seed: int,
+               seed_runs: list[tuple[float, np.ndarray, PerturbationRun]],
+               per_seed: dict[int, int | None]) -> tuple[str, str] | None:
+    """Read one seed's count from its runs (:func:`_seed_count`), record the runs in
+    ``result`` and the count in ``per_seed``; the failing status and message if the seed has
+    no count (``no-gap``, ``unstable``), else None."""
+    ev = result.evidence
+    usable, common, chosen, p_chosen = _seed_count(seed, seed_runs, ev)
+    per_seed[seed] = chosen
+    result.exponents[seed] = p_chosen
+    for eps, d, run in seed_runs:
+        k = chosen
+        radius = float(d[k - 1]) if k else None
+        nxt = None if k is None else (float(d[k]) if k < len(d) else math.inf)
+        result.runs.append(PerturbationRun(eps, seed, k, run.candidates, radius, nxt,
+                                           run.paths, run.finite, run.infinity, run.failed,
+                                           run.failed_near, run.seconds, run.rejected,
+                                           run.precision))
+    if not usable:
+        status = "no-gap"
+    elif chosen is None:
+        status = "unstable"
+    else:
+        return None
+    ev.extend(run.line() for run in result.runs if run.seed == seed)
+    return status, f"seed {seed}: " + {
+        "no-gap": "no cluster around X is separated by a gap at enough eps",
+        "unstable": "the cluster sizes differ between eps, or none shrinks with eps "
+                    f"(common candidates {sorted(common)})"}[status]
+
+
+def conclude(result: PerturbationCount, per_seed: dict[int, int | None],
+             done: Callable[..., PerturbationCount]) -> PerturbationCount:
+    """The count of every seed together (``per_seed``, each seed judged by
+    :func:`judge_seed`): equal counts and no failed path near X give ``ok``; ``done(status,
+    message)`` ends the result."""
+    ev = result.evidence
     ev.extend(run.line() for run in result.runs)
     for seed, p in result.exponents.items():
         k = per_seed[seed]
@@ -479,10 +517,11 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
 
 def _perturbed_run(fs: FloatSystem, eps: float, seed: int, scales: np.ndarray, u: np.ndarray,
                    deadline: float, gap: float, mu_max: int, tasks: int, method: str
-                   ) -> tuple[np.ndarray, PerturbationRun, str]:
+                   ) -> tuple[np.ndarray, PerturbationRun, str, list[np.ndarray]]:
     """Solve ``f_j + eps * s_j * u_j = 0`` (the perturbable equations only) and return the
     sorted distances |z - X| / rx of the finite endpoints, the run (cluster candidates within
-    R(eps) = min(0.5, 2 eps^(1/mu_max)), path counts) and the back-end version."""
+    R(eps) = min(0.5, 2 eps^(1/mu_max)), path counts), the back-end version and the finite
+    endpoints that pass the endpoint check."""
     m, rx = fs.m, point_scale(fs)
     polys = []
     for j, p in enumerate(fs.polys):
@@ -502,10 +541,10 @@ def _perturbed_run(fs: FloatSystem, eps: float, seed: int, scales: np.ndarray, u
     failed_near = sum(1 for e in r.endpoints if e.kind(rx) == "failed" and (
         not np.all(np.isfinite(e.z)) or np.linalg.norm(e.z - fs.point) / rx <= cap))
     failed_near += int(np.sum(~good & (distances <= cap)))
-    run = PerturbationRun(eps, seed, None, tuple(_candidates(d, cap, gap)), None, None,
+    run = PerturbationRun(eps, seed, None, tuple(cluster_candidates(d, cap, gap)), None, None,
                           r.paths, kinds["finite"], kinds["infinity"], kinds["failed"],
                           failed_near, r.seconds, int(np.sum(~good)))
-    return d, run, r.version
+    return d, run, r.version, [e.z for e, ok in zip(finite, good) if ok]
 
 
 def endpoint_tolerance(eps: float) -> float:

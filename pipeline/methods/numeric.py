@@ -12,7 +12,10 @@ path per solution of the total-degree start system, so a square system with more
 :func:`~pipeline.methods.local_fibre.local_fibre_count` instead: it tracks only points near
 X and answers 1 when X is a simple zero; otherwise it says how many points near X it found,
 and the local dimension test runs as after a count that did not answer, up to twice that
-many paths (its 3 solves then take about as long as the count's 6).
+many paths (its 3 solves then take about as long as the count's 6).  A count without a stable
+cluster (``unstable``, ``no-gap``) on exact input is read again in quad double at eps down to
+1e-36 (:mod:`~pipeline.methods.precise_count`): a slow cluster (radius ``eps^(1/12)`` and
+slower) that double precision cannot separate from the other solutions.
 
 ``dual``: the numerical local multiplicity of :func:`~pipeline.methods.dual_space.local_multiplicity`
 (Macaulay inverse system by Mourrain's integration method), with its Hilbert function.  It
@@ -27,21 +30,28 @@ import time
 
 from pipeline.methods.dual_space import local_multiplicity
 from pipeline.methods.homotopy import (
+    PerturbationCount,
     local_dimension_test,
     perturbation_count,
     real_branch_check,
     total_degree,
 )
 from pipeline.methods.local_fibre import LocalFibreCount, local_fibre_count
+from pipeline.methods.precise_count import precise_perturbation_count
 from pipeline.methods.results import MethodResult
-from pipeline.systems.floatsystem import OutOfDoubleRange, float_system
+from pipeline.systems.floatsystem import FloatSystem, OutOfDoubleRange, float_system
 from pipeline.systems.polysystem import PolySystem
+from pipeline.systems.precisesystem import NoPreciseImage, precise_system
 
 #: the most paths per solve for which the perturbation count runs: measured about 20 ms per
 #: path on 2 cores (512 paths, a 6-point Laman framework: 11 s per solve); the count makes 6
 #: solves, so 256 paths take about 30 s, a quarter of the default limit of 120 s, and leave
 #: time for the local dimension test
 MAX_COUNT_PATHS = 256
+
+#: the double counts that a quad-double continuation may decide: no stable cluster (a slow
+#: cluster not yet apart from the other solutions at eps = 1e-10)
+PRECISION_LIMITED = ("unstable", "no-gap")
 
 REAL_BRANCH_WORDS = {"real-flex": "real flex", "complex-only": "complex only",
                      "not-decided": "not decided"}
@@ -72,6 +82,8 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
     elif len(fs.polys) == fs.m:
         count = perturbation_count(fs, timeout=left())
         evidence += [f"perturbation count: {e}" for e in count.evidence]
+        if count.status in PRECISION_LIMITED:
+            count = _quad_double_count(system, fs, count, left(), evidence)
         backend = count.version
         perturbation = count.plot_data()
         if count.status == "ok" and count.count:
@@ -107,6 +119,30 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
                         message=f"{why}, and the local dimension test says {dim.status}"
                                 + (f" ({dim.message})" if dim.message else ""),
                         perturbation=perturbation)
+
+
+def _quad_double_count(system: PolySystem, fs: FloatSystem, count: PerturbationCount,
+                       timeout: float, evidence: list[str]) -> PerturbationCount:
+    """The quad-double continuation of a double count that found no stable cluster
+    (:mod:`pipeline.methods.precise_count`), its evidence added to ``evidence``; the double
+    count itself when the system has no exact image or the continuation does not answer
+    either (its evidence says why).  The returned count's runs are both counts' runs."""
+    try:
+        ps = precise_system(system)
+    except NoPreciseImage as e:
+        evidence.append(f"quad-double count: not run ({e})")
+        return count
+    evidence.append(f"perturbation count: {count.status} in double precision; the quad-double "
+                    "continuation reads it at smaller eps")
+    precise = precise_perturbation_count(ps, fs, count, timeout)
+    evidence += [f"quad-double count: {e}" for e in precise.evidence]
+    precise.runs = count.runs + precise.runs
+    if precise.status == "ok":
+        return precise
+    count.runs = precise.runs
+    count.message = (f"{count.message}; in quad double: {precise.status}"
+                     + (f" ({precise.message})" if precise.message else ""))
+    return count
 
 
 def _fibre_answer(fibre: LocalFibreCount, paths: int, evidence: list[str], start: float

@@ -252,9 +252,9 @@ def _fake_runs(monkeypatch, distances):
     def fake(fs, eps, seed, scales, u, deadline, gap, mu_max, tasks, method):
         d = np.sort(np.array(distances(eps)))
         cap = min(0.5, 2 * eps ** (1 / mu_max))
-        run = h.PerturbationRun(eps, seed, None, tuple(h._candidates(d, cap, gap)), None, None,
+        run = h.PerturbationRun(eps, seed, None, tuple(h.cluster_candidates(d, cap, gap)), None, None,
                                 len(d), len(d), 0, 0, 0, 0.0)
-        return d, run, "fake"
+        return d, run, "fake", []
 
     monkeypatch.setattr(h, "_perturbed_run", fake)
     return system([{(1, 0): 1}, {(0, 1): 1}], [0, 0])
