@@ -37,11 +37,9 @@ from pipeline.methods.homotopy import (
     total_degree,
 )
 from pipeline.methods.local_fibre import LocalFibreCount, local_fibre_count
-from pipeline.methods.precise_count import precise_perturbation_count
 from pipeline.methods.results import MethodResult
 from pipeline.systems.floatsystem import FloatSystem, OutOfDoubleRange, float_system
 from pipeline.systems.polysystem import PolySystem
-from pipeline.systems.precisesystem import NoPreciseImage, precise_system
 
 #: the most paths per solve for which the perturbation count runs: measured about 20 ms per
 #: path on 2 cores (512 paths, a 6-point Laman framework: 11 s per solve); the count makes 6
@@ -127,6 +125,10 @@ def _quad_double_count(system: PolySystem, fs: FloatSystem, count: PerturbationC
     (:mod:`pipeline.methods.precise_count`), its evidence added to ``evidence``; the double
     count itself when the system has no exact image or the continuation does not answer
     either (its evidence says why).  The returned count's runs are both counts' runs."""
+    # imported here: mpmath costs 45 ms of start-up, and most counts answer in double
+    from pipeline.methods.precise_count import precise_perturbation_count
+    from pipeline.systems.precisesystem import NoPreciseImage, precise_system
+
     try:
         ps = precise_system(system)
     except NoPreciseImage as e:
