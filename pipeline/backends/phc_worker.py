@@ -125,7 +125,10 @@ def _unreadable_as_stopped(new: list[str], old: list[str], stopped: list[bool],
         return list(old), [True] * len(old)
     sols, flags = [], []
     for was, before, after in zip(stopped, old, new):
-        t = _parse_solution(after, names)["t"][0]
+        try:
+            t = _parse_solution(after, names)["t"][0]
+        except (IndexError, ValueError):
+            t = math.nan
         if not after.strip() or not math.isfinite(t):
             sols.append(before)
             flags.append(True)

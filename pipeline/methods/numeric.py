@@ -13,9 +13,11 @@ path per solution of the total-degree start system, so a square system with more
 X and answers 1 when X is a simple zero; otherwise it says how many points near X it found,
 and the local dimension test runs as after a count that did not answer, up to twice that
 many paths (its 3 solves then take about as long as the count's 6).  A count without a stable
-cluster (``unstable``, ``no-gap``) on exact input is read again in quad double at eps down to
-1e-36 (:mod:`~pipeline.methods.precise_count`): a slow cluster (radius ``eps^(1/12)`` and
-slower) that double precision cannot separate from the other solutions.
+cluster (``unstable``, ``no-gap``) on exact input, where the local dimension test that follows
+finds no curve through X, is read again in quad double at eps down to 1e-36
+(:mod:`~pipeline.methods.precise_count`): a slow cluster (radius ``eps^(1/12)`` and slower)
+that double precision cannot separate from the other solutions.  The local dimension test
+runs first so that a curve through X keeps its answer within the time limit.
 
 ``dual``: the numerical local multiplicity of :func:`~pipeline.methods.dual_space.local_multiplicity`
 (Macaulay inverse system by Mourrain's integration method), with its Hilbert function.  It
@@ -70,7 +72,7 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
     # then the evidence says which solve it stopped)
     deadline = start + timeout
     left = lambda: max(0.0, deadline - time.perf_counter())  # noqa: E731
-    count, perturbation, fibre = None, None, None
+    count, perturbation, fibre, qd_note = None, None, None, ""
     paths = total_degree(fs.polys)
     if len(fs.polys) == fs.m and paths > MAX_COUNT_PATHS:
         fibre = local_fibre_count(fs, timeout=left())
@@ -80,8 +82,6 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
     elif len(fs.polys) == fs.m:
         count = perturbation_count(fs, timeout=left())
         evidence += [f"perturbation count: {e}" for e in count.evidence]
-        if count.status in PRECISION_LIMITED:
-            count = _quad_double_count(system, fs, count, left(), evidence)
         backend = count.version
         perturbation = count.plot_data()
         if count.status == "ok" and count.count:
@@ -108,8 +108,23 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
                               real_branch=REAL_BRANCH_WORDS.get(real.status, "not decided"),
                               perturbation=perturbation)
         return result
+    if count and count.status in PRECISION_LIMITED and dim.status != "timeout":
+        # not on a curve through X (as far as the local dimension test sees): the count may
+        # only lack precision
+        count, qd_note = _quad_double_count(system, fs, count, left(), evidence)
+        perturbation = count.plot_data()
+        if count.status == "ok" and count.count:
+            evidence.append(f"perturbation count: {count.count} solutions converge to X in "
+                            "quad double, the same for every seed at the eps it was read from "
+                            "(above)")
+            return MethodResult("numeric", f"PHCpack {count.version}".strip(),
+                                multiplicity=count.count, local_dimension=0,
+                                seconds=time.perf_counter() - start, evidence=evidence,
+                                perturbation=perturbation)
+        seconds = time.perf_counter() - start
     status = "timeout" if dim.status == "timeout" else "not-decided"
-    why = (f"the perturbation count gave {count.status}" if count else "no perturbation count")
+    why = (f"the perturbation count gave {count.status}{qd_note}" if count
+           else "no perturbation count")
     if fibre:
         why = (f"the local fibre count gave {fibre.status} ({fibre.message}; the perturbation "
                f"count is not run with {paths} paths per solve)")
@@ -120,11 +135,11 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
 
 
 def _quad_double_count(system: PolySystem, fs: FloatSystem, count: PerturbationCount,
-                       timeout: float, evidence: list[str]) -> PerturbationCount:
+                       timeout: float, evidence: list[str]) -> tuple[PerturbationCount, str]:
     """The quad-double continuation of a double count that found no stable cluster
-    (:mod:`pipeline.methods.precise_count`), its evidence added to ``evidence``; the double
-    count itself when the system has no exact image or the continuation does not answer
-    either (its evidence says why).  The returned count's runs are both counts' runs."""
+    (:mod:`pipeline.methods.precise_count`), its evidence added to ``evidence``, and a note
+    for the method's message: the continuation's count if it answers; else the double count
+    (its runs now both counts' runs) and what the continuation said, or why it did not run."""
     # imported here: mpmath costs 45 ms of start-up, and most counts answer in double
     from pipeline.methods.precise_count import precise_perturbation_count
     from pipeline.systems.precisesystem import NoPreciseImage, precise_system
@@ -133,18 +148,18 @@ def _quad_double_count(system: PolySystem, fs: FloatSystem, count: PerturbationC
         ps = precise_system(system)
     except NoPreciseImage as e:
         evidence.append(f"quad-double count: not run ({e})")
-        return count
-    evidence.append(f"perturbation count: {count.status} in double precision; the quad-double "
-                    "continuation reads it at smaller eps")
+        return count, f"; no quad-double count ({e})"
+    evidence.append(f"perturbation count: {count.status} in double precision and the local "
+                    "dimension test finds no curve through X: the quad-double continuation "
+                    "reads the count at smaller eps")
     precise = precise_perturbation_count(ps, fs, count, timeout)
     evidence += [f"quad-double count: {e}" for e in precise.evidence]
     precise.runs = count.runs + precise.runs
     if precise.status == "ok":
-        return precise
+        return precise, ""
     count.runs = precise.runs
-    count.message = (f"{count.message}; in quad double: {precise.status}"
-                     + (f" ({precise.message})" if precise.message else ""))
-    return count
+    return count, (f"; in quad double: {precise.status}"
+                   + (f" ({precise.message})" if precise.message else ""))
 
 
 def _fibre_answer(fibre: LocalFibreCount, paths: int, evidence: list[str], start: float

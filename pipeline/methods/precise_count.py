@@ -14,12 +14,16 @@ accurate) are tracked in quad double through the chain of parameter homotopies
 ``eps0 -> 1e-12 -> 1e-20 -> 1e-28 -> 1e-36`` (:func:`pipeline.backends.phc.track_levels`; the
 same directions ``u_j`` and equation scales ``s_j`` as the double count, the coefficients
 from the exact system with 80 digits: :mod:`pipeline.systems.precisesystem`), with 2 Newton
-steps in quad double on each target.  Every solution of the perturbed system near X at a
+steps in quad double on each target.  Every isolated solution of the perturbed system at a
 small eps lies on a path from a solution at eps0 (a parameter homotopy with a random complex
-``gamma`` meets no singular parameter, with probability 1), so the count is taken over the
-same endpoints as in double precision.  The endpoints at ``1e-20, 1e-28, 1e-36`` are read
-with the double count's rules (cluster radius cap, gap 10, shrink exponent, the same count
-for every seed: :func:`pipeline.methods.homotopy.judge_seed`).
+``gamma`` meets no singular parameter, with probability 1).  So the count covers the solutions
+near X if none was lost: at eps0 the double count's own rule applies (a failed path or a
+rejected endpoint within R(eps0) of X gives ``paths-failed``; farther ones are taken not to
+come to X, as in the double count), and on the chain *any* lost path (failed, rejected or
+ending on a point already reached) counts as near X, since each was a known solution.  The
+endpoints at ``1e-20, 1e-28, 1e-36`` are read with the double count's rules (cluster radius
+cap, gap 10, shrink exponent, the same count for both seeds:
+:func:`pipeline.methods.homotopy.judge_seed`).
 
 *Scaled equations.*  PHCpack's corrector tolerances are absolute (1e-9 on the residual):
 near X every value of ``f_j + eps s_j u_j`` is of size eps, so at eps = 1e-36 any point of
@@ -30,9 +34,10 @@ scaled residuals 1e28 times eps; with it and the Newton steps, 1e-29 times eps.
 
 *Endpoint check.*  Every endpoint is checked in 80-digit arithmetic against the perturbed
 system it belongs to: scaled residual ``max_j |f_j(z) + eps s_j u_j| / s_j <= eps / 100``
-(:func:`pipeline.methods.homotopy.endpoint_tolerance`).  Two checked endpoints closer than
-``1e-30 rx`` are one solution reached twice: a path that jumped, counted as a failed path
-near X, so the count is ``paths-failed``, never too high.
+(:func:`pipeline.methods.homotopy.endpoint_tolerance`).  Two checked endpoints closer to
+each other than :data:`SAME_POINT` times their distance to X are one solution reached twice:
+a path that jumped, a lost path (above), so the count is ``paths-failed`` and a solution is
+never counted twice.
 
 *Limits.*  PHCpack's absolute tolerance on the coordinates (1e-11) stays.  The Newton steps
 refine what is reported (``x^2 = 1e-36``: the roots +-1e-18 to 8 digits, a test), but two
@@ -74,8 +79,10 @@ from pipeline.systems.precisesystem import MP, PrecisePoly, PreciseSystem
 CHAIN = (1e-12, 1e-20, 1e-28, 1e-36)
 READ = (1e-20, 1e-28, 1e-36)
 NEWTON_STEPS = 2
-#: two checked endpoints closer than this (relative to rx) are one solution reached twice
-SAME_POINT = 1e-30
+#: two checked endpoints closer to each other than this times their distance to X are one
+#: solution reached twice: refined points are far more accurate (x^2 = 1e-36: 1e-10 of the
+#: distance, a test asks 1e-8), and the mu points of a cluster lie about 2 pi / mu of it apart
+SAME_POINT = 1e-8
 #: the most points tracked per seed (quad double costs about 0.2-0.5 s per point and segment)
 MAX_TRACKED = 64
 
@@ -115,8 +122,10 @@ def _read_level(ps: PreciseSystem, polys: list[PrecisePoly], eps: float, seed: i
     run (the double count's cluster rule; failed paths near X counted as in
     :func:`pipeline.methods.homotopy._perturbed_run`)."""
     cap = min(0.5, 2 * eps ** (1 / mu_max))
-    good_points, good_d = [], []
+    good_points: list[tuple[list, float]] = []
     failed = failed_near = rejected = 0
+    # every tracked point is a known solution at eps0, so any loss on the way (a failed path,
+    # a rejected or a repeated endpoint) may be a point of the cluster: it counts as near X
     for end in level:
         try:
             z = [MP.mpc(MP.mpf(a), MP.mpf(b)) for a, b in end.digits]
@@ -125,22 +134,22 @@ def _read_level(ps: PreciseSystem, polys: list[PrecisePoly], eps: float, seed: i
             z, d = None, float("nan")
         if end.failed or z is None or not np.isfinite(d):
             failed += 1
-            failed_near += not d > cap         # where it stopped, or unknown: near X
+            failed_near += 1
             continue
         # the scaled system is (f_j + eps s_j u_j) / eps: times eps / s_j is the residual
         res = max(float(abs(_value(q, z))) * (eps if ps.perturbable[j] else 1.0)
                   / max(float(scales[j]), 1e-300) for j, q in enumerate(polys))
         if res > endpoint_tolerance(eps):
             rejected += 1
-            failed_near += d <= cap
+            failed_near += 1
             continue
-        if any(float(MP.sqrt(sum(abs(a - b) ** 2 for a, b in zip(z, w)))) / rx <= SAME_POINT
-               for w in good_points):
+        if any(float(MP.sqrt(sum(abs(a - b) ** 2 for a, b in zip(z, w)))) / rx
+               <= SAME_POINT * min(d, dw) for w, dw in good_points):
             failed += 1
-            failed_near += d <= cap
+            failed_near += 1
             continue
-        good_points.append(z)
-        good_d.append(d)
+        good_points.append((z, d))
+    good_d = [d for _, d in good_points]
     d_sorted = np.sort(np.array(good_d))
     run = PerturbationRun(eps, seed, None, tuple(cluster_candidates(d_sorted, cap, gap)), None, None,
                           len(level), len(level) - failed, 0, failed, failed_near, seconds,
@@ -160,7 +169,7 @@ def precise_perturbation_count(ps: PreciseSystem, fs: FloatSystem, double: Pertu
     rx = point_scale(fs)
     scales = equation_scales(fs)
     result = PerturbationCount("ok", None, tolerances={
-        "gap": gap, "mu_max": float(mu_max), "same_point": SAME_POINT,
+        "gap": gap, "mu_max": float(mu_max), "same_point_relative": SAME_POINT,
         "newton_steps": float(NEWTON_STEPS), "digits": float(phc.PRECISE_DIGITS)})
     ev = result.evidence
     ev.append(f"quad double (PHCpack, {phc.PRECISE_DIGITS} digits per coefficient from the "
@@ -180,9 +189,11 @@ def precise_perturbation_count(ps: PreciseSystem, fs: FloatSystem, double: Pertu
     if not double.start_points:
         return done("not-decided", "the double count left no start points")
     eps0 = max(e for e, _ in double.start_points.values())
+    starts = dict(double.start_points)
+    eps0_runs = {r.seed: r for r in double.runs if r.eps == eps0}
     per_seed: dict[int, int | None] = {}
     for seed in seeds:
-        if seed not in double.start_points:
+        if seed not in starts:
             # the double count stops at the first seed without a count: solve this seed's
             # perturbation at eps0 in double precision for its start points
             more = perturbation_count(fs, epsilons=(eps0,), seeds=(seed,),
@@ -190,8 +201,17 @@ def precise_perturbation_count(ps: PreciseSystem, fs: FloatSystem, double: Pertu
             if seed not in more.start_points:
                 return done(more.status, f"seed {seed}: the double solve at eps0={eps0:.0e} "
                             f"gave no start points ({more.message})")
-            double.start_points[seed] = more.start_points[seed]
-        eps0, points = double.start_points[seed]
+            starts[seed] = more.start_points[seed]
+            eps0_runs.update({r.seed: r for r in more.runs if r.eps == eps0})
+            result.runs.extend(r for r in more.runs if r.eps == eps0)
+            ev.append(f"seed {seed}, start points: {eps0_runs[seed].line()}")
+        eps0, points = starts[seed]
+        if seed in eps0_runs and eps0_runs[seed].failed_near:
+            # a solution lost at eps0 within R(eps0) of X is never tracked (the double
+            # count's own rule for failed paths near X)
+            return done("paths-failed", f"seed {seed}: at eps0={eps0:.0e} "
+                        f"{eps0_runs[seed].failed_near} failed path(s) or rejected endpoint(s) "
+                        "lie near X; they are not tracked, so the count may be too low")
         if len(points) > MAX_TRACKED:
             return done("not-decided", f"seed {seed}: {len(points)} start points, more than "
                         f"{MAX_TRACKED} (the quad-double cost)")

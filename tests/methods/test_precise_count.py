@@ -119,3 +119,51 @@ def test_the_3rpr_bar_joint_examples_reach_the_published_bound(name):
     assert m.status == "ok" and m.multiplicity == 12, m.message
     assert {r["precision"] for r in m.perturbation["runs"]} == {"d", "qd"}
     validate_json(result.to_json(), "order")
+
+
+# ------------------------------------------------- a lost path is never a lower count
+
+def _spoil(monkeypatch, spoil):
+    """Run the real quad-double tracking, then change its endpoints with ``spoil(levels)``."""
+    real = phc.track_levels
+
+    def fake(*args, **kwargs):
+        track = real(*args, **kwargs)
+        return phc.LevelTrack(spoil(track.levels), track.version, track.seconds,
+                              track.wall_seconds)
+
+    monkeypatch.setattr(phc, "track_levels", fake)
+
+
+def test_a_failed_path_on_the_chain_makes_the_count_paths_failed(monkeypatch):
+    def one_failed(levels):
+        return tuple((phc.PreciseEndpoint(lv[0].digits, True, lv[0].err, lv[0].rco),) + lv[1:]
+                     for lv in levels)
+
+    _spoil(monkeypatch, one_failed)
+    result = numeric_method(slow_cluster(), timeout=120)
+    assert result.status != "ok" and "in quad double: paths-failed" in result.message
+
+
+def test_two_paths_on_one_solution_are_not_counted_twice(monkeypatch):
+    # the 16 cluster points and the two far zeros: path 1 made to end where path 0 ended
+    def repeated(levels):
+        return tuple((lv[0], lv[0]) + lv[2:] for lv in levels)
+
+    _spoil(monkeypatch, repeated)
+    result = numeric_method(slow_cluster(), timeout=120)
+    assert result.status != "ok" and "in quad double: paths-failed" in result.message
+
+
+def test_a_solution_lost_near_X_at_eps0_is_not_tracked_and_says_so():
+    from pipeline.methods.homotopy import PerturbationCount, PerturbationRun
+    from pipeline.methods.precise_count import precise_perturbation_count
+    from pipeline.systems.floatsystem import float_system
+
+    system = slow_cluster()
+    fs = float_system(system)
+    lost = PerturbationRun(1e-6, 1, None, (), None, None, 18, 17, 0, 1, 1, 0.1)
+    double = PerturbationCount("unstable", None, runs=[lost],
+                               start_points={1: (1e-6, [np.zeros(2, dtype=complex)])})
+    count = precise_perturbation_count(precise_system(system), fs, double, 60)
+    assert count.status == "paths-failed" and "not tracked" in count.message
