@@ -4,10 +4,11 @@ Laman frameworks (the systems on which ``global``, ``global-m2`` and ``uresultan
 
 Run by hand::
 
-    .venv/bin/python benchmarks/bench_singular_modular.py [--timeout S] [--sizes 6,8]
+    .venv/bin/python benchmarks/bench_singular_modular.py [--timeout S] [--sizes 6,8] [--whole]
 
 Cases: ``laman n`` as in ``bench_families.py`` (``random_henneberg(n, 2, seed=n, size=50,
-edge_split=0.5)``), the core left by the Henneberg peel, in the global ring of the global
+edge_split=0.5)``), the core left by the Henneberg peel (with ``--whole`` the whole
+framework, as the global methods see it with ``--no-peel``), in the global ring of the global
 methods (``bench_order.singular_global_header``: ordering ``dp`` over Q, I and the maximal
 ideal mX of X).  Each column is one hand-written Singular script, timed from start to end of
 the Singular process (``bench_order.run_cas``; the limit is ``--timeout``, default 120 s):
@@ -62,19 +63,22 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--timeout", type=float, default=120.0)
     ap.add_argument("--sizes", default="6,8")
+    ap.add_argument("--whole", action="store_true",
+                    help="the whole framework's system instead of the core of the peel")
     args = ap.parse_args(argv)
     bench_order.CAS_TIMEOUT = args.timeout
     rows, disagree = [], []
     for n in (int(x) for x in args.sizes.split(",")):
         fw = from_dict(random_henneberg(n, 2, seed=n, size=50, edge_split=0.5))
-        core = henneberg_peel(fw).core
+        core = fw if args.whole else henneberg_peel(fw).core
         system = framework_system(core)
         header = bench_order.singular_global_header(system)
         runs = {name: bench_order.run_cas(bench_order.SINGULAR,
                                           lib + header + job + "quit;\n", ".sing",
                                           bench_order.SINGULAR_ERROR)
                 for name, (lib, job) in JOBS.items()}
-        rows.append([f"laman {n}", str(len(core.points)), str(system.m)]
+        rows.append([f"laman {n}" + (" whole" if args.whole else ""), str(len(core.points)),
+                     str(system.m)]
                     + [cell(r) for r in runs.values()])
         if runs["std"].ok and runs["modStd"].ok and runs["std"].answer != runs["modStd"].answer:
             disagree.append(f"laman {n}: std {runs['std'].answer}, modStd "
