@@ -29,7 +29,7 @@ from pipeline.backends.phc_worker import _unreadable_as_stopped
 from pipeline.methods.numeric import numeric_method
 from pipeline.systems.polysystem import PolySystem
 from pipeline.systems.precisesystem import MP, NoPreciseImage, precise_system
-from tests.conftest import DATA, needs_phcpy, validate_json
+from tests.conftest import REPO, needs_phcpy, validate_json
 
 pytestmark = needs_phcpy
 
@@ -113,7 +113,7 @@ def test_precise_image_is_correctly_rounded_and_refuses_approximate_input():
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["s1_s3", "s2_s3"])
 def test_the_3rpr_bar_joint_examples_reach_the_published_bound(name):
-    path = DATA / "manipulators" / "bar_joint_regions" / f"{name}.toml"
+    path = REPO / "data" / "manipulators" / "bar_joint_regions" / f"{name}.toml"
     result = flexion_order(bar_joint_model(load(path)), ("numeric",), 120, peel=False)
     (m,) = result.methods
     assert m.status == "ok" and m.multiplicity == 12, m.message
