@@ -39,9 +39,11 @@ each other than :data:`SAME_POINT` times their distance to X are one solution re
 a path that jumped, a lost path (above), so the count is ``paths-failed`` and a solution is
 never counted twice.
 
-*Limits.*  PHCpack's absolute tolerance on the coordinates (1e-11) stays.  The Newton steps
-refine what is reported (``x^2 = 1e-36``: the roots +-1e-18 to 8 digits, a test), but two
-points of a cluster closer than about 1e-11 to each other can end on one solution: they then
+*Limits.*  PHCpack's absolute tolerance on the coordinates (1e-11) stays.  Points of size
+above it are refined to full precision (``x^2 = eps``: the roots to 1e-64 relative down to
+eps = 1e-28, roots 1e-14; a test), points below it are not: at eps = 1e-36 the roots 1e-18
+end 5.4 times too far out, fail the endpoint check and give ``paths-failed`` (a test).  So
+two points of a cluster closer than about 1e-11 to each other or to X can end wrong: they
 coincide or fail the endpoint check, and the result is ``paths-failed``, not a count.  Cost:
 measured 5 to 13 s per segment for 24 paths with one task (the 3-RPR examples, 45 to 110 s
 for the whole numeric method, 2 seeds), so the continuation runs only when the double count
@@ -80,8 +82,8 @@ CHAIN = (1e-12, 1e-20, 1e-28, 1e-36)
 READ = (1e-20, 1e-28, 1e-36)
 NEWTON_STEPS = 2
 #: two checked endpoints closer to each other than this times their distance to X are one
-#: solution reached twice: refined points are far more accurate (x^2 = 1e-36: 1e-10 of the
-#: distance, a test asks 1e-8), and the mu points of a cluster lie about 2 pi / mu of it apart
+#: solution reached twice: refined points are far more accurate (x^2 = eps: 1e-64 of the
+#: distance down to eps = 1e-28), and the mu points of a cluster lie about 2 pi / mu of it apart
 SAME_POINT = 1e-8
 #: the most points tracked per seed (quad double costs about 0.2-0.5 s per point and segment)
 MAX_TRACKED = 64
