@@ -45,7 +45,7 @@ eps = 1e-28, roots 1e-14; a test), points below it are not: at eps = 1e-36 the r
 end 5.4 times too far out, fail the endpoint check and give ``paths-failed`` (a test).  So
 two points of a cluster closer than about 1e-11 to each other or to X can end wrong: they
 coincide or fail the endpoint check, and the result is ``paths-failed``, not a count.  Cost:
-measured 5 to 13 s per segment for 24 paths with one task (the 3-RPR examples, 45 to 110 s
+measured 5 to 13 s per segment for 24 paths with one task (the 3-RPR examples, 95 to 110 s
 for the whole numeric method, 2 seeds), so the continuation runs only when the double count
 did not answer, and tracks at most :data:`MAX_TRACKED` points per seed.
 """
