@@ -279,6 +279,24 @@ def solve(polys: Sequence[FloatPoly], m: int, *, timeout: float = 60.0, seed: in
                      out.one("version"), int(seed), gamma, method, data.get("root_counts", ""))
 
 
+def _chain_job(systems: Sequence[Sequence[Any]], m: int, start: Sequence[np.ndarray],
+               gammas: Sequence[complex], seed: int, tasks: int, module: str) -> dict:
+    """The worker's job for a chain of parameter homotopies (:func:`track`,
+    :func:`track_levels`), after checking the chain: at least two square systems in ``m``
+    unknowns and one gamma per segment."""
+    if len(systems) < 2 or len(gammas) != len(systems) - 1:
+        raise ValueError("a chain of homotopies needs at least two systems and one gamma per "
+                         "segment")
+    for polys in systems:
+        _check_square(polys, m)
+    return {"names": [f"z{k + 1}" for k in range(m)], "method": "track", "seed": int(seed),
+            "tasks": int(tasks),
+            "systems": [[phc_polynomial(p, m) for p in polys] for polys in systems],
+            "gammas": [[complex(g).real, complex(g).imag] for g in gammas],
+            "start": [[[complex(c).real, complex(c).imag] for c in z] for z in start],
+            "module": module}
+
+
 def track(systems: Sequence[Sequence[FloatPoly]], m: int, start: Sequence[np.ndarray],
           gammas: Sequence[complex], *, timeout: float = 60.0, seed: int = 1,
           tasks: int = 0, _module: str = "phcpy") -> PhcResult:
@@ -292,16 +310,7 @@ def track(systems: Sequence[Sequence[FloatPoly]], m: int, start: Sequence[np.nda
     where it stopped).  ``paths`` counts the tracked segments of all points.  Every system
     must be square in ``m`` unknowns, each of which occurs in it.
     """
-    if len(systems) < 2 or len(gammas) != len(systems) - 1:
-        raise ValueError("track needs at least two systems and one gamma per segment")
-    for polys in systems:
-        _check_square(polys, m)
-    names = [f"z{k + 1}" for k in range(m)]
-    job = {"names": names, "method": "track", "seed": int(seed), "tasks": int(tasks),
-           "systems": [[phc_polynomial(p, m) for p in polys] for polys in systems],
-           "gammas": [[complex(g).real, complex(g).imag] for g in gammas],
-           "start": [[[complex(c).real, complex(c).imag] for c in z] for z in start],
-           "module": _module}
+    job = _chain_job(systems, m, start, gammas, seed, tasks, _module)
     out = _run_worker(job, timeout)
     try:
         data = json.loads(out.one("result"))
@@ -358,17 +367,8 @@ def track_levels(systems: Sequence[Sequence[Any]], m: int, start: Sequence[np.nd
     """
     if precision not in ("dd", "qd"):
         raise ValueError(f"unknown precision {precision!r} (dd or qd)")
-    if len(systems) < 2 or len(gammas) != len(systems) - 1:
-        raise ValueError("track_levels needs at least two systems and one gamma per segment")
-    for polys in systems:
-        _check_square(polys, m)
-    job = {"names": [f"z{k + 1}" for k in range(m)], "method": "track", "seed": int(seed),
-           "tasks": max(1, int(tasks)), "precision": precision, "newton": int(newton),
-           "levels": True,
-           "systems": [[phc_polynomial(p, m) for p in polys] for polys in systems],
-           "gammas": [[complex(g).real, complex(g).imag] for g in gammas],
-           "start": [[[complex(c).real, complex(c).imag] for c in z] for z in start],
-           "module": _module}
+    job = _chain_job(systems, m, start, gammas, seed, max(1, int(tasks)), _module)
+    job.update(precision=precision, newton=int(newton), levels=True)
     out = _run_worker(job, timeout)
     try:
         data = json.loads(out.one("result"))

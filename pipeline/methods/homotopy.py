@@ -107,6 +107,7 @@ Local dimension (:func:`local_dimension_test`) and real branches (:func:`real_br
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import time
@@ -303,6 +304,15 @@ class PerturbationCount:
     start_points: dict[int, tuple[float, list[np.ndarray]]] = field(default_factory=dict,
                                                                     repr=False)
 
+    def finish(self, started: float, status: str, message: str = "") -> PerturbationCount:
+        """End the count with ``status`` and ``message`` (added to the evidence) and the time
+        since ``started`` (a ``time.perf_counter()`` value); returns the count itself."""
+        self.status, self.message = status, message
+        if message:
+            self.evidence.append(message)
+        self.seconds = time.perf_counter() - started
+        return self
+
     def plot_data(self) -> dict[str, Any] | None:
         """The solves in JSON form (``perturbation`` of a method's JSON; what
         :func:`pipeline.reports.evidence_plot.perturbation_plot` draws), or None without
@@ -409,13 +419,7 @@ def perturbation_count(fs: FloatSystem, epsilons: Sequence[float] = (1e-6, 1e-8,
               f"min(0.5, 2 eps^(1/{mu_max})), gap d_(k+1)/d_k >= {gap:g}, largest k that "
               "shrinks with exponent >= 0.5/k")
 
-    def done(status: str, message: str = "") -> PerturbationCount:
-        result.status, result.message = status, message
-        if message:
-            ev.append(message)
-        result.seconds = time.perf_counter() - start
-        return result
-
+    done = functools.partial(result.finish, start)
     if len(fs.polys) != m:
         return done("bad-input", f"the perturbation count needs a square system "
                     f"({len(fs.polys)} equations, {m} unknowns)")

@@ -52,6 +52,7 @@ did not answer, and tracks at most :data:`MAX_TRACKED` points per seed.
 
 from __future__ import annotations
 
+import functools
 import time
 from typing import Sequence
 
@@ -75,7 +76,7 @@ from pipeline.methods.homotopy import (
     point_scale,
 )
 from pipeline.systems.floatsystem import FloatSystem
-from pipeline.systems.precisesystem import MP, PrecisePoly, PreciseSystem
+from pipeline.systems.precisesystem import DIGITS, MP, PrecisePoly, PreciseSystem
 
 #: the systems after eps0 in the chain, and the eps at which the count is read
 CHAIN = (1e-12, 1e-20, 1e-28, 1e-36)
@@ -159,6 +160,40 @@ def _read_level(ps: PreciseSystem, polys: list[PrecisePoly], eps: float, seed: i
     return d_sorted, run
 
 
+def _start_points(fs: FloatSystem, seed: int, eps0: float,
+                  starts: dict[int, tuple[float, list[np.ndarray]]],
+                  eps0_runs: dict[int, PerturbationRun], result: PerturbationCount,
+                  deadline: float) -> tuple[list[np.ndarray], tuple[str, str] | None]:
+    """The checked endpoints of ``seed`` at eps0 where its chain starts, or why it cannot
+    start (status, message).  A seed the double count did not reach is solved at eps0 here
+    (its run joins ``result``); a solution lost near X at eps0 stops the count."""
+    if seed not in starts:
+        # the double count stops at the first seed without a count: solve this seed's
+        # perturbation at eps0 in double precision for its start points
+        more = perturbation_count(fs, epsilons=(eps0,), seeds=(seed,),
+                                  timeout=max(0.0, deadline - time.perf_counter()))
+        if seed not in more.start_points:
+            return [], (more.status, f"seed {seed}: the double solve at eps0={eps0:.0e} gave "
+                        f"no start points ({more.message})")
+        starts[seed] = more.start_points[seed]
+        eps0_runs.update({r.seed: r for r in more.runs if r.eps == eps0})
+        result.runs.extend(r for r in more.runs if r.eps == eps0)
+        result.evidence.append(f"seed {seed}, start points: {eps0_runs[seed].line()}")
+    points = starts[seed][1]
+    if seed in eps0_runs and eps0_runs[seed].failed_near:
+        # a solution lost at eps0 within R(eps0) of X is never tracked (the double count's
+        # own rule for failed paths near X)
+        return [], ("paths-failed", f"seed {seed}: at eps0={eps0:.0e} "
+                    f"{eps0_runs[seed].failed_near} failed path(s) or rejected endpoint(s) lie "
+                    "near X; they are not tracked, so the count may be too low")
+    if len(points) > MAX_TRACKED:
+        return [], ("not-decided", f"seed {seed}: {len(points)} start points, more than "
+                    f"{MAX_TRACKED} (the quad-double cost)")
+    if not points:
+        return [], ("not-decided", f"seed {seed}: no checked endpoint at eps0={eps0:.0e}")
+    return points, None
+
+
 def precise_perturbation_count(ps: PreciseSystem, fs: FloatSystem, double: PerturbationCount,
                                timeout: float, *, seeds: Sequence[int] = (1, 2),
                                gap: float = GAP, mu_max: int = MU_MAX, tasks: int = 1
@@ -179,15 +214,9 @@ def precise_perturbation_count(ps: PreciseSystem, fs: FloatSystem, double: Pertu
               + " -> ".join(f"{e:.0e}" for e in CHAIN) + " (each perturbable equation divided "
               f"by its eps; {NEWTON_STEPS} Newton steps per system), read at "
               + ", ".join(f"{e:.0e}" for e in READ) + " with the same cluster rule; endpoint "
-              "check in 80-digit arithmetic")
+              f"check in {DIGITS}-digit arithmetic")
 
-    def done(status: str, message: str = "") -> PerturbationCount:
-        result.status, result.message = status, message
-        if message:
-            ev.append(message)
-        result.seconds = time.perf_counter() - start
-        return result
-
+    done = functools.partial(result.finish, start)
     if not double.start_points:
         return done("not-decided", "the double count left no start points")
     eps0 = max(e for e, _ in double.start_points.values())
@@ -195,30 +224,10 @@ def precise_perturbation_count(ps: PreciseSystem, fs: FloatSystem, double: Pertu
     eps0_runs = {r.seed: r for r in double.runs if r.eps == eps0}
     per_seed: dict[int, int | None] = {}
     for seed in seeds:
-        if seed not in starts:
-            # the double count stops at the first seed without a count: solve this seed's
-            # perturbation at eps0 in double precision for its start points
-            more = perturbation_count(fs, epsilons=(eps0,), seeds=(seed,),
-                                      timeout=max(0.0, start + timeout - time.perf_counter()))
-            if seed not in more.start_points:
-                return done(more.status, f"seed {seed}: the double solve at eps0={eps0:.0e} "
-                            f"gave no start points ({more.message})")
-            starts[seed] = more.start_points[seed]
-            eps0_runs.update({r.seed: r for r in more.runs if r.eps == eps0})
-            result.runs.extend(r for r in more.runs if r.eps == eps0)
-            ev.append(f"seed {seed}, start points: {eps0_runs[seed].line()}")
-        eps0, points = starts[seed]
-        if seed in eps0_runs and eps0_runs[seed].failed_near:
-            # a solution lost at eps0 within R(eps0) of X is never tracked (the double
-            # count's own rule for failed paths near X)
-            return done("paths-failed", f"seed {seed}: at eps0={eps0:.0e} "
-                        f"{eps0_runs[seed].failed_near} failed path(s) or rejected endpoint(s) "
-                        "lie near X; they are not tracked, so the count may be too low")
-        if len(points) > MAX_TRACKED:
-            return done("not-decided", f"seed {seed}: {len(points)} start points, more than "
-                        f"{MAX_TRACKED} (the quad-double cost)")
-        if not points:
-            return done("not-decided", f"seed {seed}: no checked endpoint at eps0={eps0:.0e}")
+        points, failure = _start_points(fs, seed, eps0, starts, eps0_runs, result,
+                                        start + timeout)
+        if failure:
+            return done(*failure)
         u = perturbation_directions(seed, len(fs.polys))
         levels = (eps0,) + CHAIN
         systems = [scaled_system(ps, e, scales, u) for e in levels]
