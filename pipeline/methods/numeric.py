@@ -2,22 +2,27 @@
 
 ``numeric`` (seed 001: "by a slight perturbation of the system of equations one also
 obtains 6 solutions in the neighborhood of X"): the perturbation count of
-:func:`~pipeline.methods.homotopy.perturbation_count`.  A count cannot decide infinity (a
-positive-dimensional component breaks up under perturbation), so a system with fewer
-equations than unknowns, or a count that finds no cluster, is handed to the numerical local
-dimension test; when that finds a curve through X, the real-branch check says whether a real
-flex passes through X ("real flex", "complex only", "not decided").  Every solve tracks one
-path per solution of the total-degree start system, so a square system with more than
+:func:`~pipeline.methods.homotopy.perturbation_count`.  A count alone cannot decide whether X
+is isolated: a curve through X breaks up under perturbation and may still leave a cluster
+that shrinks with eps (a congruent 3-RPR design at the identity pose: a count of 4 on a
+complex curve).  So every finite answer needs the isolation of X established independently
+(:func:`~pipeline.methods.isolation.isolation_evidence`: the dual space closes, or else the
+local dimension test says "isolated").  When the local dimension test finds a curve through
+X, the answer is infinity and the real-branch check says whether a real flex passes through X
+("real flex", "complex only", "not decided").  A count on a point not shown to be isolated is
+"not decided", with both verdicts in the message.  Every solve tracks one path per solution
+of the total-degree start system, so a square system with more than
 :data:`MAX_COUNT_PATHS` such paths takes the local fibre count of
 :func:`~pipeline.methods.local_fibre.local_fibre_count` instead: it tracks only points near
-X and answers 1 when X is a simple zero; otherwise it says how many points near X it found,
-and the local dimension test runs as after a count that did not answer, up to twice that
-many paths (its 3 solves then take about as long as the count's 6).  A count without a stable
-cluster (``unstable``, ``no-gap``) on exact input, where the local dimension test that follows
-finds no curve through X, is read again in quad double at eps down to 1e-36
+X and answers 1 when X is a simple zero (a point moving exactly linearly towards X: a
+theorem, impossible at a singular zero, so also on a curve); otherwise it says how many points
+near X it found, and the isolation tests run as after a count that did not answer, the local
+dimension test up to twice that many paths (its 3 solves then take about as long as the
+count's 6).  A count without a stable cluster (``unstable``, ``no-gap``) on exact input at an
+X shown to be isolated is read again in quad double at eps down to 1e-36
 (:mod:`~pipeline.methods.precise_count`): a slow cluster (radius ``eps^(1/12)`` and slower)
-that double precision cannot separate from the other solutions.  The local dimension test
-runs first so that a curve through X keeps its answer within the time limit.
+that double precision cannot separate from the other solutions.  The isolation tests run
+before it so that a curve through X keeps its answer within the time limit.
 
 ``dual``: the numerical local multiplicity of :func:`~pipeline.methods.dual_space.local_multiplicity`
 (Macaulay inverse system by Mourrain's integration method), with its Hilbert function.  It
@@ -33,11 +38,11 @@ import time
 from pipeline.methods.dual_space import local_multiplicity
 from pipeline.methods.homotopy import (
     PerturbationCount,
-    local_dimension_test,
     perturbation_count,
     real_branch_check,
     total_degree,
 )
+from pipeline.methods.isolation import IsolationEvidence, isolation_evidence
 from pipeline.methods.local_fibre import LocalFibreCount, local_fibre_count
 from pipeline.methods.results import MethodResult
 from pipeline.systems.floatsystem import FloatSystem, OutOfDoubleRange, float_system
@@ -58,7 +63,9 @@ REAL_BRANCH_WORDS = {"real-flex": "real flex", "complex-only": "complex only",
 
 
 def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
-    """Perturbation count; local dimension test and real-branch check for a curve through X."""
+    """Perturbation count, with the isolation of X established independently before a finite
+    answer (:func:`~pipeline.methods.isolation.isolation_evidence`); local dimension test and
+    real-branch check for a curve through X (module docstring)."""
     start = time.perf_counter()
     try:
         fs = float_system(system)
@@ -72,7 +79,7 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
     # then the evidence says which solve it stopped)
     deadline = start + timeout
     left = lambda: max(0.0, deadline - time.perf_counter())  # noqa: E731
-    count, perturbation, fibre, qd_note = None, None, None, ""
+    count, fibre = None, None
     paths = total_degree(fs.polys)
     if len(fs.polys) == fs.m and paths > MAX_COUNT_PATHS:
         fibre = local_fibre_count(fs, timeout=left())
@@ -82,56 +89,90 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
     elif len(fs.polys) == fs.m:
         count = perturbation_count(fs, timeout=left())
         evidence += [f"perturbation count: {e}" for e in count.evidence]
-        backend = count.version
-        perturbation = count.plot_data()
-        if count.status == "ok" and count.count:
-            evidence.append(f"perturbation count: {count.count} solutions converge to X, the same "
-                            "for every seed at the eps it was read from (above)")
-            return MethodResult("numeric", f"PHCpack {backend}".strip(), multiplicity=count.count,
-                                local_dimension=0, seconds=time.perf_counter() - start,
-                                evidence=evidence, perturbation=perturbation)
-        evidence.append(f"perturbation count: {count.status}" +
-                        (f" ({count.message})" if count.message else ""))
+        if not (count.status == "ok" and count.count):
+            evidence.append(f"perturbation count: {count.status}" +
+                            (f" ({count.message})" if count.message else ""))
     else:
         evidence.append(f"perturbation count: not run ({len(fs.polys)} equations for {fs.m} "
                         "unknowns: the system is not square, so X cannot be isolated in a "
                         "square perturbation; a count could not decide infinity anyway)")
-    dim = local_dimension_test(fs, timeout=left())
-    evidence += [f"local dimension: {e}" for e in dim.evidence]
-    backend = f"PHCpack {dim.version}".strip()
-    seconds = time.perf_counter() - start
-    if dim.status == "positive-dimensional":
-        real = real_branch_check(fs, timeout=left())
-        evidence += [f"real branch: {e}" for e in real.evidence]
-        result = MethodResult("numeric", backend, infinite=True, local_dimension=None,
-                              seconds=time.perf_counter() - start, evidence=evidence,
-                              real_branch=REAL_BRANCH_WORDS.get(real.status, "not decided"),
-                              perturbation=perturbation)
-        return result
-    if count and count.status in PRECISION_LIMITED and dim.status != "timeout":
-        # not on a curve through X (as far as the local dimension test sees): the count may
-        # only lack precision
+    counted = count is not None and (bool(count.status == "ok" and count.count)
+                                     or count.status in PRECISION_LIMITED)
+    iso = isolation_evidence(fs, timeout=left(), dual=counted)
+    evidence += [f"isolation: {e}" for e in iso.evidence]
+    backend = f"PHCpack {iso.slices.version if iso.slices else (count.version if count else '')}"
+    if iso.status == "positive-dimensional":
+        return _curve_answer(fs, count, left(), evidence, start, backend.strip())
+    qd_note = ""
+    if count and count.status in PRECISION_LIMITED and iso.status == "isolated":
+        # X is isolated: the count may only lack precision
         count, qd_note = _quad_double_count(system, fs, count, left(), evidence)
-        perturbation = count.plot_data()
-        if count.status == "ok" and count.count:
-            evidence.append(f"perturbation count: {count.count} solutions converge to X in "
-                            "quad double, the same for every seed at the eps it was read from "
-                            "(above)")
-            return MethodResult("numeric", f"PHCpack {count.version}".strip(),
-                                multiplicity=count.count, local_dimension=0,
-                                seconds=time.perf_counter() - start, evidence=evidence,
-                                perturbation=perturbation)
-        seconds = time.perf_counter() - start
-    status = "timeout" if dim.status == "timeout" else "not-decided"
+    if count and count.status == "ok" and count.count:
+        return _count_answer(count, iso, evidence, start)
+    return _no_answer(count, fibre, paths, iso, qd_note, evidence, start, backend.strip())
+
+
+def _count_answer(count: PerturbationCount, iso: IsolationEvidence, evidence: list[str],
+                  start: float) -> MethodResult:
+    """The count's answer if X is isolated; else "not decided" (a cluster of a curve through
+    X broken up by the perturbation looks like a count: :mod:`~pipeline.methods.isolation`)."""
+    where = " in quad double" if count.runs and count.runs[-1].precision == "qd" else ""
+    backend = f"PHCpack {count.version}".strip()
+    if iso.status != "isolated":
+        why = (f"the perturbation count found {count.count} solutions converging to X{where}, "
+               f"but X was not shown to be isolated (dual space not closed; the local "
+               f"dimension test says {iso.status}"
+               + (f": {iso.message}" if iso.message else "") + "), and a count cannot tell "
+               "an isolated zero from a point of a curve broken up by the perturbation")
+        evidence.append(f"no answer: {why}")
+        return MethodResult("numeric", backend,
+                            status="timeout" if iso.status == "timeout" else "not-decided",
+                            seconds=time.perf_counter() - start, evidence=evidence,
+                            message=why, perturbation=count.plot_data())
+    evidence.append(f"perturbation count: {count.count} solutions converge to X{where}, the same "
+                    f"for every seed at the eps it was read from (above); X is isolated "
+                    f"({iso.by})")
+    if iso.dual_multiplicity is not None and iso.dual_multiplicity != count.count:
+        evidence.append(f"the count ({count.count}) differs from the dual space's dim D "
+                        f"({iso.dual_multiplicity}): see the dual method's row")
+    return MethodResult("numeric", backend, multiplicity=count.count, local_dimension=0,
+                        seconds=time.perf_counter() - start, evidence=evidence,
+                        perturbation=count.plot_data())
+
+
+def _curve_answer(fs: FloatSystem, count: PerturbationCount | None, timeout: float,
+                  evidence: list[str], start: float, backend: str) -> MethodResult:
+    """Infinity (X on a curve over C), with the real-branch check's verdict."""
+    if count and count.status == "ok" and count.count:
+        evidence.append(f"perturbation count: its {count.count} solutions near X are points of "
+                        "the curve through X broken up by the perturbation, not a multiplicity")
+    real = real_branch_check(fs, timeout=timeout)
+    evidence += [f"real branch: {e}" for e in real.evidence]
+    return MethodResult("numeric", backend, infinite=True, local_dimension=None,
+                        seconds=time.perf_counter() - start, evidence=evidence,
+                        real_branch=REAL_BRANCH_WORDS.get(real.status, "not decided"),
+                        perturbation=count.plot_data() if count else None)
+
+
+def _no_answer(count: PerturbationCount | None, fibre: LocalFibreCount | None, paths: int,
+               iso: IsolationEvidence, qd_note: str, evidence: list[str], start: float,
+               backend: str) -> MethodResult:
+    """Neither a count on an isolated X nor a curve: why not."""
     why = (f"the perturbation count gave {count.status}{qd_note}" if count
            else "no perturbation count")
     if fibre:
         why = (f"the local fibre count gave {fibre.status} ({fibre.message}; the perturbation "
                f"count is not run with {paths} paths per solve)")
-    return MethodResult("numeric", backend, status=status, seconds=seconds, evidence=evidence,
-                        message=f"{why}, and the local dimension test says {dim.status}"
-                                + (f" ({dim.message})" if dim.message else ""),
-                        perturbation=perturbation)
+    if iso.by == "dual space":
+        tail = "X is isolated (the dual space closed)"
+    else:
+        tail = f"the local dimension test says {iso.status}" + (
+            f" ({iso.message})" if iso.message else "")
+    return MethodResult("numeric", backend,
+                        status="timeout" if iso.status == "timeout" else "not-decided",
+                        seconds=time.perf_counter() - start, evidence=evidence,
+                        message=f"{why}, and {tail}",
+                        perturbation=count.plot_data() if count else None)
 
 
 def _quad_double_count(system: PolySystem, fs: FloatSystem, count: PerturbationCount,
@@ -150,7 +191,7 @@ def _quad_double_count(system: PolySystem, fs: FloatSystem, count: PerturbationC
         evidence.append(f"quad-double count: not run ({e})")
         return count, f"; no quad-double count ({e})"
     evidence.append(f"perturbation count: {count.status} in double precision and the local "
-                    "dimension test finds no curve through X: the quad-double continuation "
+                    "X is isolated (above): the quad-double continuation "
                     "reads the count at smaller eps")
     precise = precise_perturbation_count(ps, fs, count, timeout)
     evidence += [f"quad-double count: {e}" for e in precise.evidence]
