@@ -51,7 +51,7 @@ from pipeline.api import flexion_order, from_dict  # noqa: E402
 from pipeline.frameworks.families import collinear_chain, nested_flat_triangles, random_henneberg  # noqa: E402
 from pipeline.frameworks.peel import henneberg_peel  # noqa: E402
 from pipeline.frameworks.system import framework_system  # noqa: E402
-from pipeline.reports.text import table  # noqa: E402
+from pipeline.texts.text import table  # noqa: E402
 
 FAMILIES = ("laman", "nested", "chain", "3d")
 

@@ -28,7 +28,7 @@ from pipeline.io.cspace_file import load_cspace  # noqa: E402
 from pipeline.io.linkage_file import load_linkage  # noqa: E402
 from pipeline.kinematics.cones import linkage_analysis  # noqa: E402
 from pipeline.kinematics.cspace import cspace_analysis  # noqa: E402
-from pipeline.reports.text import table  # noqa: E402
+from pipeline.texts.text import table  # noqa: E402
 
 
 def main() -> int:

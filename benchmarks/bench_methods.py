@@ -32,7 +32,7 @@ from pipeline.frameworks.families import nested_flat_triangles  # noqa: E402
 from pipeline.frameworks.system import framework_system  # noqa: E402
 from pipeline.io.framework_file import framework_from_dict, load_framework  # noqa: E402
 from pipeline.methods.registry import METHODS, run_method  # noqa: E402
-from pipeline.reports.text import table  # noqa: E402
+from pipeline.texts.text import table  # noqa: E402
 from pipeline.systems.floatsystem import float_system  # noqa: E402
 
 

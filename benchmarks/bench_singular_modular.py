@@ -42,7 +42,7 @@ from pipeline.api import from_dict  # noqa: E402
 from pipeline.frameworks.families import random_henneberg  # noqa: E402
 from pipeline.frameworks.peel import henneberg_peel  # noqa: E402
 from pipeline.frameworks.system import framework_system  # noqa: E402
-from pipeline.reports.text import table  # noqa: E402
+from pipeline.texts.text import table  # noqa: E402
 
 JOBS = {
     "std": ('LIB "elim.lib";\n', 'print("@@answer " + string(vdim(std(I))));\n'),

@@ -30,7 +30,7 @@ sys.path.insert(0, str(REPO))
 
 from pipeline.api import load, polynomial_system  # noqa: E402
 from pipeline.backends.singular import local_germ_script  # noqa: E402
-from pipeline.reports.text import table  # noqa: E402
+from pipeline.texts.text import table  # noqa: E402
 
 DEFAULT_FILES = ["data/frameworks/triangle.toml", "data/frameworks/flat_triangle_sqrt2.toml"]
 

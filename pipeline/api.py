@@ -12,15 +12,24 @@ or infinity when X lies on a continuous flex (``docs/background.md``, "Flexion o
 
 from __future__ import annotations
 
-import math
 from fractions import Fraction
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
 
+from pipeline.analyses.models import (
+    MANIPULATOR_MODELS,
+    MAX_TIMEOUT,  # noqa: F401 - part of the API
+    bar_joint_manipulator,
+    bar_joint_model,
+    checked_timeout,
+    from_dict,
+    load,
+    model_kind,
+    model_of,
+    polynomial_system,
+)
 from pipeline.errors import DefinitionError
 from pipeline.frameworks.model import Framework
-from pipeline.frameworks.system import framework_system
-from pipeline.io.definition import load_definition, model_from_dict
 from pipeline.io.framework_file import framework_from_dict
 from pipeline.io.values import is_name
 from pipeline.kinematics import DEFAULT_MAX_ORDER
@@ -48,24 +57,7 @@ __all__ = ["load", "from_dict", "framework", "polynomial_system", "flexion_order
            "framework_shakiness", "shakiness_model"]
 
 Number = int | Fraction | str
-MAX_TIMEOUT = 7 * 24 * 3600.0  # seconds: a longer time limit is no limit
 MAX_ORDER = 20                 # the cones of order k have k n jet variables
-MANIPULATOR_MODELS = ("bar-plate", "bar-joint")  # how flexion_order reads a 3-RPR file
-
-
-def checked_timeout(timeout: float) -> float:
-    """``timeout`` as seconds, if it is a finite number in (0, :data:`MAX_TIMEOUT`].
-
-    >>> checked_timeout(float("nan"))
-    Traceback (most recent call last):
-    ...
-    ValueError: timeout: must be a number of seconds above 0 and at most 604800 (a week), got nan
-    """
-    ok = isinstance(timeout, (int, float)) and not isinstance(timeout, bool)
-    if not (ok and math.isfinite(timeout) and 0 < timeout <= MAX_TIMEOUT):
-        raise ValueError(f"timeout: must be a number of seconds above 0 and at most "
-                         f"{MAX_TIMEOUT:g} (a week), got {timeout!r}")
-    return float(timeout)
 
 
 def checked_order(order: int) -> int:
@@ -74,19 +66,6 @@ def checked_order(order: int) -> int:
         raise ValueError(f"order: must be an integer from 1 to {MAX_ORDER} (the cones of order k "
                          f"have k jet variables per joint), got {order!r}")
     return order
-
-
-def load(path: str | Path) -> Model:
-    """The model in a definition file: a :class:`Framework`, a :class:`Linkage` or a
-    :class:`ConstraintSpace`.  Raises :class:`~pipeline.errors.DefinitionError` (naming the
-    file, the field and the problem) for bad input."""
-    return load_definition(path)
-
-
-def from_dict(data: dict[str, Any], name: str = "<python>") -> Model:
-    """The model of definition-file data given as a dict (the same keys as a TOML file);
-    ``name`` stands for the file in messages."""
-    return model_from_dict(data, name)
 
 
 def _vertex_names(vertices: Iterable[Any]) -> dict[Any, str]:
@@ -159,67 +138,6 @@ def framework(graph: Any, positions: Mapping[Any, Sequence[Number]], *,
     return framework_from_dict(data, "<python>")
 
 
-def polynomial_system(model: Model) -> PolySystem:
-    """The exact polynomial system of a model at its point X: distance equations and guidance
-    for a framework, the loop closures in the polynomial form for a linkage, the equations of a
-    constraint-equation file, the bar-plate equations c_1..c_4 of a 3-RPR manipulator at its
-    pose."""
-    if isinstance(model, Framework):
-        return framework_system(model)
-    kind = model_kind(model)
-    if kind == "manipulator":
-        from pipeline.manipulators.system import manipulator_system
-        return manipulator_system(_with_pose(model, "the flexion order"))
-    if kind == "constraints":
-        from pipeline.cspaces.system import cspace_system
-        return cspace_system(model)
-    if kind == "linkage":
-        from pipeline.linkages.system import NotAlgebraic, linkage_system
-        try:
-            return linkage_system(model)
-        except NotAlgebraic as e:
-            raise DefinitionError(model.file, "joints",
-                                  f"flexion order needs a polynomial form: {e}") from None
-    raise TypeError(f"model: expected a Framework, Linkage, ConstraintSpace or Manipulator, "
-                    f"got {type(model).__name__}")
-
-
-def model_kind(model: Any) -> str:
-    """``"framework"``, ``"linkage"``, ``"constraints"`` or ``"manipulator"``: which model
-    ``model`` is, or ``"other"``.  The classes other than :class:`Framework` are imported here
-    only, so that a command on a framework does not load the other domains.
-
-    >>> model_kind(framework([(0, 1)], {0: [0, 0], 1: [1, 0]})), model_kind(3)
-    ('framework', 'other')
-    """
-    if isinstance(model, Framework):
-        return "framework"
-    from pipeline.cspaces.model import ConstraintSpace
-    from pipeline.linkages.model import Linkage
-    from pipeline.manipulators.model import Manipulator
-
-    for cls, kind in ((Linkage, "linkage"), (ConstraintSpace, "constraints"),
-                      (Manipulator, "manipulator")):
-        if isinstance(model, cls):
-            return kind
-    return "other"
-
-
-def _with_pose(man: Manipulator, what: str) -> Manipulator:
-    """``man``, if it has numbers and a pose (what ``what`` needs)."""
-    if man.parameters:
-        raise DefinitionError(man.file, "parameters", f"{what} needs numbers: a design with "
-                                                      "symbolic parameters has no pose")
-    if man.pose is None:
-        raise DefinitionError(man.file, "pose", f"missing: {what} is that of a pose "
-                                                "[q0, q1, q2, q3] of the platform")
-    return man
-
-
-def _model(model_or_path: Model | str | Path) -> Model:
-    return load(model_or_path) if isinstance(model_or_path, (str, Path)) else model_or_path
-
-
 def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str] = "local",
                   timeout: float = 120.0, manipulator_model: str = "bar-plate",
                   system: PolySystem | None = None, peel: bool = True) -> FlexionResult:
@@ -249,7 +167,7 @@ def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str
     if manipulator_model not in MANIPULATOR_MODELS:
         raise ValueError(f"model: must be one of {', '.join(MANIPULATOR_MODELS)}, got "
                          f"{manipulator_model!r}")
-    model = _model(model_or_path)
+    model = model_of(model_or_path)
     names = methods_named(methods)
     if manipulator_model == "bar-joint":
         model, kind = bar_joint_model(model), "manipulator-bar-joint"
@@ -288,7 +206,7 @@ def infinitesimal_rigidity(model_or_path: Framework | str | Path, timeout: float
     from pipeline.rigidity.analysis import infinitesimal_analysis
 
     timeout = checked_timeout(timeout)
-    model = _model(model_or_path)
+    model = model_of(model_or_path)
     if not isinstance(model, Framework):
         raise DefinitionError(model.file, "", "flexion infinitesimal needs a framework file "
                               "(points and bars)")
@@ -323,7 +241,7 @@ def framework_shakiness(model_or_path: Framework | str | Path, levels: int = 3,
 def shakiness_model(model_or_path: Model | str | Path) -> Framework:
     """The model, if the shakiness variety applies to it (a framework with exact
     coordinates); anything else is a :class:`~pipeline.errors.DefinitionError`."""
-    model = _model(model_or_path)
+    model = model_of(model_or_path)
     if not isinstance(model, Framework):
         raise DefinitionError(model.file, "points", "flexion shakiness needs a framework "
                               "file (points and bars)")
@@ -365,7 +283,7 @@ def classical_flexes(model_or_path: Model | str | Path, max_order: int = 8, max_
 
     max_order, max_k = checked_classical(max_order, max_k)
     timeout = checked_timeout(timeout)
-    model = _model(model_or_path)
+    model = model_of(model_or_path)
     return classical_analysis(system or polynomial_system(model), max_order, max_k, timeout,
                               model.file, model.name)
 
@@ -380,23 +298,13 @@ def compare_definitions(model_or_path: Model | str | Path, max_order: int = 8, m
     from pipeline.rigidity.compare import Comparison
     from pipeline.rigidity.matrix import rigidity_matrix
 
-    model = _model(model_or_path)
+    model = model_of(model_or_path)
     system = system or polynomial_system(model)
     infinitesimal = infinitesimal_rigidity(model, timeout, rigidity_matrix(model, system)) \
         if isinstance(model, Framework) else None
     classical = classical_flexes(model, max_order, max_k, timeout, system)
     order = flexion_order(model, methods, timeout, system=system)
     return Comparison(model.file, model.name, infinitesimal, classical, order)
-
-
-def bar_joint_model(model_or_path: Model | str | Path) -> Framework:
-    """The 3-RPR manipulator of a file with a pose as a bar-joint framework: base and platform
-    triangles as bar triangles, the legs as bars, M1 and M2 pinned (8 distance equations in
-    8 unknowns, seed 001's normalisation; ``docs/background.md``, "3-RPR manipulators").
-    Anything else is a :class:`~pipeline.errors.DefinitionError`."""
-    from pipeline.manipulators.bar_joint import bar_joint_framework
-
-    return bar_joint_framework(bar_joint_manipulator(model_or_path))
 
 
 def kinematic_analysis(model_or_path: Linkage | ConstraintSpace | str | Path,
@@ -418,7 +326,7 @@ def kinematic_analysis(model_or_path: Linkage | ConstraintSpace | str | Path,
 def kinematic_model(model_or_path: Model | str | Path) -> Linkage | ConstraintSpace:
     """The model, if the kinematic analysis applies to it (a linkage or a constraint-equation
     file); a framework file is a :class:`~pipeline.errors.DefinitionError`."""
-    model = _model(model_or_path)
+    model = model_of(model_or_path)
     if model_kind(model) in ("linkage", "constraints"):
         return model
     if isinstance(model, Framework):
@@ -478,26 +386,12 @@ def bar_joint_rigidity(models_or_paths: Sequence[Model | str | Path] = (),
                           [bar_joint_configuration(m, names, timeout) for m in models], names)
 
 
-def bar_joint_manipulator(model_or_path: Model | str | Path) -> Manipulator:
-    """The model, if it is a 3-RPR manipulator with a pose (what the bar-joint model needs);
-    anything else is a :class:`~pipeline.errors.DefinitionError`."""
-    model = _model(model_or_path)
-    if model_kind(model) != "manipulator":
-        raise DefinitionError(model.file, "", "not a 3-RPR manipulator file: the bar-joint "
-                                              "model needs base and platform points")
-    from pipeline.manipulators.regions import bar_joint_region
-
-    _with_pose(model, "the bar-joint model")
-    bar_joint_region(model)  # M1 != M2 (the seed's normalisation needs the bar M1 M2)
-    return model
-
-
 def hierarchy_model(model_or_path: Model | str | Path) -> Manipulator:
     """The model, if the shakiness hierarchy applies to it (a 3-RPR file with rational
     coordinates); anything else is a :class:`~pipeline.errors.DefinitionError`."""
     from pipeline.shakiness.hierarchy import hierarchy_design
 
-    model = _model(model_or_path)
+    model = model_of(model_or_path)
     if model_kind(model) != "manipulator":
         raise DefinitionError(model.file, "", "not a 3-RPR manipulator file: the shakiness "
                                               "hierarchy needs base and platform points")

@@ -45,7 +45,7 @@ from pipeline.errors import DefinitionError
 from pipeline.frameworks.model import Framework
 from pipeline.kinematics import DEFAULT_MAX_ORDER
 from pipeline.methods.registry import METHOD_CHOICES, methods_named
-from pipeline.reports.text import flexion_text
+from pipeline.texts.text import flexion_text
 
 
 def _add_shakiness_and_draw(sub: Any) -> None:
@@ -425,7 +425,7 @@ def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: 
 
 
 def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int:
-    from pipeline.reports.text import linkage_text
+    from pipeline.texts.text import linkage_text
 
     results = _each_file(files, kinematic_model,
                          lambda m, _: kinematic_analysis(m, order, timeout))
@@ -438,7 +438,7 @@ def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int
 
 def _infinitesimal(files: list[str], timeout: float, as_json: bool) -> int:
     from pipeline.api import infinitesimal_rigidity
-    from pipeline.reports.infinitesimal_text import infinitesimal_text
+    from pipeline.texts.infinitesimal_text import infinitesimal_text
     from pipeline.rigidity.matrix import rigidity_matrix
 
     def validate(model: Any) -> Any:
@@ -459,7 +459,7 @@ def _infinitesimal(files: list[str], timeout: float, as_json: bool) -> int:
 
 def _shakiness(args: argparse.Namespace) -> int:
     from pipeline.api import framework_shakiness, shakiness_model
-    from pipeline.reports.shakiness_text import shakiness_text
+    from pipeline.texts.shakiness_text import shakiness_text
 
     results = _each_file(args.files, lambda m: polynomial_system(shakiness_model(m)),
                          lambda m, system: framework_shakiness(m, args.levels, args.timeout,
@@ -604,7 +604,7 @@ def _batch(args: argparse.Namespace) -> int:
 
 def _classical(args: argparse.Namespace) -> int:
     from pipeline.api import classical_flexes, compare_definitions
-    from pipeline.reports.classical_text import classical_text, comparison_text
+    from pipeline.texts.classical_text import classical_text, comparison_text
 
     if args.command == "classical":
         results = _each_file(args.files, polynomial_system, lambda m, system: classical_flexes(
@@ -627,7 +627,7 @@ def _classical(args: argparse.Namespace) -> int:
 
 
 def _hierarchy(args: argparse.Namespace) -> int:
-    from pipeline.reports.hierarchy_text import hierarchy_text
+    from pipeline.texts.hierarchy_text import hierarchy_text
 
     results = _each_file([args.file], hierarchy_model, lambda m, _: shakiness_hierarchy(
         m, args.levels, args.timeout, args.methods.split(","), not args.no_check))
@@ -641,7 +641,7 @@ def _hierarchy(args: argparse.Namespace) -> int:
 
 
 def _bar_joint(args: argparse.Namespace) -> int:
-    from pipeline.reports.bar_joint_text import bar_joint_text
+    from pipeline.texts.bar_joint_text import bar_joint_text
 
     models = _each_file(args.files, bar_joint_manipulator, lambda m, _: m)
     if models is None:

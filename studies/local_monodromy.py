@@ -70,7 +70,7 @@ sys.path.insert(0, str(REPO))
 
 from pipeline.api import from_dict, polynomial_system  # noqa: E402
 from pipeline.frameworks.families import collinear_chain, nested_flat_triangles, random_henneberg  # noqa: E402
-from pipeline.reports.text import table  # noqa: E402
+from pipeline.texts.text import table  # noqa: E402
 from pipeline.systems.floatsystem import evaluate, float_system  # noqa: E402
 
 

@@ -19,7 +19,8 @@ LAYERS = [
     {"io"},
     {"backends"},
     {"methods", "kinematics", "shakiness", "rigidity"},
-    {"api", "__init__", "pyrigi_bridge"},
+    {"texts"},
+    {"analyses", "api", "__init__", "pyrigi_bridge"},
     {"reports", "batch"},
     {"cli", "__main__"},
 ]

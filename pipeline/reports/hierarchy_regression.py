@@ -24,7 +24,7 @@ from pipeline.api import load, shakiness_hierarchy
 from pipeline.errors import DefinitionError
 from pipeline.io.values import read_toml
 from pipeline.reports.kinematic_regression import KinematicCheck
-from pipeline.reports.text import table
+from pipeline.texts.text import table
 from pipeline.shakiness.hierarchy import HierarchyLevel, HierarchyResult
 
 _LEVEL_KEY = re.compile(r"v(\d+)_(degree|line_multiplicity|rest_degree|singular_points|points|"

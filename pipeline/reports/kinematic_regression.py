@@ -25,7 +25,7 @@ from pipeline.kinematics import DEFAULT_MAX_ORDER
 from pipeline.kinematics.results import LinkageResult, Verdict
 from pipeline.linkages.model import SINGULARITY_FLAGS
 from pipeline.reports.published_cones import same_component_sets
-from pipeline.reports.text import table
+from pipeline.texts.text import table
 
 
 @dataclass

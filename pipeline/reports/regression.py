@@ -16,7 +16,7 @@ from pipeline.io.values import read_toml
 from pipeline.manipulators.model import Manipulator
 from pipeline.methods.registry import METHODS
 from pipeline.methods.results import FlexionResult
-from pipeline.reports.text import answer_text, table
+from pipeline.texts.text import answer_text, table
 
 
 @dataclass

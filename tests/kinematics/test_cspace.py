@@ -167,7 +167,7 @@ def test_a_contradiction_between_cones_and_proof_is_shown_not_chosen():
     # them: delta_loc is left undecided and the contradiction is listed (no CAS needed)
     from pipeline.kinematics.cspace import _set_proven
     from pipeline.kinematics.results import LinkageResult, Verdict
-    from pipeline.reports.text import linkage_text
+    from pipeline.texts.text import linkage_text
 
     res = LinkageResult("f.toml", "t", "Q", 2, [], 1, 1, {}, kind="constraints")
     res.delta_loc, res.kappa, res.kappa_proven = 0, 1, True

@@ -4,7 +4,7 @@
 
 from __future__ import annotations
 
-from pipeline.reports.text import table
+from pipeline.texts.text import table
 from pipeline.rigidity.classical import ClassicalResult
 from pipeline.rigidity.compare import Comparison
 

@@ -6,7 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from pipeline.methods.results import FlexionResult
-from pipeline.reports.text import answer_text, table
+from pipeline.texts.text import answer_text, table
 from pipeline.shakiness.bar_joint import BarJointConfiguration, BarJointResult, DeterminantCheck
 
 

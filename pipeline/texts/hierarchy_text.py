@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from pipeline.reports.text import table
+from pipeline.texts.text import table
 from pipeline.shakiness.hierarchy import (
     CHART_NAMES,
     POSE_DIGITS,
