@@ -87,7 +87,7 @@ def model_kind(model: Any) -> str:
     ``model`` is, or ``"other"``.  The classes other than :class:`Framework` are imported here
     only, so that a command on a framework does not load the other domains.
 
-    >>> bar = from_dict({"name": "one bar", "points": {"A": [0, 0], "B": [1, 0]},
+    >>> bar = from_dict({"name": "one bar", "dimension": 2, "points": {"A": [0, 0], "B": [1, 0]},
     ...                  "bars": [["A", "B"]]})
     >>> model_kind(bar), model_kind(3)
     ('framework', 'other')
