@@ -17,7 +17,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable, Mapping, Sequence
 
 from pipeline.analyses.models import (
-    MANIPULATOR_MODELS,
+    MANIPULATOR_MODELS,  # noqa: F401 - part of the API
     MAX_TIMEOUT,  # noqa: F401 - part of the API
     bar_joint_manipulator,
     bar_joint_model,
@@ -33,7 +33,7 @@ from pipeline.frameworks.model import Framework
 from pipeline.io.framework_file import framework_from_dict
 from pipeline.io.values import is_name
 from pipeline.kinematics import DEFAULT_MAX_ORDER
-from pipeline.methods.registry import flexion_order_of_system, methods_named
+from pipeline.methods.registry import methods_named
 from pipeline.methods.results import FlexionResult
 from pipeline.systems.polysystem import PolySystem
 
@@ -163,26 +163,15 @@ def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str
     >>> flexion_order(chain, peel=False).multiplicity
     4
     """
-    timeout = checked_timeout(timeout)
-    if manipulator_model not in MANIPULATOR_MODELS:
-        raise ValueError(f"model: must be one of {', '.join(MANIPULATOR_MODELS)}, got "
-                         f"{manipulator_model!r}")
+    from pipeline.analyses.order import ORDER, OrderOptions, compute_order, judge_order, \
+        prepare_order
+
+    options = OrderOptions(timeout=timeout, model=manipulator_model, peel=peel,
+                           methods=methods_named(methods))
     model = model_of(model_or_path)
-    names = methods_named(methods)
-    if manipulator_model == "bar-joint":
-        model, kind = bar_joint_model(model), "manipulator-bar-joint"
-    else:
-        kind = model_kind(model)
-    system = system or polynomial_system(model)
-    if peel and isinstance(model, Framework):
-        from pipeline.frameworks.peel import henneberg_peel
-
-        peeled = henneberg_peel(model)
-        if peeled.peeled:
-            from pipeline.methods.peeled import peeled_flexion_order
-
-            return peeled_flexion_order(peeled, system, names, timeout, kind)
-    return flexion_order_of_system(model.file, model.name, system, names, timeout, kind)
+    ORDER.accepts(model)
+    case = prepare_order(model, options, system)
+    return judge_order(compute_order(case, options))
 
 
 def infinitesimal_rigidity(model_or_path: Framework | str | Path, timeout: float = 60.0,

@@ -25,15 +25,12 @@ from typing import Any, Callable
 
 from pipeline import __version__
 from pipeline.api import (
-    MANIPULATOR_MODELS,
     bar_joint_manipulator,
-    bar_joint_model,
     bar_joint_rigidity,
     checked_classical,
     checked_levels,
     checked_order,
     checked_timeout,
-    flexion_order,
     hierarchy_model,
     kinematic_analysis,
     kinematic_model,
@@ -45,7 +42,6 @@ from pipeline.errors import DefinitionError
 from pipeline.frameworks.model import Framework
 from pipeline.kinematics import DEFAULT_MAX_ORDER
 from pipeline.methods.registry import METHOD_CHOICES, methods_named
-from pipeline.texts.text import flexion_text
 
 
 def _add_shakiness_and_draw(sub: Any) -> None:
@@ -112,31 +108,35 @@ def _add_batch_and_report(sub: Any) -> None:
                          "own 'timeout'; default 120)")
 
 
+def _add_analysis(sub: Any, analysis: Any) -> Any:
+    """The subcommand of a declared analysis (:mod:`pipeline.analyses.protocol`): FILE
+    arguments, one argument per declared option, and ``--json``."""
+    from pipeline.analyses.protocol import option_fields
+
+    p = sub.add_parser(analysis.name, help=analysis.help)
+    p.add_argument("files", nargs="+", metavar="FILE", help=analysis.file_help)
+    for f in option_fields(analysis.options):
+        meta, name = f.metadata, f.name.replace("_", "-")
+        if isinstance(f.default, bool):
+            flag = meta["flag"] or (f"--no-{name}" if f.default else f"--{name}")
+            p.add_argument(flag, dest=f.name, help=meta["help"],
+                           action="store_false" if f.default else "store_true")
+        else:
+            p.add_argument(meta["flag"] or f"--{name}", dest=f.name, type=type(f.default),
+                           default=f.default, metavar=meta["metavar"], help=meta["help"],
+                           choices=list(meta["choices"]) if meta["choices"] else None)
+    p.add_argument("--json", action="store_true", help="print one JSON object per file")
+    return p
+
+
 def _add_order(sub: Any) -> None:
-    """The subcommand ``order``."""
-    o = sub.add_parser("order", help="flexion order of the configuration in each FILE")
-    o.add_argument("files", nargs="+", metavar="FILE", help="framework definition file (TOML)")
-    o.add_argument("--method", choices=sorted(METHOD_CHOICES), default="local",
-                   help="local (Singular, local standard basis), global (Singular primdecGTZ), "
-                        "global-m2 (Macaulay2 primaryDecomposition), uresultant (U-resultant "
-                        "route), modular (msolve bases modulo primes: an upper bound, certified "
-                        "at 1), numeric (phcpy perturbation count, local dimension, real "
-                        "branch), dual (numerical dual space), exact (the first four) or all "
-                        "(default: local)")
-    o.add_argument("--model", choices=MANIPULATOR_MODELS, default="bar-plate",
-                   help="for 3-RPR manipulator files: bar-plate (the platform a rigid plate, "
-                        "equations c_1..c_4, at most 6 realizations; default) or bar-joint "
-                        "(base and platform as bar triangles, 8 distance equations, at most 24)")
-    o.add_argument("--no-peel", dest="peel", action="store_false",
-                   help="run the methods on the whole framework, without first removing the "
-                        "points attached by d bars (the Henneberg peel, docs/background.md)")
-    o.add_argument("--json", action="store_true", help="print one JSON object per file")
-    o.add_argument("--timeout", type=float, default=120.0, metavar="S",
-                   help="wall-clock limit per method and file in seconds (default 120)")
-    o.add_argument("--plot", default=None, metavar="OUT",
-                   help="one FILE and a method set with numeric: draw the perturbation count's "
-                        "cluster radius against eps (log-log, fitted exponent) into OUT "
-                        "(.svg, .png or .pdf)")
+    """The subcommand ``order``: the declared analysis, and ``--plot``."""
+    from pipeline.analyses.order import ORDER
+
+    _add_analysis(sub, ORDER).add_argument(
+        "--plot", default=None, metavar="OUT",
+        help="one FILE and a method set with numeric: draw the perturbation count's cluster "
+             "radius against eps (log-log, fitted exponent) into OUT (.svg, .png or .pdf)")
 
 
 def _add_rpr(sub: Any) -> None:
@@ -338,13 +338,14 @@ def _command(argv: list[str] | None) -> int:
         return _report(args)
     methods = METHOD_CHOICES[args.method]
     if args.command == "order":
+        from pipeline.analyses.order import ORDER
+
         if args.plot is not None:
             problem = _plot_problem(args.files, methods, args.plot)
             if problem:
                 print(f"flexion: --plot: {problem}", file=sys.stderr)
                 return 2
-        return _order(args.files, methods, args.timeout, args.json, args.model, args.plot,
-                      args.peel)
+        return _run_analysis(ORDER, args, lambda res, _: _order_plot(res, _, args.plot))
     return _regress(args.root, methods, args.timeout, args.json, args.report)
 
 
@@ -383,45 +384,66 @@ def _plot_problem(files: list[str], methods: tuple[str, ...], plot: str) -> str:
     return suffix_problem(plot)
 
 
-def _order(files: list[str], methods: tuple[str, ...], timeout: float, as_json: bool,
-           manipulator_model: str = "bar-plate", plot: str | None = None,
-           peel: bool = True) -> int:
-    def validate(m: Any) -> Any:
-        return polynomial_system(m if manipulator_model == "bar-plate" else bar_joint_model(m))
+def _run_analysis(analysis: Any, args: argparse.Namespace,
+                  after: Callable[[list[Any], Any], int | None] | None = None) -> int:
+    """Run a declared analysis on every FILE of ``args``: the options from the declared
+    arguments (a bad value: exit status 2), every file read and prepared before any is
+    computed (bad input: one message, exit status 2), then each computed, judged and printed;
+    ``after(results, options)`` may end with its own exit status.  The exit status is that of
+    the worst outcome (:data:`pipeline.analyses.protocol.EXIT_STATUS`)."""
+    from pipeline.analyses.protocol import EXIT_STATUS, option_fields, worst_outcome
 
-    results = _each_file(files, validate, lambda m, system: flexion_order(
-        m, methods, timeout, manipulator_model, system, peel))
-    if results is None:
+    try:
+        options = analysis.options(**{f.name: getattr(args, f.name)
+                                      for f in option_fields(analysis.options)})
+    except ValueError as e:
+        print(f"flexion: --{e}", file=sys.stderr)
         return 2
-    for res in results:
-        print(_json_text(res.to_json()) if as_json else flexion_text(res))
-    if plot is not None:
-        from pipeline.reports.evidence_plot import perturbation_plot
+    prepared = []
+    for f in args.files:
+        try:
+            model = load(f)
+            analysis.accepts(model)
+            prepared.append(analysis.prepare(model, options))
+        except DefinitionError as e:
+            print(f"flexion: {e}", file=sys.stderr)
+            return 2
+    results = []
+    for case in prepared:
+        res = analysis.judge(analysis.compute(case, options))
+        results.append(res)
+        print(_json_text(res.to_json()) if args.json else analysis.text(res), flush=True)
+    status = after(results, options) if after else None
+    return status if status is not None else EXIT_STATUS[worst_outcome(
+        [r.outcome for r in results])]
 
-        numeric = next(m for m in results[0].methods if m.method == "numeric")
-        if numeric.perturbation is None:
-            print(f"flexion: --plot: nothing drawn, the numeric method made no perturbed solve "
-                  f"({numeric.message or numeric.status})", file=sys.stderr)
-        else:
-            peeled, count = results[0].peel, numeric.multiplicity
-            where = "" if peeled is None else " on the core of the Henneberg peel"
-            if count is not None and peeled is not None:  # counted on the core
-                count //= peeled["factor"]
-            title = f"{results[0].name}: numeric method{where}, " + (
-                "count not decided" if count is None else
-                f"{count} solution{'' if count == 1 else 's'} near X"
-                + ("" if peeled is None else f" (x {peeled['factor']} for the whole)"))
-            try:
-                perturbation_plot(numeric.perturbation, plot, title)
-            except OSError as e:
-                print(f"flexion: --plot: {plot} cannot be written ({e.strerror or e})",
-                      file=sys.stderr)
-                return 2
-    if any(not r.agree for r in results):
-        return 1
-    if any(not r.answers for r in results):
-        return 3
-    return 0
+
+def _order_plot(results: list[Any], options: Any, plot: str | None) -> int | None:
+    """``flexion order --plot OUT``: the numeric method's perturbation runs of the one FILE
+    drawn into OUT; exit status 2 if OUT cannot be written."""
+    if plot is None:
+        return None
+    from pipeline.reports.evidence_plot import perturbation_plot
+
+    numeric = next(m for m in results[0].methods if m.method == "numeric")
+    if numeric.perturbation is None:
+        print(f"flexion: --plot: nothing drawn, the numeric method made no perturbed solve "
+              f"({numeric.message or numeric.status})", file=sys.stderr)
+        return None
+    peeled, count = results[0].peel, numeric.multiplicity
+    where = "" if peeled is None else " on the core of the Henneberg peel"
+    if count is not None and peeled is not None:  # counted on the core
+        count //= peeled["factor"]
+    title = f"{results[0].name}: numeric method{where}, " + (
+        "count not decided" if count is None else
+        f"{count} solution{'' if count == 1 else 's'} near X"
+        + ("" if peeled is None else f" (x {peeled['factor']} for the whole)"))
+    try:
+        perturbation_plot(numeric.perturbation, plot, title)
+    except OSError as e:
+        print(f"flexion: --plot: {plot} cannot be written ({e.strerror or e})", file=sys.stderr)
+        return 2
+    return None
 
 
 def _linkage(files: list[str], order: int, timeout: float, as_json: bool) -> int:

@@ -35,11 +35,13 @@ def _backends(obj: Any) -> set[str]:
 
 
 def _order(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dict, dict]:
-    from pipeline.api import flexion_order
+    from pipeline.analyses.order import ORDER, OrderOptions
+    from pipeline.analyses.protocol import BATCH_STATUS, run
 
-    res = flexion_order(model, analysis.methods, timeout)
-    return res.status, {"flexion_order": res.flexion_order, "multiplicity": res.multiplicity,
-                        "agree": res.agree}, res.to_json()
+    res = run(ORDER, model, OrderOptions(timeout=timeout, methods=analysis.methods))
+    return BATCH_STATUS[res.outcome], {"flexion_order": res.flexion_order,
+                                       "multiplicity": res.multiplicity,
+                                       "agree": res.agree}, res.to_json()
 
 
 def _infinitesimal(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dict, dict]:

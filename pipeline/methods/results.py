@@ -21,6 +21,8 @@ apply, e.g. an exact method on approximate input; ``not-decided``: it ran and co
 decide; ``not-a-zero``: X does not satisfy the equations within the stated accuracy)."""
 METHOD_STATUSES: tuple[str, ...] = get_args(MethodStatus)
 OrderStatus = Literal["ok", "disagree", "no-answer"]
+#: the statuses of a method that failed in its back-end (not: could not decide)
+BACKEND_FAILURES = ("cas-error", "crash", "not-installed")
 
 
 @dataclass
@@ -94,6 +96,19 @@ class FlexionResult:
             return "no-answer"
         return "ok" if self.agree else "disagree"
 
+    schema = ORDER_SCHEMA
+
+    @property
+    def outcome(self) -> str:
+        """The analysis outcome (:data:`pipeline.analyses.protocol.OUTCOMES`): ``ok``,
+        ``disagree``, ``failed`` when no method answered and every one failed in its back-end
+        (:data:`BACKEND_FAILURES`), else ``undecided``."""
+        if self.answers:
+            return "ok" if self.agree else "disagree"
+        if self.methods and all(m.status in BACKEND_FAILURES for m in self.methods):
+            return "failed"
+        return "undecided"
+
     @property
     def answers(self) -> list[MethodResult]:
         return [m for m in self.methods if m.answered]
@@ -132,6 +147,7 @@ class FlexionResult:
             "file": self.file,
             "name": self.name,
             "status": self.status,
+            "outcome": self.outcome,
             "field": self.field,
             "unknowns": list(self.unknown_names),
             "flexion_order": self.flexion_order,

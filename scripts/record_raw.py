@@ -1,0 +1,91 @@
+#!/usr/bin/env python3
+"""Record the raw output of the ``order`` analysis on the reference files, for the tests of
+its judging (``tests/recordings/order/``; ``docs/architecture.md``, "Recorded raw output").
+
+Every file under data/ with a published ``[expect]`` (bar-plate or framework) or
+``[expect_bar_joint]`` value is prepared and computed with the real back-ends, and the raw
+output is written with what produced it: this package's version, the back-end versions, the
+date, the methods and the time limit.  The recordings are data, not expected values: the tests
+judge them and compare with the published values in the data files.
+
+    .venv/bin/python scripts/record_raw.py [--methods local,global,modular,dual] [--timeout 20]
+
+``tests/analyses/test_recordings_live.py`` (slow) checks that today's back-ends still give
+the recorded answers.
+"""
+
+from __future__ import annotations
+
+import argparse
+import datetime
+import json
+import sys
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO))
+
+from pipeline import __version__  # noqa: E402
+from pipeline.analyses.models import load  # noqa: E402
+from pipeline.analyses.order import ORDER, OrderOptions  # noqa: E402
+from pipeline.io.values import read_toml  # noqa: E402
+
+OUT = REPO / "tests" / "recordings" / "order"
+DEFAULT_METHODS = "local,global,modular,dual"
+
+
+def reference_cases(root: Path) -> list[tuple[Path, str]]:
+    """(file, model) for every published flexion order under ``root``."""
+    cases = []
+    for path in sorted(root.rglob("*.toml")):
+        data = read_toml(str(path))
+        if "expect" in data and ("points" in data or "base" in data):
+            cases.append((path, "bar-plate"))
+        if "expect_bar_joint" in data:
+            cases.append((path, "bar-joint"))
+    return cases
+
+
+def recording_name(path: Path, model: str) -> str:
+    """The recording's file name: the data file's path below data/, and the model."""
+    stem = "__".join(path.relative_to(REPO / "data").with_suffix("").parts)
+    return f"{stem}.{model}.json"
+
+
+def record(path: Path, model: str, methods: tuple[str, ...], timeout: float) -> dict:
+    options = OrderOptions(timeout=timeout, model=model, methods=methods)
+    raw = ORDER.compute(ORDER.prepare(load(path), options), options)
+    backends = sorted({m["backend"] for m in raw["methods"] if m["backend"]})
+    return {"recorded_by": {"flexion": __version__, "backends": backends,
+                            "date": datetime.date.today().isoformat(),
+                            "command": f"scripts/record_raw.py --methods {','.join(methods)} "
+                                       f"--timeout {timeout:g}"},
+            "file": str(path.relative_to(REPO)), "model": model,
+            "options": {"methods": list(methods), "timeout": timeout}, "raw": raw}
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("--methods", default=DEFAULT_METHODS)
+    p.add_argument("--timeout", type=float, default=20.0)
+    p.add_argument("files", nargs="*", help="only these data files (default: all)")
+    args = p.parse_args()
+    methods = tuple(args.methods.split(","))
+    OUT.mkdir(parents=True, exist_ok=True)
+    only = {Path(f).resolve() for f in args.files}
+    for path, model in reference_cases(REPO / "data"):
+        if only and path.resolve() not in only:
+            continue
+        rec = record(path, model, methods, args.timeout)
+        target = OUT / recording_name(path, model)
+        # relative paths: the recording does not depend on where the checkout is
+        rec["raw"]["context"]["file"] = rec["file"]
+        target.write_text(json.dumps(rec, indent=1, sort_keys=True) + "\n")
+        answers = {m["method"]: (m["status"], m["multiplicity"], m["infinite"])
+                   for m in rec["raw"]["methods"]}
+        print(f"{target.relative_to(REPO)}: {answers}", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
