@@ -13,6 +13,7 @@ import os
 import shutil
 import signal
 import subprocess
+import sys
 import tempfile
 import time
 from dataclasses import dataclass
@@ -138,6 +139,11 @@ def parse_tags(stdout: str) -> dict[str, list[str]]:
     return tags
 
 
+#: the command that runs a CAS with the parent-death signal SIGKILL (:func:`start_cas`)
+PDEATHSIG_WRAPPER: tuple[str, ...] = (
+    (shutil.which("setpriv") or "", "--pdeathsig", "KILL", "--")
+    if sys.platform.startswith("linux") and shutil.which("setpriv") else ())
+
 _GROUPS: set[int] = set()   # the process groups of the CAS runs this process has under way
 
 
@@ -172,7 +178,24 @@ def kill_group(pid: int) -> None:
 
 def start_cas(backend: str, argv: list[str], **popen: Any) -> subprocess.Popen:
     """``subprocess.Popen(argv, **popen)`` in a session of its own, noted for
-    :func:`kill_running_cas`; a missing or unrunnable program is a :class:`CasNotFound`."""
+    :func:`kill_running_cas`; a missing or unrunnable program is a :class:`CasNotFound`.
+
+    The CAS never outlives the thread that started it: it runs under util-linux's ``setpriv
+    --pdeathsig KILL`` (``prctl(PR_SET_PDEATHSIG)`` set before the CAS is exec'd, same
+    process), so that a ``kill -9`` of ``flexion``, of pytest or of an API caller kills its
+    CAS at once instead of leaving it to its CPU limit (:func:`limit_cpu`).  Without
+    ``setpriv`` (not Linux) the CPU limit stays the only defence."""
+    program = shutil.which(argv[0])
+    if program is None and os.sep in argv[0] and os.path.exists(argv[0]):
+        raise CasNotFound(backend, f"{argv[0]} cannot be run (not an executable file); check "
+                                   "PATH")
+    if program is None:
+        raise CasNotFound(backend, f"{argv[0]} is not installed (run scripts/setup.sh)")
+    if PDEATHSIG_WRAPPER and not _is_program(program):
+        raise CasNotFound(backend, f"{argv[0]} cannot be run (not a program: neither ELF nor "
+                                   "a #! script); check PATH")
+    if PDEATHSIG_WRAPPER:
+        argv = [*PDEATHSIG_WRAPPER, program, *argv[1:]]
     try:
         proc = subprocess.Popen(argv, start_new_session=True, **popen)
     except FileNotFoundError:
@@ -182,6 +205,17 @@ def start_cas(backend: str, argv: list[str], **popen: Any) -> subprocess.Popen:
             from None
     register_group(proc.pid)
     return proc
+
+
+def _is_program(path: str) -> bool:
+    """Whether ``path`` starts like something the kernel runs (ELF or ``#!``): under the
+    ``setpriv`` wrapper a file that is not would fail inside ``setpriv``, not in Popen."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(4)
+    except OSError:
+        return False
+    return head == b"\x7fELF" or head.startswith(b"#!")
 
 
 def check_error_lines(backend: str, out: str, error_marker: str | None, extra: str = "") -> None:
