@@ -286,6 +286,11 @@ def main(argv: list[str] | None = None) -> int:
         previous = {}
     try:
         return _command(argv)
+    except BrokenPipeError:
+        # the reader closed stdout (``flexion order F --json | head -1``): nothing is left to
+        # say; stdout goes to /dev/null so that the interpreter's last flush is silent too
+        _silence_stdout()
+        return 128 + signal.SIGPIPE
     except KeyboardInterrupt:
         print("flexion: interrupted (SIGINT); the CAS processes were stopped", file=sys.stderr)
         return 128 + signal.SIGINT
@@ -295,6 +300,14 @@ def main(argv: list[str] | None = None) -> int:
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler)
+
+
+def _silence_stdout() -> None:
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass
 
 
 def _command(argv: list[str] | None) -> int:
@@ -315,8 +328,13 @@ def _command(argv: list[str] | None) -> int:
             methods_named(args.methods.split(","))
         if args.command == "shakiness":
             checked_levels(args.levels)
-        if args.command == "batch" and args.workers is not None and args.workers < 1:
-            raise ValueError(f"workers: must be at least 1, got {args.workers}")
+        if args.command == "batch":
+            from pipeline.batch.run import checked_scheduler, checked_workers
+
+            if args.workers is not None:
+                checked_workers(args.workers)
+            if args.scheduler is not None:
+                checked_scheduler(args.scheduler)
     except ValueError as e:
         print(f"flexion: --{e}", file=sys.stderr)
         return 2

@@ -17,7 +17,8 @@ A job file (TOML)::
     check = false                          # check each real pose by the order methods
 
     [inputs]
-    files = ["../data/frameworks/*.toml"]  # paths and globs, relative to the job file
+    files = ["../data/frameworks/*.toml"]  # paths and globs, relative to the job file; a
+                                           # path that names a file is taken literally
 
     [[sweeps]]
     template = "../data/frameworks/flat_triangle.toml"
@@ -194,7 +195,8 @@ def _files(file: str, base: Path, raw: Any) -> list[Case]:
     cases = []
     for i, pattern in enumerate(patterns):
         full = pattern if Path(pattern).is_absolute() else str(base / pattern)
-        found = sorted(glob.glob(full, recursive=True))
+        # a path that names a file is that file, even with glob characters ("[a].toml")
+        found = [full] if os.path.lexists(full) else sorted(glob.glob(full, recursive=True))
         if not found:
             raise _fail(file, f"inputs.files[{i}]", f"{pattern!r} matches no file")
         cases += [Case(_case_id(p, base), read_toml(p)) for p in found]

@@ -90,6 +90,52 @@ def default_workers() -> int:
                else os.cpu_count() or 1)
 
 
+#: the schemes of a Dask scheduler address that ``--scheduler`` accepts
+SCHEDULER_SCHEMES = ("tcp", "tls", "ws", "wss", "ucx")
+#: local worker processes per core at most (each runs one CAS at a time: more only queue)
+WORKERS_PER_CORE = 8
+
+
+def checked_scheduler(address: str) -> str:
+    """``address`` if it is a Dask scheduler address ``[SCHEME://]HOST:PORT`` with a scheme
+    of :data:`SCHEDULER_SCHEMES` (default tcp) and a port from 1 to 65535; else a
+    ``ValueError`` naming the option.
+
+    >>> checked_scheduler("tcp://127.0.0.1:8786"), checked_scheduler("[::1]:8786")
+    ('tcp://127.0.0.1:8786', '[::1]:8786')
+    >>> checked_scheduler("localhost")
+    Traceback (most recent call last):
+    ...
+    ValueError: scheduler: 'localhost' has no port: give [tcp://]HOST:PORT, e.g. tcp://127.0.0.1:8786
+    """
+    scheme, sep, rest = address.partition("://")
+    if not sep:
+        scheme, rest = "tcp", address
+    if scheme not in SCHEDULER_SCHEMES:
+        raise ValueError(f"scheduler: {address!r} has the scheme {scheme!r} (one of "
+                         f"{', '.join(SCHEDULER_SCHEMES)})")
+    host, colon, port = rest.rpartition(":")
+    if not colon or not port.isdigit() or (host.startswith("[") != host.endswith("]")):
+        raise ValueError(f"scheduler: {address!r} has no port: give [tcp://]HOST:PORT, e.g. "
+                         "tcp://127.0.0.1:8786")
+    if not 1 <= int(port) <= 65535 or not host.strip("[]") or any(
+            c.isspace() or c in "/?#@" for c in host):
+        raise ValueError(f"scheduler: {address!r} is not HOST:PORT with a port from 1 to "
+                         "65535")
+    return address
+
+
+def checked_workers(workers: int) -> int:
+    """``workers`` if it is from 1 to :data:`WORKERS_PER_CORE` times the number of cores."""
+    import os
+
+    most = WORKERS_PER_CORE * (os.cpu_count() or 1)
+    if not 1 <= workers <= most:
+        raise ValueError(f"workers: must be from 1 to {most} ({WORKERS_PER_CORE} local worker "
+                         f"processes per core), got {workers}")
+    return workers
+
+
 WORKER_WAIT = 60.0  # seconds to wait for a first worker of a given scheduler
 
 

@@ -79,13 +79,56 @@ def check_radicands(file: str, where: str, tree: Node) -> None:
                                          "be real")
 
 
-def read_toml(path: str | Path) -> dict[str, Any]:
-    """The parsed TOML of a definition file; a problem reading it is a DefinitionError."""
+#: the largest definition or job file read, in bytes (a 20,000-point framework takes about
+#: 1 MB); anything larger is refused before it is read
+MAX_FILE_BYTES = 64 * 1024 * 1024
+
+
+def read_file_bytes(path: str | Path, limit: int | None = None) -> bytes:
+    """The contents of a regular file of at most ``limit`` bytes (default
+    :data:`MAX_FILE_BYTES`).  A FIFO, a device
+    (``/dev/zero``), a directory or a larger file is a DefinitionError, decided without
+    blocking: the file is opened non-blocking and checked with ``fstat`` before any read, and
+    at most ``limit + 1`` bytes are ever read (a file that grows while it is read)."""
+    import os
+    import stat
+
     file = str(path)
+    limit = MAX_FILE_BYTES if limit is None else limit
     try:
-        raw = Path(path).read_bytes()
+        fd = os.open(file, os.O_RDONLY | os.O_NONBLOCK | getattr(os, "O_CLOEXEC", 0))
     except OSError as e:
         raise _fail(file, "", f"cannot read the file ({e.strerror})") from None
+    try:
+        st = os.fstat(fd)
+        if not stat.S_ISREG(st.st_mode):
+            kind = ("a FIFO" if stat.S_ISFIFO(st.st_mode) else "a directory"
+                    if stat.S_ISDIR(st.st_mode) else "a device" if stat.S_ISCHR(st.st_mode)
+                    or stat.S_ISBLK(st.st_mode) else "a socket" if stat.S_ISSOCK(st.st_mode)
+                    else "not a regular file")
+            raise _fail(file, "", f"not a regular file ({kind}): only regular files are read")
+        if st.st_size > limit:
+            raise _fail(file, "", f"too large ({st.st_size} bytes; at most {limit})")
+        os.set_blocking(fd, True)
+        with os.fdopen(fd, "rb", closefd=True) as f:
+            fd = -1
+            raw = f.read(limit + 1)
+    except OSError as e:
+        raise _fail(file, "", f"cannot read the file ({e.strerror})") from None
+    finally:
+        if fd >= 0:
+            os.close(fd)
+    if len(raw) > limit:
+        raise _fail(file, "", f"too large (more than {limit} bytes)")
+    return raw
+
+
+def read_toml(path: str | Path) -> dict[str, Any]:
+    """The parsed TOML of a definition file (a regular file of at most
+    :data:`MAX_FILE_BYTES`: :func:`read_file_bytes`); a problem reading it is a
+    DefinitionError."""
+    file = str(path)
+    raw = read_file_bytes(path)
     try:
         return tomllib.loads(raw.decode("utf-8-sig"))  # a byte-order mark is not content
     except UnicodeDecodeError:

@@ -1,0 +1,122 @@
+"""Hostile input of the second hardening round (issue 29), each case made here: the item
+numbers are those of the issue.  What is promised for each surface is in the README's
+reliability section."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import subprocess
+import sys
+import threading
+
+import pytest
+
+from pipeline.batch.jobfile import read_job
+from pipeline.batch.run import checked_scheduler
+from tests.conftest import REPO
+
+TRIANGLE = REPO / "data" / "frameworks" / "triangle.toml"
+
+
+# ------------------------------------------------------------------ 3: scheduler addresses
+
+@pytest.mark.parametrize("address", ["localhost", "tcp://127.0.0.1", "foo://host:8786",
+                                     "tcp://host:0", "tcp://host:99999", "tcp://:8786",
+                                     "tcp://host:port", "tcp://a b:1"])
+def test_a_scheduler_address_without_a_port_or_with_an_unknown_scheme_is_refused(
+        address, run_cli):
+    code, out, err = run_cli("batch", str(TRIANGLE.parent), "--scheduler", address,
+                             "--out", "/nonexistent/never-made")
+    assert code == 2 and out == ""
+    assert err.startswith("flexion: --scheduler: ") and err.count("\n") == 1, err
+
+
+@pytest.mark.parametrize("address", ["tcp://127.0.0.1:8786", "127.0.0.1:8786",
+                                     "tls://sched.example:8786", "tcp://[::1]:8786"])
+def test_a_scheduler_address_with_host_and_port_is_accepted(address):
+    assert checked_scheduler(address) == address
+
+
+# ------------------------------------------------------------------ 4: FIFOs and devices
+
+@pytest.mark.parametrize("where", ["direct", "job glob", "batch dir"])
+def test_a_fifo_is_refused_at_once_wherever_it_is_named(tmp_path, where):
+    fifo = tmp_path / "defs" / "pipe.toml"
+    fifo.parent.mkdir()
+    os.mkfifo(fifo)
+    job = tmp_path / "job.toml"
+    job.write_text('name = "j"\ntimeout = 5\n[inputs]\nfiles = ["defs/*.toml"]\n'
+                   '[[analyses]]\nkind = "order"\nmethods = ["local"]\n')
+    args = {"direct": ["order", str(fifo)], "job glob": ["batch", str(job), "--out",
+                                                          str(tmp_path / "o")],
+            "batch dir": ["batch", str(fifo.parent), "--out", str(tmp_path / "o")]}[where]
+    # in a child process with a limit: a hang fails the test instead of hanging the suite
+    r = subprocess.run([sys.executable, "-m", "pipeline", *args], capture_output=True,
+                       text=True, timeout=60, cwd=REPO)
+    assert r.returncode == 2, r.stderr
+    assert "pipe.toml: not a regular file (a FIFO)" in r.stderr
+
+
+def test_a_device_is_refused_without_reading_it(run_cli):
+    code, _, err = run_cli("order", "/dev/zero")
+    assert code == 2 and err == "flexion: /dev/zero: not a regular file (a device): only " \
+                                "regular files are read\n"
+
+
+def test_a_file_above_the_size_limit_is_refused_before_it_is_read(tmp_path, monkeypatch,
+                                                                   run_cli):
+    from pipeline.io import values
+
+    big = tmp_path / "big.toml"
+    big.write_text(TRIANGLE.read_text() + "#" * 2000 + "\n")
+    monkeypatch.setattr(values, "MAX_FILE_BYTES", 1000)
+    code, _, err = run_cli("order", big)
+    assert code == 2 and "big.toml: too large (" in err and "at most 1000" in err
+
+
+# ------------------------------------------------------------------ 5: --workers
+
+@pytest.mark.parametrize("workers", ["0", "-3", "1000000"])
+def test_an_absurd_number_of_workers_is_refused(workers, run_cli):
+    code, out, err = run_cli("batch", str(TRIANGLE.parent), "--workers", workers, "--out",
+                             "/nonexistent/never-made")
+    assert code == 2 and out == "" and err.startswith("flexion: --workers: must be from 1 to ")
+
+
+# ------------------------------------------------------------------ 6: literal brackets
+
+def test_a_literal_path_with_brackets_names_that_file(tmp_path):
+    (tmp_path / "[a].toml").write_text(TRIANGLE.read_text())
+    (tmp_path / "a.toml").write_text(TRIANGLE.read_text().replace('"triangle"', '"other"'))
+    job = tmp_path / "job.toml"
+    job.write_text('name = "j"\n[inputs]\nfiles = ["[a].toml"]\n'
+                   '[[analyses]]\nkind = "order"\nmethods = ["local"]\n')
+    cases = read_job(job).cases
+    assert [c.case_id for c in cases] == ["[a].toml"] and cases[0].data["name"] == "triangle"
+
+
+def test_a_glob_still_matches(tmp_path):
+    for n in ("b1", "b2"):
+        (tmp_path / f"{n}.toml").write_text(TRIANGLE.read_text())
+    job = tmp_path / "job.toml"
+    job.write_text('name = "j"\n[inputs]\nfiles = ["b[12].toml"]\n'
+                   '[[analyses]]\nkind = "order"\nmethods = ["local"]\n')
+    assert [c.case_id for c in read_job(job).cases] == ["b1.toml", "b2.toml"]
+
+
+# ------------------------------------------------------------------ 12: a closed stdout
+
+@pytest.mark.skipif(shutil.which("Singular") is None, reason="Singular not installed")
+def test_a_closed_stdout_ends_quietly_with_the_sigpipe_status():
+    r, w = os.pipe()
+    os.close(r)          # the reader is gone before anything is written
+    proc = subprocess.Popen([sys.executable, "-m", "pipeline", "order", str(TRIANGLE),
+                             "--json"], stdout=w, stderr=subprocess.PIPE, cwd=REPO)
+    os.close(w)
+    timer = threading.Timer(60, proc.kill)
+    timer.start()
+    _, err = proc.communicate()
+    timer.cancel()
+    assert proc.returncode == 141, err       # 128 + SIGPIPE, like a shell tool
+    assert b"Traceback" not in err and b"BrokenPipe" not in err, err
