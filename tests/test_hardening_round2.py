@@ -9,6 +9,7 @@ import shutil
 import subprocess
 import sys
 import threading
+from importlib.util import find_spec as importlib_find
 
 import pytest
 
@@ -120,3 +121,41 @@ def test_a_closed_stdout_ends_quietly_with_the_sigpipe_status():
     timer.cancel()
     assert proc.returncode == 141, err       # 128 + SIGPIPE, like a shell tool
     assert b"Traceback" not in err and b"BrokenPipe" not in err, err
+
+
+# ------------------------------------------------------------------ 11: names are not markup
+
+MARKUP = r"broken $\frac$ markup"  # mathtext would parse between the dollars
+
+
+def test_a_name_with_broken_math_markup_is_drawn_as_text(tmp_path, run_cli):
+    pytest.importorskip("matplotlib")
+    fw = tmp_path / "markup.toml"
+    fw.write_text(TRIANGLE.read_text().replace('name = "triangle"', f"name = '{MARKUP}'"))
+    out = tmp_path / "markup.svg"
+    code, _, err = run_cli("draw", fw, "--output", out)
+    assert code == 0, err
+    assert "broken $\\frac$ markup" in out.read_text()   # the characters, as text
+
+
+@pytest.mark.skipif(importlib_find("phcpy") is None, reason="phcpy not installed")
+def test_an_evidence_plot_titled_with_broken_markup(tmp_path, run_cli):
+    pytest.importorskip("matplotlib")
+    fw = tmp_path / "markup.toml"
+    fw.write_text(TRIANGLE.read_text().replace('name = "triangle"', f"name = '{MARKUP}'"))
+    code, _, err = run_cli("order", fw, "--method", "numeric", "--plot", tmp_path / "p.svg")
+    assert code == 0, err
+    assert "broken $\\frac$ markup" in (tmp_path / "p.svg").read_text()
+
+
+# ------------------------------------------------------------------ 13: joint names
+
+@pytest.mark.parametrize("bad", ["\\u001b[31mred", "bell\\u0007", "two\\nlines"])
+def test_a_joint_name_with_control_characters_is_refused(tmp_path, run_cli, bad):
+    text = (REPO / "data" / "linkages" / "planar_4bar.toml").read_text()
+    f = tmp_path / "joints.toml"
+    f.write_text(text.replace('name = "2"', f'name = "{bad}"', 1))
+    code, out, err = run_cli("linkage", f)
+    assert code == 2 and out == ""
+    assert err == f"flexion: {f}: joints[1].name: contains control characters (a newline, a " \
+                  "terminal escape)\n"

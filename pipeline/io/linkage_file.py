@@ -140,6 +140,9 @@ def _joint_entry(file: str, k: int, jt: Any, params: tuple[str, ...]) -> dict[st
     jname = jt.get("name", str(k + 1))
     if not isinstance(jname, str) or not jname.strip():
         raise _fail(file, f"{where}.name", "must be a non-empty string")
+    if not all(c.isprintable() for c in jname):
+        raise _fail(file, f"{where}.name", "contains control characters (a newline, a "
+                                           "terminal escape)")
     pair = jt.get("between")
     if not (isinstance(pair, list) and len(pair) == 2 and all(is_name(b) for b in pair)):
         raise _fail(file, f"{where}.between", 'expected two body names such as ["ground", "crank"]')

@@ -187,7 +187,8 @@ def framework_figure(fw: Framework, show_flexes: bool, output: str) -> tuple[Any
             ax.scatter([x], [y], s=60 * c, facecolor="white", edgecolor="black", zorder=3)
         else:
             ax.scatter([x], [y], s=70 * c, color="tab:green", alpha=c, zorder=3)
-        ax.annotate(p, (x, y), textcoords="offset points", xytext=(6, 6), fontsize=10)
+        ax.annotate(p, (x, y), textcoords="offset points", xytext=(6, 6), fontsize=10,
+                    parse_math=False)
     if fw.dimension == 2 and fw.equations:
         _guidance(fw, ax, info, coords, xs, ys, span, np)
     elif fw.equations:
@@ -201,7 +202,7 @@ def framework_figure(fw: Framework, show_flexes: bool, output: str) -> tuple[Any
     ax.set_ylim(min(ys) - pad, max(ys) + pad)
     ax.set_aspect("equal")
     title = fw.name if fw.dimension == 2 else f"{fw.name} (oblique view; nearer is darker)"
-    ax.set_title(title, fontsize=10)
+    ax.set_title(title, fontsize=10, parse_math=False)  # a name is text, not markup
     ax.set_xticks([])
     ax.set_yticks([])
     return fig, info

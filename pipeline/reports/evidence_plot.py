@@ -55,7 +55,7 @@ def perturbation_figure(perturbation: dict[str, Any], title: str = "") -> Any:
     ax.set_ylabel("distance to X / rx")
     ax.set_title((title or "numeric method: perturbation count")
                  + "\n(lines: fitted radius ~ eps^p; dotted: slope 1/k of a k-fold point)",
-                 fontsize=8)
+                 fontsize=8, parse_math=False)  # the title holds the file's name: text
     ax.legend(fontsize=7)
     fig.tight_layout()
     return fig

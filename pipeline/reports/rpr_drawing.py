@@ -79,7 +79,8 @@ def draw_rpr_poses(man: Manipulator, output: str | Path, levels: int = 3,
             ax.annotate(f"M{i + 1}", (x, y), fontsize=7, xytext=(3, -9),
                         textcoords="offset points")
         if pose is None:
-            ax.set_title(f"{man.name}\n{info.note or 'no real pose'}", fontsize=7)
+            ax.set_title(f"{man.name}\n{info.note or 'no real pose'}", fontsize=7,
+                         parse_math=False)  # a name is text, not markup
             continue
         placed = _placed(man, pose.angle_degrees, pose.translation)
         for (bx, by), (px, py) in zip(base, placed):
@@ -93,7 +94,7 @@ def draw_rpr_poses(man: Manipulator, output: str | Path, levels: int = 3,
     if poses:
         fig.suptitle(f"{man.name}: the {len(poses)} real poses of V_{finite.level} "
                      f"({finite.level + 1} coinciding realizations where not on "
-                     f"V_{finite.level + 1})", fontsize=9)
+                     f"V_{finite.level + 1})", fontsize=9, parse_math=False)
     fig.tight_layout()
     fig.savefig(out, bbox_inches="tight")
     plt.close(fig)
