@@ -159,3 +159,26 @@ def test_a_joint_name_with_control_characters_is_refused(tmp_path, run_cli, bad)
     assert code == 2 and out == ""
     assert err == f"flexion: {f}: joints[1].name: contains control characters (a newline, a " \
                   "terminal escape)\n"
+
+
+# ------------------------------------------------------------------ 2: generated names
+
+@pytest.mark.parametrize("name", ["q0", "q3"])
+def test_a_design_parameter_named_like_a_pose_coordinate_is_refused(tmp_path, run_cli, name):
+    f = tmp_path / "design.toml"
+    f.write_text(f'name = "family"\nparameters = ["{name}"]\n'
+                 f'base = [[0, 0], ["{name}", 0], [1, 3]]\nplatform = [[0, 0], [1, 0], [2, 1]]\n')
+    code, out, err = run_cli("rpr", "hierarchy", f, "--levels", "2")
+    assert code == 2 and out == ""
+    assert err == (f"flexion: {f}: parameters[0]: not a valid parameter name: '{name}' "
+                   "(letters, digits and _; q0, q1, q2, q3 are the pose coordinates of the "
+                   "output)\n")
+
+
+def test_a_design_parameter_named_q4_is_a_name_like_any_other(tmp_path):
+    from pipeline.api import load
+
+    f = tmp_path / "design.toml"
+    f.write_text('name = "family"\nparameters = ["q4"]\n'
+                 'base = [[0, 0], ["q4", 0], [1, 3]]\nplatform = [[0, 0], [1, 0], [2, 1]]\n')
+    assert load(f).parameters == ("q4",)

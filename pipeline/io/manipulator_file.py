@@ -105,7 +105,8 @@ def _parametric_design(file: str, name: str, data: dict[str, Any],
 def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipulator:
     """The model of a manipulator file's data (module docstring)."""
     name = check_header(file, data, TOP_KEYS)
-    params = parameter_names(file, data.get("parameters"))
+    params = parameter_names(file, data.get("parameters"), r"q[0-3]",
+                             "q0, q1, q2, q3 are the pose coordinates of the output")
     if params:
         return _parametric_design(file, name, data, params)
     trees: dict[str, Any] = {}
