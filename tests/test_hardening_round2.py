@@ -182,3 +182,25 @@ def test_a_design_parameter_named_q4_is_a_name_like_any_other(tmp_path):
     f.write_text('name = "family"\nparameters = ["q4"]\n'
                  'base = [[0, 0], ["q4", 0], [1, 3]]\nplatform = [[0, 0], [1, 0], [2, 1]]\n')
     assert load(f).parameters == ("q4",)
+
+
+# ------------------------------------------------------------------ 16: a check not made
+
+def test_a_check_that_could_not_be_made_reads_not_decided_in_the_table_and_the_summary():
+    from types import SimpleNamespace
+
+    from pipeline.reports.hierarchy_regression import HierarchyRow, hierarchy_regression_text
+    from pipeline.reports.kinematic_regression import KinematicCheck
+
+    checks = [KinematicCheck("v3_points", 32, 32, True),
+              KinematicCheck("cross-checks", "no disagreement",
+                             "pose 3: not checked, no time left", None)]
+    row = HierarchyRow("data/manipulators/design.toml", "design", "seed 001",
+                       SimpleNamespace(status="ok", error=""), checks)
+    text = hierarchy_regression_text([row])
+    cross = next(line for line in text.splitlines() if "cross-checks" in line)
+    assert cross.rstrip().endswith("NOT DECIDED") and "MISMATCH" not in text
+    assert text.splitlines()[-1] == ("0 of 1 3-RPR hierarchy files agree with the published "
+                                     "values; not decided: design.toml (pose 3: not checked, "
+                                     "no time left)")
+    assert row.status == "NOT DECIDED" and not row.failed

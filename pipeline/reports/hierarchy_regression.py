@@ -201,14 +201,28 @@ def hierarchy_regression_text(rows: list[HierarchyRow]) -> str:
             shown = c.computed if not isinstance(c.computed, (dict, str)) or len(str(c.computed)) < 40 \
                 else "(as published)" if c.ok else str(c.computed)[:40] + "..."
             pub = c.published if len(str(c.published)) < 40 else str(c.published)[:37] + "..."
-            body.append([Path(r.file).name, c.what, str(pub), str(shown),
-                         "ok" if c.ok else "MISMATCH"])
+            body.append([Path(r.file).name, c.what, str(pub), str(shown), check_verdict(c)])
         if not r.checks:
             body.append([Path(r.file).name, "-", "-", r.error or (r.result.error if r.result else ""),
                          r.status])
     lines = [table(body, ["file", "value", "published", "computed", "verdict"])]
     bad = [r for r in rows if r.failed]
-    lines.append(f"{len(rows) - len(bad)} of {len(rows)} 3-RPR hierarchy files agree with the "
-                 "published values" + ("" if not bad else "; not ok: " + ", ".join(
+    open_ = [r for r in rows if r.status == "NOT DECIDED"]
+    agree = len(rows) - len(bad) - len(open_)
+    lines.append(f"{agree} of {len(rows)} 3-RPR hierarchy files agree with the published values"
+                 + ("" if not open_ else "; not decided: " + ", ".join(
+                     f"{Path(r.file).name} ({'; '.join(str(c.computed) for c in r.checks if c.ok is None)})"
+                     for r in open_))
+                 + ("" if not bad else "; not ok: " + ", ".join(
                      f"{Path(r.file).name} ({r.status})" for r in bad)))
     return "\n".join(lines)
+
+
+def check_verdict(check: KinematicCheck) -> str:
+    """``ok``, ``MISMATCH``, or ``NOT DECIDED`` for a check that could not be made (its
+    ``computed`` says why), as in the row's status and the JSON's ``ok`` (null).
+
+    >>> check_verdict(KinematicCheck("cross-checks", "no disagreement", "not checked", None))
+    'NOT DECIDED'
+    """
+    return "ok" if check.ok else "MISMATCH" if check.ok is False else "NOT DECIDED"
