@@ -569,7 +569,8 @@ def _draw(args: argparse.Namespace) -> int:
 def _report(args: argparse.Namespace) -> int:
     import sqlite3
 
-    from pipeline.reports.html_report import write_report
+    from pipeline.batch.store import StoreError
+    from pipeline.reports.html_report import OutputIsNotAPage, write_report
 
     store = Path(args.store)
     if store.is_dir():
@@ -581,6 +582,12 @@ def _report(args: argparse.Namespace) -> int:
     output = Path(args.html) if args.html else store.with_name("report.html")
     try:
         summary = write_report(store, output)
+    except OutputIsNotAPage as e:
+        print(f"flexion: --html: {e}", file=sys.stderr)
+        return 2
+    except StoreError as e:
+        print(f"flexion: {store}: {e}", file=sys.stderr)
+        return 2
     except sqlite3.Error as e:
         print(f"flexion: {store}: not a results store ({e})", file=sys.stderr)
         return 2
@@ -601,7 +608,7 @@ def _batch(args: argparse.Namespace) -> int:
     from pipeline.batch.jobfile import directory_job, read_job
     from pipeline.batch.progress import BatchProgress, progress_mode
     from pipeline.batch.run import run_batch
-    from pipeline.batch.store import ResultStore
+    from pipeline.batch.store import ResultStore, StoreError
 
     try:
         job = (directory_job(args.job, args.timeout) if Path(args.job).is_dir()
@@ -613,6 +620,9 @@ def _batch(args: argparse.Namespace) -> int:
     try:
         store = ResultStore(path)
         held = store.count()
+    except StoreError as e:
+        print(f"flexion: --out: {path} {e}", file=sys.stderr)
+        return 2
     except (OSError, sqlite3.Error) as e:
         print(f"flexion: --out: {path} cannot be used as the store ({e})", file=sys.stderr)
         return 2
@@ -624,6 +634,10 @@ def _batch(args: argparse.Namespace) -> int:
         try:
             summary = run_batch(job, store, args.workers, args.scheduler, args.resume,
                                 BatchProgress(progress_mode(args.quiet)))
+        except sqlite3.Error as e:   # a full disk, the store's folder gone
+            print(f"flexion: {path}: a result could not be written ({e}); the rows finished "
+                  "before are kept: make room and continue with --resume", file=sys.stderr)
+            return 4
         except (OSError, TimeoutError) as e:  # a scheduler that cannot be reached
             if not args.scheduler:
                 raise

@@ -204,3 +204,160 @@ def test_a_check_that_could_not_be_made_reads_not_decided_in_the_table_and_the_s
                                      "values; not decided: design.toml (pose 3: not checked, "
                                      "no time left)")
     assert row.status == "NOT DECIDED" and not row.failed
+
+
+# ------------------------------------------------------------------ 7-10: the store
+
+def _row(i: int, **kw) -> dict:
+    row = {"case_id": f"c{i:03d}", "analysis": "order[local]", "input_hash": "h" * 64,
+           "flexion_version": "0.1.0", "cas_versions": ["Singular 4.3.1"], "status": "ok",
+           "answer": {"flexion_order": 0, "multiplicity": 1}, "published": None,
+           "evidence": {"pad": "y" * 300}, "input": {"name": "n"}, "seconds": 0.1,
+           "error": "", "worker": "w"}
+    return {**row, **kw}
+
+
+def _store(path, rows: int = 200):
+    import sqlite3
+
+    from pipeline.batch.store import ResultStore
+
+    with ResultStore(path) as s:
+        for i in range(rows):
+            s.put(_row(i))
+    db = sqlite3.connect(path)
+    db.execute("PRAGMA wal_checkpoint(TRUNCATE)")   # everything in the main file
+    db.close()
+    return path
+
+
+def test_a_store_with_a_flipped_bit_is_refused_on_resume(tmp_path, run_cli):
+    out = tmp_path / "out"
+    store = _store(out / "results.sqlite")
+    data = bytearray(store.read_bytes())
+    for offset in (3 * 4096, 3 * 4096 + 3, 3 * 4096 + 5):   # a page of the results table
+        data[offset] ^= 0xFF
+    store.write_bytes(data)
+    code, out_text, err = run_cli("batch", str(TRIANGLE.parent), "--out", out, "--resume", "-q")
+    assert code == 2 and out_text == "" and err.count("\n") == 1
+    assert err.startswith(f"flexion: --out: {store} ") and ("damaged" in err), err
+
+
+def test_a_foreign_results_table_is_refused(tmp_path, run_cli):
+    import sqlite3
+
+    out = tmp_path / "out"
+    out.mkdir()
+    db = sqlite3.connect(out / "results.sqlite")
+    db.execute("CREATE TABLE results (x TEXT)")
+    db.commit()
+    db.close()
+    code, _, err = run_cli("batch", str(TRIANGLE.parent), "--out", out, "--resume", "-q")
+    assert code == 2 and "has a table 'results' without the column(s) " in err
+    assert "not a flexion batch store" in err and err.count("\n") == 1
+
+
+@pytest.mark.skipif(shutil.which("Singular") is None, reason="Singular not installed")
+def test_a_full_disk_keeps_the_finished_rows_and_says_so(tmp_path, run_cli, monkeypatch):
+    import sqlite3
+
+    from pipeline.batch import store as store_module
+
+    defs = tmp_path / "defs"
+    defs.mkdir()
+    for n in ("a", "b", "c"):
+        (defs / f"{n}.toml").write_text(TRIANGLE.read_text())
+    real_put, calls = store_module.ResultStore.put, []
+
+    def put(self, row):
+        calls.append(row["case_id"])
+        if len(calls) > 1:
+            raise sqlite3.OperationalError("database or disk is full")
+        real_put(self, row)
+
+    monkeypatch.setattr(store_module.ResultStore, "put", put)
+    code, _, err = run_cli("batch", defs, "--out", tmp_path / "out", "--workers", "1", "-q")
+    assert code == 4 and err.count("\n") == 1 and "Traceback" not in err
+    assert "database or disk is full" in err and "--resume" in err
+    monkeypatch.setattr(store_module.ResultStore, "put", real_put)
+    with store_module.ResultStore(tmp_path / "out" / "results.sqlite", read_only=True) as s:
+        assert [r["case_id"] for r in s.rows()] == [calls[0]]
+
+
+def test_a_second_batch_on_the_same_store_is_refused_while_the_first_runs(tmp_path, run_cli):
+    from pipeline.batch.store import ResultStore
+
+    out = tmp_path / "out"
+    with ResultStore(out / "results.sqlite"):        # the first batch, still running
+        code, _, err = run_cli("batch", str(TRIANGLE.parent), "--out", out, "--resume", "-q")
+    assert code == 2
+    assert err == (f"flexion: --out: {out / 'results.sqlite'} is in use by another flexion "
+                   f"batch (process {os.getpid()}): wait for it to finish, or choose another "
+                   "--out\n")
+    with ResultStore(out / "results.sqlite"):        # released when the first one closed
+        pass
+
+
+@pytest.mark.parametrize("target", ["results.sqlite", "results.sqlite-wal", "other.sqlite"])
+def test_the_report_never_overwrites_the_store_or_another_database(tmp_path, run_cli, target):
+    out = tmp_path / "out"
+    store = _store(out / "results.sqlite", rows=3)
+    if target == "other.sqlite":
+        _store(out / "other.sqlite", rows=1)
+    before = {p.name: p.read_bytes() for p in out.iterdir()}
+    code, _, err = run_cli("report", out, "--html", out / target)
+    assert code == 2 and err.startswith(f"flexion: --html: {out / target} is ")
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == before
+    assert store.is_file()
+
+
+def test_a_store_that_cannot_take_a_wal_index_is_read_as_immutable(tmp_path, monkeypatch):
+    # a read-only file system: SQLite cannot create the -shm file, and the first read fails
+    # with "unable to open database file"; the store is then opened as immutable
+    import sqlite3
+
+    from pipeline.batch import store as store_module
+
+    path = _store(tmp_path / "results.sqlite", rows=2)
+    real, uris = sqlite3.connect, []
+
+    class Unopenable:
+        def execute(self, *a):
+            raise sqlite3.OperationalError("unable to open database file")
+
+        def close(self):
+            pass
+
+    def connect(target, *a, **kw):
+        uris.append(target)
+        return real(target, *a, **kw) if "immutable" in str(target) else Unopenable()
+
+    monkeypatch.setattr(store_module.sqlite3, "connect", connect)
+    with store_module.ResultStore(path, read_only=True) as s:
+        assert len(s.rows()) == 2
+    assert uris[-1].endswith("?mode=ro&immutable=1")
+
+
+def test_a_report_of_malformed_cells_shows_the_rows_and_what_is_unreadable(tmp_path, run_cli):
+    import sqlite3
+
+    out = tmp_path / "out"
+    store = _store(out / "results.sqlite", rows=1)
+    db = sqlite3.connect(store)
+    bad_runs = '{"methods": {"numeric": {"perturbation": {"runs": [{"eps": 1e-6}]}}}}'
+    for i, (col, value) in enumerate([("answer", "not json"), ("answer", "[1, 2]"),
+                                      ("seconds", "text"), ("evidence", bad_runs),
+                                      ("evidence", '{"methods": {"local": [1]}}')]):
+        db.execute("INSERT INTO results SELECT ?, analysis, input_hash, flexion_version, "
+                   "cas_versions, status, answer, published, evidence, input, seconds, error, "
+                   "worker, finished_at FROM results WHERE case_id = 'c000'", (f"bad{i}",))
+        db.execute(f"UPDATE results SET {col} = ? WHERE case_id = ?", (value, f"bad{i}"))
+    db.commit()
+    db.close()
+    page = out / "page.html"
+    code, text, err = run_cli("report", out, "--html", page)
+    assert "Traceback" not in err and code in (0, 1), err
+    html = page.read_text()
+    assert html.count("unreadable: answer") == 2 and "unreadable: seconds" in html
+    assert "perturbation runs are malformed" in html and "unreadable: not an object" in html
+    assert "6 rows" in text

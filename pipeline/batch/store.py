@@ -53,18 +53,92 @@ def _now() -> str:
     return datetime.now(timezone.utc).isoformat(timespec="seconds")
 
 
-class ResultStore:
-    """The SQLite store at ``path`` (created with its tables if missing)."""
+class StoreError(Exception):
+    """The store cannot be used: damaged, not a flexion store, in use by another batch, or
+    not writable; the message says which, in one sentence."""
 
-    def __init__(self, path: str | Path) -> None:
+
+#: the bytes every SQLite database file starts with
+SQLITE_MAGIC = b"SQLite format 3\x00"
+
+
+class ResultStore:
+    """The SQLite store at ``path``.
+
+    Written (the default): created with its tables if missing, and locked for this process
+    (``flock`` on ``PATH.lock``, released when the store is closed or the process ends), so
+    that a second ``flexion batch`` on the same ``--out`` is refused instead of replacing the
+    first one's rows.  ``read_only``: opened without writing anything (``flexion report``;
+    also on a read-only file system).  Either way the file is checked before use (SQLite's
+    ``quick_check``, and the columns of ``results``): a damaged or foreign file is a
+    :class:`StoreError`, never a traceback later.
+    """
+
+    def __init__(self, path: str | Path, *, read_only: bool = False) -> None:
         self.path = Path(path)
-        self.path.parent.mkdir(parents=True, exist_ok=True)
-        self._db = sqlite3.connect(str(self.path), timeout=30)
-        self._db.execute("PRAGMA journal_mode=WAL")
-        self._db.executescript(_SCHEMA)
+        self._lock_fd = -1
+        try:
+            if read_only:
+                self._db = _connect_read_only(self.path)
+            else:
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+                self._lock()
+                self._db = sqlite3.connect(str(self.path), timeout=30)
+                self._db.execute("PRAGMA journal_mode=WAL")
+                self._db.executescript(_SCHEMA)
+            self._check()
+        except sqlite3.Error as e:
+            self.close()
+            raise StoreError(f"cannot be used as a results store ({_sqlite_words(e)})") from None
+        except BaseException:
+            self.close()
+            raise
+
+    def _lock(self) -> None:
+        import fcntl
+        import os
+
+        lock = str(self.path) + ".lock"
+        try:
+            self._lock_fd = os.open(lock, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
+        except OSError as e:
+            raise StoreError(f"cannot create its lock file {lock} ({e.strerror})") from None
+        try:
+            fcntl.flock(self._lock_fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(self._lock_fd, 32, 0).decode(errors="replace").strip()
+            os.close(self._lock_fd)
+            self._lock_fd = -1
+            raise StoreError("is in use by another flexion batch"
+                             + (f" (process {holder})" if holder.isdigit() else "")
+                             + ": wait for it to finish, or choose another --out") from None
+        os.ftruncate(self._lock_fd, 0)
+        os.pwrite(self._lock_fd, f"{os.getpid()}\n".encode(), 0)
+
+    def _check(self) -> None:
+        verdict = self._db.execute("PRAGMA quick_check").fetchone()
+        if not verdict or verdict[0] != "ok":
+            raise StoreError(f"is damaged (SQLite's quick_check: {verdict[0] if verdict else '?'})"
+                             "; the rows that can still be read are not trusted: start a new "
+                             "--out")
+        columns = {r[1] for r in self._db.execute("PRAGMA table_info(results)")}
+        if not columns:
+            raise StoreError("holds no table 'results': not a flexion batch store")
+        missing = sorted(set(COLUMNS) - columns)
+        if missing:
+            raise StoreError(f"has a table 'results' without the column(s) "
+                             f"{', '.join(missing)}: not a flexion batch store")
 
     def close(self) -> None:
-        self._db.close()
+        import os
+
+        db = getattr(self, "_db", None)
+        if db is not None:
+            db.close()
+            self._db = None
+        if self._lock_fd >= 0:
+            os.close(self._lock_fd)   # releases the flock
+            self._lock_fd = -1
 
     def __enter__(self) -> "ResultStore":
         return self
@@ -113,14 +187,69 @@ class ResultStore:
                              " WHERE run_id = ?", (_now(), done, skipped, failed, run_id))
 
     def rows(self, columns: Iterable[str] = COLUMNS) -> list[dict[str, Any]]:
-        """Every row (JSON columns parsed), ordered by case and analysis."""
+        """Every row, ordered by case and analysis, its JSON columns parsed.  A cell that is
+        not what the column holds (not JSON, a list where an object belongs, text in
+        ``seconds``) is replaced by its column's empty value, and the row's ``unreadable``
+        lists those columns: a report shows the row and says what could not be read."""
         cols = [c for c in columns if c in COLUMNS]
         out = []
         for values in self._db.execute(f"SELECT {', '.join(cols)} FROM results "
                                        "ORDER BY case_id, analysis"):
             row = dict(zip(cols, values))
-            for c in ("cas_versions", "answer", "published", "evidence", "input"):
-                if c in row and row[c] is not None:
-                    row[c] = json.loads(row[c])
+            bad = []
+            for c, (kinds, empty) in _CELL_KINDS.items():
+                if c not in row:
+                    continue
+                value = row[c]
+                if c in _JSON_COLUMNS and isinstance(value, str):
+                    try:
+                        value = json.loads(value)
+                    except ValueError:
+                        value = _BAD
+                if value is _BAD or (value is None and empty is not None) or (
+                        value is not None and not isinstance(value, kinds)) or (
+                        isinstance(value, bool) and c == "seconds"):
+                    bad.append(c)
+                    value = empty
+                row[c] = value
+            row["unreadable"] = bad
             out.append(row)
         return out
+
+
+_BAD = object()
+_JSON_COLUMNS = ("cas_versions", "answer", "published", "evidence", "input")
+#: what each checked column holds once read, and what stands for a cell that does not
+_CELL_KINDS: dict[str, tuple[Any, Any]] = {
+    "cas_versions": (list, []), "answer": (dict, {}), "published": (dict, None),
+    "evidence": (dict, None), "input": (dict, None), "seconds": ((int, float), None),
+    "status": (str, "?"), "error": (str, ""), "case_id": (str, "?"), "analysis": (str, "?"),
+    "flexion_version": (str, "?")}
+
+
+def _connect_read_only(path: Path) -> sqlite3.Connection:
+    """A connection that writes nothing; on a read-only file system (where SQLite cannot
+    create the WAL's shared-memory file) the file is opened as immutable."""
+    from urllib.parse import quote
+
+    if not path.is_file():
+        raise StoreError("no store there (flexion batch --out writes one)")
+    with open(path, "rb") as f:
+        if f.read(len(SQLITE_MAGIC)) != SQLITE_MAGIC:
+            raise StoreError("is not an SQLite database: not a flexion batch store")
+    uri = f"file:{quote(str(path.resolve()))}"
+    db = sqlite3.connect(f"{uri}?mode=ro", uri=True, timeout=30)
+    try:
+        db.execute("SELECT COUNT(*) FROM sqlite_master").fetchone()
+        return db
+    except sqlite3.OperationalError:
+        db.close()
+        return sqlite3.connect(f"{uri}?mode=ro&immutable=1", uri=True, timeout=30)
+
+
+def _sqlite_words(e: sqlite3.Error) -> str:
+    """SQLite's message, said for a user."""
+    text = str(e)
+    if "not a database" in text or "malformed" in text:
+        return f"{text}: the file is damaged or not a store"
+    return text

@@ -102,7 +102,7 @@ def _histograms(rows: list[dict[str, Any]]) -> list[tuple[str, str]]:
                     f" counted; {uncounted} without a count: no finite level, not finished or "
                     "failed, see their rows)", _png(fig)))
         plt.close(fig)
-    seconds = [r["seconds"] for r in rows]
+    seconds = [r["seconds"] for r in rows if r["seconds"] is not None]
     if seconds:
         fig, ax = plt.subplots(figsize=(5, 3))
         ax.hist(seconds, bins=30, color="tab:blue")
@@ -183,6 +183,10 @@ def _methods_table(evidence: dict[str, Any]) -> str:
         return ""
     rows = []
     for name, m in methods.items():
+        if not isinstance(m, dict):
+            rows.append(f"<tr><td>{_e(name)}</td><td colspan=\"6\">unreadable: not an object"
+                        "</td></tr>")
+            continue
         ev = "\n".join(str(x) for x in (m.get("evidence") or [])[:MAX_EVIDENCE_LINES])
         rows.append(f"<tr><td>{_e(name)}</td><td>{_e(m.get('status'))}</td>"
                     f"<td>{_e(m.get('flexion_order'))}</td><td>{_e(m.get('multiplicity'))}</td>"
@@ -202,9 +206,14 @@ def _evidence_plots(evidence: Any) -> str:
     methods = evidence.get("methods") if isinstance(evidence, dict) else None
     numeric = methods.get("numeric") if isinstance(methods, dict) else None
     data = numeric.get("perturbation") if isinstance(numeric, dict) else None
-    if not data or not data.get("runs"):
+    if not isinstance(data, dict) or not data.get("runs"):
         return ""
-    fig = perturbation_figure(data)
+    try:
+        fig = perturbation_figure(data)
+    except (KeyError, TypeError, ValueError, AttributeError) as e:
+        plt.close("all")
+        return (f"<p class=\"bad\">numeric method: the perturbation runs are malformed and "
+                f"are not drawn ({_e(type(e).__name__)}: {_e(str(e)[:100])})</p>")
     png = _png(fig)
     plt.close(fig)
     caption = "numeric method: cluster radius against eps"
@@ -214,7 +223,7 @@ def _evidence_plots(evidence: Any) -> str:
 
 def html_report(store_path: str | Path) -> tuple[str, dict[str, Any]]:
     """The page (module docstring) and a summary for ``--json``."""
-    with ResultStore(store_path) as store:
+    with ResultStore(store_path, read_only=True) as store:
         rows = store.rows()
     statuses = Counter(r["status"] for r in rows)
     versions = sorted({r["flexion_version"] for r in rows})
@@ -241,10 +250,13 @@ def html_report(store_path: str | Path) -> tuple[str, dict[str, Any]]:
             plot = _evidence_plots(r.get("evidence"))
             plotted += bool(plot)
         answer = ", ".join(f"{k} {v}" for k, v in r["answer"].items())
+        seconds = "? s" if r["seconds"] is None else f"{r['seconds']:.3f} s"
+        unreadable = (f"; <b class=\"bad\">unreadable: {_e(', '.join(r['unreadable']))}</b>"
+                      if r.get("unreadable") else "")
         parts.append(
             f"<section><h3>{_e(r['case_id'])} &mdash; {_e(r['analysis'])}</h3>"
             f"<p>status <b class=\"{'ok' if r['status'] == 'ok' else 'bad'}\">"
-            f"{_e(r['status'])}</b>; {_e(answer)}; {r['seconds']:.3f} s"
+            f"{_e(r['status'])}</b>; {_e(answer)}; {seconds}{unreadable}"
             + (f"; error: {_e(r['error'][:300])}" if r["error"] else "") + "</p>"
             + (f"<div class=\"drawing\">{svg}</div>" if svg else "") + plot
             + _methods_table(r.get("evidence")) + "</section>")
@@ -261,9 +273,42 @@ def html_report(store_path: str | Path) -> tuple[str, dict[str, Any]]:
     return "".join(parts), summary
 
 
+class OutputIsNotAPage(ValueError):
+    """The page would overwrite the store, its companion files or another database."""
+
+
 def write_report(store_path: str | Path, output: str | Path) -> dict[str, Any]:
-    """Write the page to ``output``; the summary with the output's path."""
+    """Write the page to ``output`` (through a temporary file in the same folder, renamed
+    when complete); the summary with the output's path.  ``output`` may not be the store, its
+    ``-wal``, ``-shm`` or ``.lock`` file, or any SQLite database (:class:`OutputIsNotAPage`):
+    the page never replaces results."""
+    import os
+    import tempfile
+
+    from pipeline.batch.store import SQLITE_MAGIC
+
+    store, out = Path(store_path).resolve(), Path(output).resolve()
+    companions = {store} | {Path(str(store) + x) for x in ("-wal", "-shm", ".lock")}
+    if out in companions:
+        raise OutputIsNotAPage(f"{output} is the store or one of its files; choose another "
+                               "file for the page")
+    if out.is_file():
+        with open(out, "rb") as f:
+            if f.read(len(SQLITE_MAGIC)) == SQLITE_MAGIC:
+                raise OutputIsNotAPage(f"{output} is an SQLite database, not a page; it is "
+                                       "left as it is")
     page, summary = html_report(store_path)
-    Path(output).write_text(page)
+    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8") as f:
+            f.write(page)
+        os.chmod(tmp, 0o644)
+        os.replace(tmp, out)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
     return dict(summary, output=str(output))
 

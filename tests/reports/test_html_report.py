@@ -103,4 +103,4 @@ def test_missing_or_bad_store(tmp_path, run_cli):
     bad = tmp_path / "results.sqlite"
     bad.write_text("not a database" * 100)
     code, _, err = run_cli("report", bad)
-    assert code == 2 and "not a results store" in err
+    assert code == 2 and err == f"flexion: {bad}: is not an SQLite database: not a flexion batch store\n"
