@@ -361,3 +361,51 @@ def test_a_report_of_malformed_cells_shows_the_rows_and_what_is_unreadable(tmp_p
     assert html.count("unreadable: answer") == 2 and "unreadable: seconds" in html
     assert "perturbation runs are malformed" in html and "unreadable: not an object" in html
     assert "6 rows" in text
+
+
+# ------------------------------------------------------------------ 14: large frameworks
+
+def _chain(n: int):
+    from pipeline.api import framework
+
+    edges = [(i, i + 1) for i in range(n - 1)] + [(i, i + 2) for i in range(n - 2)]
+    return framework(edges, {i: [i, (i * i) % 7] for i in range(n)})
+
+
+def test_building_a_system_stops_at_its_deadline():
+    import time
+
+    from pipeline.frameworks.system import BuildTimeout, framework_system
+
+    with pytest.raises(BuildTimeout, match=r"building the system of 3997 equations in 4000 "
+                                           r"unknowns did not finish within the time limit"):
+        framework_system(_chain(2000), deadline=time.monotonic() - 1)
+
+
+def test_the_time_limit_covers_the_building_of_a_large_system(run_cli, tmp_path):
+    from pipeline.api import flexion_order
+
+    res = flexion_order(_chain(2002), "local", timeout=0.001)
+    (m,) = res.methods
+    assert res.outcome == "undecided" and m.status == "timeout"
+    assert m.message.startswith("building the system of 4001 equations in 4004 unknowns")
+    assert res.to_json()["system"]["trivial_motions"] == "not built"
+
+
+def test_a_chain_of_a_thousand_points_is_built_once_per_point_not_per_pair():
+    # ring.gens was rebuilt for every point (each generator a polynomial in all unknowns):
+    # count the generator lists made while building
+    from pipeline.algebra import ring as ring_module
+    from pipeline.frameworks.system import framework_system
+
+    made = []
+    real = ring_module.PolyRing.gens.fget
+
+    def counting(self):
+        made.append(1)
+        return real(self)
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(ring_module.PolyRing, "gens", property(counting))
+        framework_system(_chain(300))
+    assert len(made) <= 2, len(made)

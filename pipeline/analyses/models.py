@@ -57,13 +57,13 @@ def from_dict(data: dict[str, Any], name: str = "<python>") -> Model:
 
 
 
-def polynomial_system(model: Model) -> PolySystem:
+def polynomial_system(model: Model, deadline: float | None = None) -> PolySystem:
     """The exact polynomial system of a model at its point X: distance equations and guidance
     for a framework, the loop closures in the polynomial form for a linkage, the equations of a
     constraint-equation file, the bar-plate equations c_1..c_4 of a 3-RPR manipulator at its
     pose."""
     if isinstance(model, Framework):
-        return framework_system(model)
+        return framework_system(model, deadline)
     kind = model_kind(model)
     if kind == "manipulator":
         from pipeline.manipulators.system import manipulator_system

@@ -22,6 +22,7 @@ positive dimension; ``docs/background.md``, "Flexion order").
 from __future__ import annotations
 
 import dataclasses
+import time
 from dataclasses import dataclass
 from typing import Any
 
@@ -29,7 +30,7 @@ from pipeline.analyses.models import MANIPULATOR_MODELS, bar_joint_model, model_
     polynomial_system
 from pipeline.analyses.protocol import Analysis, Options, option
 from pipeline.frameworks.model import Framework
-from pipeline.frameworks.system import framework_system
+from pipeline.frameworks.system import BuildTimeout, framework_system
 from pipeline.methods.peeled import lifted
 from pipeline.methods.registry import METHOD_CHOICES, methods_named, run_method
 from pipeline.methods.results import FlexionResult, MethodResult
@@ -78,13 +79,15 @@ class OrderOptions(Options):
 @dataclass(frozen=True)
 class OrderCase:
     """What :func:`prepare_order` built: the model, its kind for the report, the whole
-    system, and the system the methods run on with the peel that led to it (or None)."""
+    system, and the system the methods run on with the peel that led to it (or None);
+    ``unbuilt``: why there is no system (building it took longer than the time limit)."""
 
     model: Any
     kind: str
-    system: PolySystem
-    target: PolySystem
+    system: PolySystem | None
+    target: PolySystem | None
     peel: Any = None
+    unbuilt: str = ""
 
 
 def prepare_order(model: Any, options: OrderOptions, system: PolySystem | None = None
@@ -96,18 +99,27 @@ def prepare_order(model: Any, options: OrderOptions, system: PolySystem | None =
         model, kind = bar_joint_model(model), "manipulator-bar-joint"
     else:
         kind = model_kind(model)
-    system = system or polynomial_system(model)
-    if options.peel and isinstance(model, Framework):
-        from pipeline.frameworks.peel import henneberg_peel
+    # the time limit covers the building of the system too (a framework of thousands of
+    # points takes longer to build than its methods' limit)
+    deadline = time.monotonic() + options.timeout
+    try:
+        system = system or polynomial_system(model, deadline)
+        if options.peel and isinstance(model, Framework):
+            from pipeline.frameworks.peel import henneberg_peel
 
-        peeled = henneberg_peel(model)
-        if peeled.peeled:
-            return OrderCase(model, kind, system, framework_system(peeled.core), peeled)
+            peeled = henneberg_peel(model)
+            if peeled.peeled:
+                return OrderCase(model, kind, system, framework_system(peeled.core, deadline),
+                                 peeled)
+    except BuildTimeout as e:
+        return OrderCase(model, kind, None, None, unbuilt=str(e))
     return OrderCase(model, kind, system, system)
 
 
 def compute_order(case: OrderCase, options: OrderOptions) -> dict[str, Any]:
     """Every method on ``case.target``: the raw output (module docstring)."""
+    if case.target is None:
+        return _unbuilt_raw(case, options)
     answers = [run_method(m, case.target, options.timeout) for m in options.methods]
     system, peel = case.system, case.peel
     context = {
@@ -119,6 +131,21 @@ def compute_order(case: OrderCase, options: OrderOptions) -> dict[str, Any]:
             **peel.to_json(), "core_unknowns": case.target.m,
             "core_equations": len(case.target.equations)},
         "peel_summary": "" if peel is None else peel.summary()}
+    return {"analysis": "order", "raw_version": RAW_VERSION, "context": context,
+            "methods": [dataclasses.asdict(a) for a in answers]}
+
+
+def _unbuilt_raw(case: OrderCase, options: OrderOptions) -> dict[str, Any]:
+    """The raw output when the system could not be built in time: every method timed out."""
+    model = case.model
+    free = [p for p in model.points if model.pinned is None or p not in model.pinned] \
+        if isinstance(model, Framework) else []
+    answers = [MethodResult(m, status="timeout", message=case.unbuilt) for m in options.methods]
+    context = {"file": model.file, "name": model.name, "kind": case.kind,
+               "unknowns": model.dimension * len(free) if free else 0,
+               "equations": len(model.bars) + len(model.equations) if free else 0,
+               "field": model.field.describe(), "trivial_motions": "not built",
+               "unknown_names": [], "peel": None, "peel_summary": ""}
     return {"analysis": "order", "raw_version": RAW_VERSION, "context": context,
             "methods": [dataclasses.asdict(a) for a in answers]}
 

@@ -86,10 +86,29 @@ def invariant_motions(fw: Framework, free: list[str], ring: PolyRing,
              for i in range(len(motions[0]))] for v in kernel]
 
 
-def framework_system(fw: Framework) -> PolySystem:
-    """The constraint system of ``fw`` at its configuration X (see the module docstring)."""
+class BuildTimeout(TimeoutError):
+    """Building the system took longer than the time limit (:func:`framework_system`)."""
+
+
+def framework_system(fw: Framework, deadline: float | None = None) -> PolySystem:
+    """The constraint system of ``fw`` at its configuration X (see the module docstring).
+
+    ``deadline`` (a ``time.monotonic()`` value): raise :class:`BuildTimeout` once it has
+    passed, checked every few equations, so that a method's time limit also covers the
+    building of a large system (each monomial holds an exponent for every unknown, so the
+    work grows like unknowns x equations)."""
+    import time
+
+    def check(done: int) -> None:
+        if deadline is not None and time.monotonic() > deadline:
+            raise BuildTimeout(f"building the system of {len(fw.bars) + len(fw.equations)} "
+                               f"equations in {fw.dimension * len(free)} unknowns did not "
+                               f"finish within the time limit ({done} equations built)")
+
     free = [p for p in fw.points if fw.pinned is None or p not in fw.pinned]
     ring = PolyRing(fw.field, unknown_names(fw.dimension * len(free)))
+    gens = ring.gens   # built once: each is a polynomial in all the unknowns
+    check(0)
     axes = "xyz"[: fw.dimension]
     labels = tuple(f"{ax}_{p}" for p in free for ax in axes)
 
@@ -97,7 +116,7 @@ def framework_system(fw: Framework) -> PolySystem:
     index = 1
     for p in fw.points:
         if p in free:
-            coord[p] = list(ring.gens[index - 1:index - 1 + fw.dimension])
+            coord[p] = list(gens[index - 1:index - 1 + fw.dimension])
             index += fw.dimension
         else:
             coord[p] = [ring.from_field(c) for c in fw.points[p]]
@@ -107,7 +126,9 @@ def framework_system(fw: Framework) -> PolySystem:
     point = tuple(ring.from_field(c) for p in free for c in fw.points[p])
 
     equations, eq_labels = [], []
-    for p, q in fw.bars:
+    for k, (p, q) in enumerate(fw.bars):
+        if k % 64 == 0:
+            check(k)
         xp, xq = fw.coordinates(p), fw.coordinates(q)
         length2 = fw.field.reduce(sum(((a - b) ** 2 for a, b in zip(xp, xq)), Poly(1)))
         f = sum(((a - b) ** 2 for a, b in zip(coord[p], coord[q])), ring.zero()) - ring.from_field(length2)
@@ -117,8 +138,10 @@ def framework_system(fw: Framework) -> PolySystem:
     for k, (text, tree) in enumerate(fw.equations):
         equations.append(_guidance_equation(fw, k, text, tree, coord, point, ring))
         eq_labels.append(f"equation {text}")
-    slices, slice_labels, how = _trivial_motion_slice(fw, free, point, ring,
+    check(len(equations))
+    slices, slice_labels, how = _trivial_motion_slice(fw, free, point, ring, gens,
                                                       equations[len(fw.bars):])
+    check(len(equations))
     equations += slices
     eq_labels += slice_labels
     slice_count = len(slices)
@@ -144,7 +167,8 @@ def _guidance_equation(fw: Framework, k: int, text: str, tree, coord: dict[str, 
 
 
 def _trivial_motion_slice(fw: Framework, free: list[str], point: tuple[Poly, ...], ring: PolyRing,
-                          guidance: list[Poly]) -> tuple[list[Poly], list[str], str]:
+                          gens: tuple[Poly, ...], guidance: list[Poly]
+                          ) -> tuple[list[Poly], list[str], str]:
     """Without pinned points: the slice ``sum_i <x_i - X_i, t_i> = 0`` for a basis t of the
     trivial infinitesimal motions at X that leave the guidance equations invariant
     (:func:`invariant_motions`; ``docs/background.md``, "Trivial motions"); with pinned
@@ -168,8 +192,13 @@ def _trivial_motion_slice(fw: Framework, free: list[str], point: tuple[Poly, ...
     equations = []
     for k in chosen:
         t = motions[k]
-        f = sum(((z - x) * ring.from_field(c) for z, x, c in zip(ring.gens, point, t)), ring.zero())
-        equations.append(ring.reduce(f))
+        # sum_i (z_i - X_i) c_i term by term: adding the pieces as polynomials would copy
+        # the growing sum at each step (quadratic in the number of unknowns)
+        terms: dict = {}
+        for z, x, c in zip(gens, point, t):
+            for e, v in ((z - x) * ring.from_field(c)).terms.items():
+                terms[e] = terms.get(e, 0) + v
+        equations.append(ring.reduce(Poly(ring.nvars, terms)))
     how = (f"slice through X orthogonal to the {len(chosen)} independent trivial "
            f"infinitesimal motions at X ({', '.join(names[k] for k in chosen)})")
     return equations, [f"slice orthogonal to {names[k]}" for k in chosen], how
