@@ -194,7 +194,12 @@ def _files(file: str, base: Path, raw: Any) -> list[Case]:
         raise _fail(file, "inputs.files", "must be a list of paths or globs (strings)")
     cases = []
     for i, pattern in enumerate(patterns):
+        if not pattern.strip():
+            raise _fail(file, f"inputs.files[{i}]", "is empty: give a path or a glob")
         full = pattern if Path(pattern).is_absolute() else str(base / pattern)
+        if os.path.isdir(full):
+            raise _fail(file, f"inputs.files[{i}]", f"{pattern!r} is a folder: give its files "
+                                                    "or a glob such as 'folder/*.toml'")
         # a path that names a file is that file, even with glob characters ("[a].toml")
         found = [full] if os.path.lexists(full) else sorted(glob.glob(full, recursive=True))
         if not found:

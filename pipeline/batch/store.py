@@ -212,6 +212,13 @@ class ResultStore:
                     bad.append(c)
                     value = empty
                 row[c] = value
+            if isinstance(row.get("cas_versions"), list) and not all(
+                    isinstance(v, str) for v in row["cas_versions"]):
+                bad.append("cas_versions")
+                row["cas_versions"] = [str(v) for v in row["cas_versions"]]
+            if isinstance(row.get("seconds"), float) and not 0 <= row["seconds"] < 1e12:
+                bad.append("seconds")   # nan, inf, negative or absurd
+                row["seconds"] = None
             row["unreadable"] = bad
             out.append(row)
         return out

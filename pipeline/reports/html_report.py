@@ -105,7 +105,10 @@ def _histograms(rows: list[dict[str, Any]]) -> list[tuple[str, str]]:
     seconds = [r["seconds"] for r in rows if r["seconds"] is not None]
     if seconds:
         fig, ax = plt.subplots(figsize=(5, 3))
-        ax.hist(seconds, bins=30, color="tab:blue")
+        try:
+            ax.hist(seconds, bins=30, color="tab:blue")
+        except ValueError:   # a range too narrow for 30 bins at that magnitude
+            ax.hist(seconds, bins=1, color="tab:blue")
         ax.set_xlabel("seconds per case and analysis")
         ax.set_ylabel("rows")
         out.append(("time per case", _png(fig)))
