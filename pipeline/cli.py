@@ -4,8 +4,11 @@ Exit status: 0 answered (and, for ``regress``, every file agrees with its publis
 1 the methods disagree, or a computed value differs from the published one (for ``rpr
 hierarchy``: a real pose whose multiplicity is not level + 1, or two real-root counts differ); 2 bad input
 (one message naming the file, the field and the problem); 3 no method could answer;
-4 ``regress`` could not write its report (the table was printed); 128 + N ended by signal N
-(130 SIGINT, 143 SIGTERM), after stopping the CAS.  For ``infinitesimal``: 3 when second-order
+4 ``regress`` could not write its report (the table was printed), or ``batch`` could not
+write a result to its store (a full disk: the rows before are kept); 70 an internal error (a
+bug: one line with the exception and where it was raised, and a request to report it;
+``FLEXION_DEBUG=1`` shows the traceback); 141 stdout was closed by its reader; 128 + N ended by
+signal N (130 SIGINT, 143 SIGTERM), after stopping the CAS.  For ``infinitesimal``: 3 when second-order
 rigidity is not decided for some file; for ``classical``: 3 when a file is not applicable
 (approximate coordinates); for ``compare``: 1 and 3 as for ``order``; for ``shakiness``: 1
 when the multiplicity of X differs from the one seed 001's theorem predicts, 3 when the levels
@@ -294,12 +297,39 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("flexion: interrupted (SIGINT); the CAS processes were stopped", file=sys.stderr)
         return 128 + signal.SIGINT
+    except Exception as e:  # noqa: BLE001 - a bug: one line and a status of its own
+        if os.environ.get("FLEXION_DEBUG"):
+            raise
+        from pipeline.backends.runner import kill_running_cas
+
+        kill_running_cas()
+        where = _innermost_frame(e)
+        print(f"flexion: internal error: {type(e).__name__}: {str(e)[:300]}{where}; this is a "
+              "bug in flexion, not a problem of the input: please report it with the command "
+              "line and the definition file (FLEXION_DEBUG=1 shows the traceback)",
+              file=sys.stderr)
+        return INTERNAL_ERROR
     except Interrupted as e:
         print(f"flexion: stopped by {e}; the CAS processes were stopped", file=sys.stderr)
         return 128 + e.signum
     finally:
         for s, handler in previous.items():
             signal.signal(s, handler)
+
+
+#: the exit status of an internal error (a bug), as sysexits.h's EX_SOFTWARE
+INTERNAL_ERROR = 70
+
+
+def _innermost_frame(e: BaseException) -> str:
+    """`` (at pipeline/x.py:N)`` for the innermost frame of the package in the traceback."""
+    import traceback
+
+    frames = [f for f in traceback.extract_tb(e.__traceback__) if "/pipeline/" in f.filename]
+    if not frames:
+        return ""
+    f = frames[-1]
+    return f" (at pipeline/{f.filename.rsplit('/pipeline/', 1)[1]}:{f.lineno})"
 
 
 def _silence_stdout() -> None:

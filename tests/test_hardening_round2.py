@@ -409,3 +409,20 @@ def test_a_chain_of_a_thousand_points_is_built_once_per_point_not_per_pair():
         mp.setattr(ring_module.PolyRing, "gens", property(counting))
         framework_system(_chain(300))
     assert len(made) <= 2, len(made)
+
+
+# ------------------------------------------------------------------ an internal error
+
+def test_an_internal_error_is_one_line_with_its_own_status_and_a_report_hint(
+        monkeypatch, run_cli):
+    from pipeline.analyses import order
+
+    def broken(*args, **kwargs):
+        raise KeyError("a bug")
+
+    monkeypatch.delenv("FLEXION_DEBUG", raising=False)
+    monkeypatch.setattr(order, "run_method", broken)
+    code, out, err = run_cli("order", TRIANGLE)
+    assert code == 70 and out == "" and err.count("\n") == 1
+    assert err.startswith("flexion: internal error: KeyError: 'a bug' (at pipeline/")
+    assert "please report it" in err and "FLEXION_DEBUG=1" in err
