@@ -426,3 +426,38 @@ def test_an_internal_error_is_one_line_with_its_own_status_and_a_report_hint(
     assert code == 70 and out == "" and err.count("\n") == 1
     assert err.startswith("flexion: internal error: KeyError: 'a bug' (at pipeline/")
     assert "please report it" in err and "FLEXION_DEBUG=1" in err
+
+
+@pytest.mark.parametrize("path", sorted((REPO / "data" / "frameworks").rglob("*.toml")),
+                         ids=lambda p: p.stem)
+def test_the_shape_of_a_system_is_that_of_the_system_built(path):
+    from pipeline.api import load
+    from pipeline.frameworks.model import Framework
+    from pipeline.frameworks.system import framework_shape, framework_system
+
+    fw = load(path)
+    if not isinstance(fw, Framework):
+        pytest.skip("not a framework")
+    shape = framework_shape(fw)
+    if fw.equations:
+        assert shape is None
+        return
+    system = framework_system(fw)
+    assert (shape.m, shape.equation_count, shape.trivial_motions, shape.unknown_labels) == \
+        (system.m, len(system.equations), system.trivial_motions, system.unknown_labels)
+
+
+def test_a_peelable_framework_of_twenty_thousand_points_is_answered(tmp_path):
+    # a chain of triangles: every point is attached by 2 bars to two of its neighbours, the
+    # core is one bar; the whole system (40,000 unknowns) is never built, only its sizes.
+    # Expected 1: no three consecutive points (i, i^2 mod 7) are collinear (the second
+    # difference of the y's is 2 + 7k, never 0), so every peeled point has degree 1, and the
+    # core (one bar) is a simple zero: 1 x ... x 1 (the peel theorem, docs/background.md)
+    from pipeline.api import flexion_order
+
+    pytest.importorskip("pipeline.backends.singular")
+    if shutil.which("Singular") is None:
+        pytest.skip("Singular not installed")
+    res = flexion_order(_chain(20000), "local", timeout=60)
+    assert res.outcome == "ok" and res.multiplicity == 1
+    assert res.to_json()["unknowns"][:2] == ["x_v0", "y_v0"] and res.peel["factor"] == 1

@@ -30,7 +30,8 @@ from pipeline.analyses.models import MANIPULATOR_MODELS, bar_joint_model, model_
     polynomial_system
 from pipeline.analyses.protocol import Analysis, Options, option
 from pipeline.frameworks.model import Framework
-from pipeline.frameworks.system import BuildTimeout, framework_system
+from pipeline.frameworks.system import BuildTimeout, SystemShape, framework_shape, \
+    framework_system
 from pipeline.methods.peeled import lifted
 from pipeline.methods.registry import METHOD_CHOICES, methods_named, run_method
 from pipeline.methods.results import FlexionResult, MethodResult
@@ -84,7 +85,7 @@ class OrderCase:
 
     model: Any
     kind: str
-    system: PolySystem | None
+    system: PolySystem | SystemShape | None
     target: PolySystem | None
     peel: Any = None
     unbuilt: str = ""
@@ -103,14 +104,17 @@ def prepare_order(model: Any, options: OrderOptions, system: PolySystem | None =
     # points takes longer to build than its methods' limit)
     deadline = time.monotonic() + options.timeout
     try:
-        system = system or polynomial_system(model, deadline)
         if options.peel and isinstance(model, Framework):
             from pipeline.frameworks.peel import henneberg_peel
 
             peeled = henneberg_peel(model)
             if peeled.peeled:
-                return OrderCase(model, kind, system, framework_system(peeled.core, deadline),
+                # the whole system only for its sizes: without guidance they need no
+                # polynomials (a peelable framework of 20,000 points is answered in seconds)
+                whole = system or framework_shape(model) or polynomial_system(model, deadline)
+                return OrderCase(model, kind, whole, framework_system(peeled.core, deadline),
                                  peeled)
+        system = system or polynomial_system(model, deadline)
     except BuildTimeout as e:
         return OrderCase(model, kind, None, None, unbuilt=str(e))
     return OrderCase(model, kind, system, system)
@@ -124,7 +128,9 @@ def compute_order(case: OrderCase, options: OrderOptions) -> dict[str, Any]:
     system, peel = case.system, case.peel
     context = {
         "file": case.model.file, "name": case.model.name, "kind": case.kind,
-        "unknowns": system.m, "equations": len(system.equations),
+        "unknowns": system.m,
+        "equations": (system.equation_count if isinstance(system, SystemShape)
+                      else len(system.equations)),
         "field": case.target.field.describe(), "trivial_motions": system.trivial_motions,
         "unknown_names": list(system.unknown_labels),
         "peel": None if peel is None else {

@@ -13,6 +13,8 @@ Equations (seed 001, "Algebraic approach to rigidity theory"):
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 from typing import Sequence
 
 from pipeline.algebra.expr import Node, evaluate
@@ -107,7 +109,12 @@ def framework_system(fw: Framework, deadline: float | None = None) -> PolySystem
 
     free = [p for p in fw.points if fw.pinned is None or p not in fw.pinned]
     ring = PolyRing(fw.field, unknown_names(fw.dimension * len(free)))
-    gens = ring.gens   # built once: each is a polynomial in all the unknowns
+    gens_list = []   # built once (each is a polynomial in all the unknowns), within the limit
+    for i in range(1, ring.nvars):
+        if i % 256 == 0:
+            check(0)
+        gens_list.append(Poly.var(ring.nvars, i))
+    gens = tuple(gens_list)
     check(0)
     axes = "xyz"[: fw.dimension]
     labels = tuple(f"{ax}_{p}" for p in free for ax in axes)
@@ -177,18 +184,10 @@ def _trivial_motion_slice(fw: Framework, free: list[str], point: tuple[Poly, ...
     if fw.pinned is not None:
         _check_pinning(fw)
         return [], [], f"pinned points {', '.join(fw.pinned)} (coordinates fixed)"
-    axes = "xyz"[: fw.dimension]
-    standard = trivial_motions(fw, free)
     motions = invariant_motions(fw, free, ring, guidance)
-    if not motions:
-        return [], [], ("no slice: no rigid motion leaves the guidance equations invariant, so "
-                        "there are no trivial motions to remove")
-    chosen = independent_rows(motions, fw.field)
-    names = ["translation " + axes[k] for k in range(fw.dimension)]
-    names += ["rotation"] if fw.dimension == 2 else [f"rotation about {ax}" for ax in axes]
-    if motions != standard:  # the guidance equations keep only some combinations
-        names = [f"rigid motion {k + 1} that leaves the guidance equations invariant"
-                 for k in range(len(motions))]
+    chosen, names, how = _slice_plan(fw, free, motions)
+    if not chosen:
+        return [], [], how
     equations = []
     for k in chosen:
         t = motions[k]
@@ -199,9 +198,54 @@ def _trivial_motion_slice(fw: Framework, free: list[str], point: tuple[Poly, ...
             for e, v in ((z - x) * ring.from_field(c)).terms.items():
                 terms[e] = terms.get(e, 0) + v
         equations.append(ring.reduce(Poly(ring.nvars, terms)))
-    how = (f"slice through X orthogonal to the {len(chosen)} independent trivial "
-           f"infinitesimal motions at X ({', '.join(names[k] for k in chosen)})")
     return equations, [f"slice orthogonal to {names[k]}" for k in chosen], how
+
+
+def _slice_plan(fw: Framework, free: list[str], motions: list[list[Poly]]
+                ) -> tuple[list[int], list[str], str]:
+    """Which of the trivial ``motions`` the slice uses (independent at X), their names, and
+    the description of how the trivial motions are removed."""
+    if not motions:
+        return [], [], ("no slice: no rigid motion leaves the guidance equations invariant, so "
+                        "there are no trivial motions to remove")
+    axes = "xyz"[: fw.dimension]
+    chosen = independent_rows(motions, fw.field)
+    names = ["translation " + axes[k] for k in range(fw.dimension)]
+    names += ["rotation"] if fw.dimension == 2 else [f"rotation about {ax}" for ax in axes]
+    if motions != trivial_motions(fw, free):  # the guidance keeps only some combinations
+        names = [f"rigid motion {k + 1} that leaves the guidance equations invariant"
+                 for k in range(len(motions))]
+    return chosen, names, (f"slice through X orthogonal to the {len(chosen)} independent "
+                           f"trivial infinitesimal motions at X "
+                           f"({', '.join(names[k] for k in chosen)})")
+
+
+@dataclass(frozen=True)
+class SystemShape:
+    """The sizes and descriptions of a framework's system, without its polynomials."""
+
+    m: int
+    equation_count: int
+    trivial_motions: str
+    unknown_labels: tuple[str, ...]
+
+
+def framework_shape(fw: Framework) -> SystemShape | None:
+    """What :func:`framework_system` would report about its system (unknowns, equations, how
+    the trivial motions are removed, the unknowns' labels) at the cost of the trivial motions
+    at X alone: for a framework without guidance equations; None for one with them (their
+    invariant motions need the polynomials).  Used for the whole framework when the methods
+    run on the core of a Henneberg peel."""
+    if fw.equations:
+        return None
+    free = [p for p in fw.points if fw.pinned is None or p not in fw.pinned]
+    labels = tuple(f"{ax}_{p}" for p in free for ax in "xyz"[: fw.dimension])
+    if fw.pinned is not None:
+        _check_pinning(fw)
+        return SystemShape(len(labels), len(fw.bars), f"pinned points {', '.join(fw.pinned)} "
+                           "(coordinates fixed)", labels)
+    chosen, _, how = _slice_plan(fw, free, trivial_motions(fw, free))
+    return SystemShape(len(labels), len(fw.bars) + len(chosen), how, labels)
 
 
 def _within_accuracy(residual: Poly, fw: Framework) -> bool:
