@@ -385,7 +385,7 @@ def test_building_a_system_stops_at_its_deadline():
 def test_the_time_limit_covers_the_building_of_a_large_system(run_cli, tmp_path):
     from pipeline.api import flexion_order
 
-    res = flexion_order(_chain(2002), "local", timeout=0.001)
+    res = flexion_order(_chain(2002), "local", timeout=0.001, peel=False)
     (m,) = res.methods
     assert res.outcome == "undecided" and m.status == "timeout"
     assert m.message.startswith("building the system of 4001 equations in 4004 unknowns")
