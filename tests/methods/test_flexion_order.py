@@ -21,10 +21,21 @@ FILES = sorted(p.name for p in reference_files(DATA) if "timeout" not in
                read_toml(p).get("expect", {}))
 
 
+def _peels(name: str) -> bool:
+    from pipeline.frameworks.peel import henneberg_peel
+
+    return bool(henneberg_peel(load_framework(DATA / name)).peeled)
+
+
+# (file, peel): the whole system for every file, and the peel's core where a point peels
+# (elsewhere "peel" runs the very same system again: the double-Watts peel nothing)
+CASES = [pytest.param(n, False, id=f"whole-{n}") for n in FILES] + \
+    [pytest.param(n, True, id=f"peel-{n}") for n in FILES if _peels(n)]
+
+
 @needs_singular
-@pytest.mark.parametrize("name", FILES)
 @pytest.mark.parametrize("method", ["local", "global"])
-@pytest.mark.parametrize("peel", [True, False], ids=["peel", "whole"])
+@pytest.mark.parametrize("name, peel", CASES)
 def test_singular_methods_match_published(name, method, peel):
     fw = load_framework(DATA / name)
     res = flexion_order(fw, (method,), timeout=120, peel=peel)
@@ -36,8 +47,7 @@ def test_singular_methods_match_published(name, method, peel):
 
 
 @needs_m2
-@pytest.mark.parametrize("name", FILES)
-@pytest.mark.parametrize("peel", [True, False], ids=["peel", "whole"])
+@pytest.mark.parametrize("name, peel", CASES)
 def test_macaulay2_matches_published(name, peel):
     fw = load_framework(DATA / name)
     (m,) = flexion_order(fw, ("global-m2",), timeout=300, peel=peel).methods

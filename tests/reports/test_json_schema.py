@@ -73,7 +73,10 @@ def test_order_json_of_a_constraint_file(run_cli):
 @needs_singular
 @pytest.mark.parametrize("path", LINKAGE_FILES, ids=lambda p: p.name)
 def test_linkage_json_of_every_reference_file(run_cli, path):
-    code, out, _ = run_cli("linkage", path, "--json", "--order", "3")
+    # the Kong-Pfurner 7R's cones of order 3 take over a minute (its published values need
+    # order 2: tests/linkages); its JSON is the same shape at order 2
+    order = "2" if path.name == "kong_pfurner_7r.toml" else "3"
+    code, out, _ = run_cli("linkage", path, "--json", "--order", order)
     obj = json.loads(out)
     _validate(obj, "linkage")
     assert COMMON <= set(obj) and obj["kind"] in ("linkage", "constraints")
