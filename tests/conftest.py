@@ -48,3 +48,12 @@ def run_cli(capsys):
         out = capsys.readouterr()
         return code, out.out, out.err
     return run
+
+
+@pytest.fixture
+def forbid_cas(monkeypatch):
+    """Any CAS started while the test runs fails it (readers of files must not run one)."""
+    def forbidden(*args, **kwargs):
+        raise AssertionError("a CAS was started while reading a file")
+    monkeypatch.setattr("pipeline.backends.runner.run_script", forbidden)
+    monkeypatch.setattr("pipeline.backends.runner.subprocess.Popen", forbidden)

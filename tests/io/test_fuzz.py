@@ -103,18 +103,20 @@ def definition_file(draw) -> str:
         pos = draw(st.integers(0, len(text) - 1))
         text = text[:pos] + text[pos + draw(st.integers(1, 20)):]
     elif mutation == "line":
-        lines = text.splitlines()
-        del lines[draw(st.integers(0, len(lines) - 1))]
-        text = "\n".join(lines) + "\n"
+        text = without_line(text, draw(st.integers(0, len(text.splitlines()) - 1)))
     return text
 
 
+def without_line(text: str, k: int) -> str:
+    """``text`` without its line ``k`` (a key or a table header lost)."""
+    lines = text.splitlines()
+    del lines[k]
+    return "\n".join(lines) + "\n"
+
+
 @pytest.fixture(autouse=True)
-def no_cas(monkeypatch):
-    def forbidden(*args, **kwargs):
-        raise AssertionError("a CAS was started while reading a definition file")
-    monkeypatch.setattr("pipeline.backends.runner.run_script", forbidden)
-    monkeypatch.setattr("pipeline.backends.runner.subprocess.Popen", forbidden)
+def no_cas(forbid_cas):
+    """No CAS is started while the files are read (tests/conftest.py)."""
 
 
 def test_the_templates_are_valid(tmp_path):

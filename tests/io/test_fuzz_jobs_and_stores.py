@@ -22,6 +22,7 @@ from pipeline.batch.store import COLUMNS, ResultStore
 from pipeline.errors import DefinitionError
 from pipeline.reports.html_report import write_report
 from tests.conftest import REPO
+from tests.io.test_fuzz import without_line
 
 JOB = """name = {v0}
 timeout = {v1}
@@ -62,18 +63,13 @@ def job_file(draw) -> str:
         values[i] = draw(literal)
     text = JOB.format(**{f"v{i}": v for i, v in enumerate(values)})
     if draw(st.booleans()):
-        lines = text.splitlines()
-        del lines[draw(st.integers(0, len(lines) - 1))]
-        text = "\n".join(lines) + "\n"
+        text = without_line(text, draw(st.integers(0, len(text.splitlines()) - 1)))
     return text
 
 
 @pytest.fixture(autouse=True)
-def no_cas(monkeypatch):
-    def forbidden(*args, **kwargs):
-        raise AssertionError("a CAS was started while reading a job file")
-    monkeypatch.setattr("pipeline.backends.runner.run_script", forbidden)
-    monkeypatch.setattr("pipeline.backends.runner.subprocess.Popen", forbidden)
+def no_cas(forbid_cas):
+    """No CAS is started while the files are read (tests/conftest.py)."""
 
 
 def test_the_job_template_is_valid(tmp_path):
