@@ -304,7 +304,8 @@ def main(argv: list[str] | None = None) -> int:
 
         kill_running_cas()
         where = _innermost_frame(e)
-        print(f"flexion: internal error: {type(e).__name__}: {str(e)[:300]}{where}; this is a "
+        said = "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(e)[:300])
+        print(f"flexion: internal error: {type(e).__name__}: {said}{where}; this is a "
               "bug in flexion, not a problem of the input: please report it with the command "
               "line and the definition file (FLEXION_DEBUG=1 shows the traceback)",
               file=sys.stderr)
