@@ -183,7 +183,10 @@ def start_cas(backend: str, argv: list[str], **popen: Any) -> subprocess.Popen:
     The CAS never outlives the thread that started it: it runs under util-linux's ``setpriv
     --pdeathsig KILL`` (``prctl(PR_SET_PDEATHSIG)`` set before the CAS is exec'd, same
     process), so that a ``kill -9`` of ``flexion``, of pytest or of an API caller kills its
-    CAS at once instead of leaving it to its CPU limit (:func:`limit_cpu`).  Without
+    CAS at once instead of leaving it to its CPU limit (:func:`limit_cpu`).  Linux sends the
+    signal when the *thread* that started the CAS ends: a run waits in that thread, and a kept
+    Singular session whose starting thread has ended is found dead and started again at its
+    next use (:class:`~pipeline.backends.singular_session.SingularSession`).  Without
     ``setpriv`` (not Linux) the CPU limit stays the only defence."""
     program = shutil.which(argv[0])
     if program is None and os.sep in argv[0] and os.path.exists(argv[0]):

@@ -186,3 +186,19 @@ def test_singular_run_uses_a_kept_process_per_thread(monkeypatch):
     for t in threads:
         t.join()
     assert answers == {7: ["12"] * 8, 4: ["8"] * 8}   # min(12, 14), min(12, 8)
+
+
+@needs_singular
+def test_a_session_whose_starting_thread_ended_is_started_again(session):
+    # the CAS dies with the thread that started it (setpriv --pdeathsig, runner.start_cas):
+    # a kept session started in a thread that has ended is found dead and replaced
+    expected = fresh(MULTIPLICITY).tags
+    worker = threading.Thread(target=lambda: session.run(MULTIPLICITY, 30))
+    worker.start()
+    worker.join()
+    for _ in range(100):
+        if session.pid is None:
+            break
+        time.sleep(0.05)
+    assert session.run(MULTIPLICITY, 30).tags == expected
+    assert session.processes_started == 2
