@@ -21,8 +21,11 @@ def _procedures(library: str) -> list[tuple[str, str]]:
 
 
 def test_the_libraries_are_found():
-    assert {"flexion.lib", "flexion_local.lib", "flexion_linkage.lib",
-            "flexion_uresultant.lib"} <= set(LIBRARIES)
+    # every library the back-ends load: the examples below run for each of them
+    assert set(LIBRARIES) == {
+        "flexion.lib", "flexion_barjoint.lib", "flexion_linkage.lib", "flexion_local.lib",
+        "flexion_rigidity.lib", "flexion_rpr.lib", "flexion_shakiness.lib",
+        "flexion_uresultant.lib"}
 
 
 @pytest.mark.parametrize("library", LIBRARIES)

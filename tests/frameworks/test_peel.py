@@ -98,7 +98,10 @@ def test_overbraced_core_is_computed_not_peeled(seed):
     fw = from_dict(data)
     full, peeled = full_and_peeled(fw)
     assert_same(full, peeled)
-    assert peeled.peel is None or peeled.peel["core_points"] >= 4
+    # the four braced points are never peeled (each keeps three bars among them)
+    core_points = len(fw.points) if peeled.peel is None else peeled.peel["core_points"]
+    assert core_points >= 4
+    assert peeled.peel is None or not {p["point"] for p in peeled.peel["peeled"]} & set(names)
 
 
 def test_pinned_frameworks_keep_their_pins_and_a_free_point():

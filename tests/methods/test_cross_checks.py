@@ -86,7 +86,11 @@ def test_dual_space(name):
     fw = load_framework(DATA / name)
     (m,) = flexion_order(fw, ("dual",), timeout=60, peel=False).methods
     if fw.expect.flexion_order == INF:
-        assert not m.answered  # the dual space cannot decide infinity and must not guess
+        # the dual space cannot decide infinity and must not guess: it says that D did not
+        # stabilise (a crash or a time-out would be another status)
+        assert m.status == "not-decided" and m.multiplicity is None and not m.infinite, \
+            (m.status, m.message)
+        assert "did not stabilise" in m.message, m.message
     else:
         _check_against_published(m, fw.expect)
 
@@ -112,7 +116,10 @@ def test_perturbation_count_does_not_miscount_depth_4():
     # eps").  The method must then say it could not decide, never give another count.
     fw = framework_from_dict(nested_flat_triangles(4))
     (m,) = flexion_order(fw, ("numeric",), timeout=300, peel=False).methods
-    assert (m.answered and m.multiplicity == 16) or m.status in ("not-decided", "timeout"), m.message
+    # named "does not miscount": it must answer 16 or say it could not decide, within its
+    # generous limit (a time-out would leave the claim untested)
+    assert m.status in ("ok", "not-decided"), (m.status, m.message)
+    assert m.status != "ok" or m.multiplicity == 16, m.multiplicity
 
 
 def _perturbed(name: str, size: float, seed: int = 7) -> dict:

@@ -80,6 +80,7 @@ def test_linkage_json_of_every_reference_file(run_cli, path):
     obj = json.loads(out)
     _validate(obj, "linkage")
     assert COMMON <= set(obj) and obj["kind"] in ("linkage", "constraints")
+    assert code == (0 if obj["status"] == "ok" else 3), (code, obj["status"])
 
 
 @needs_singular
@@ -90,6 +91,7 @@ def test_regress_json(run_cli, tmp_path):
     (folder / "c.toml").write_text((REPO / "data/cspaces/geometry_vs_kinematics.toml").read_text())
     code, out, _ = run_cli("regress", folder, "--json", "--method", "local", "--report", "")
     obj = json.loads(out)
+    assert code == 0 and obj["all_ok"] is True, code   # both files agree with their values
     _validate(obj, "regress")
     _validate(obj["rows"][0]["result"], "order")
     _validate(obj["kinematic_rows"][0]["result"], "linkage")
