@@ -46,9 +46,14 @@ def test_the_schema_catches_a_wrong_key():
 @needs_singular
 @pytest.mark.parametrize("path", sorted(DATA.glob("*.toml")), ids=lambda p: p.name)
 def test_order_json_of_every_framework_file(run_cli, path):
-    code, out, _ = run_cli("order", path, "--json", "--method", "local", "--timeout", "30")
-    assert code in (0, 3)
+    # a file whose [expect] names a longer limit (local needs minutes there) is validated on
+    # the JSON of its time-out: 5 s are enough to produce it
+    from pipeline.io.values import read_toml
+
+    limit = "5" if "timeout" in read_toml(path).get("expect", {}) else "30"
+    code, out, _ = run_cli("order", path, "--json", "--method", "local", "--timeout", limit)
     obj = json.loads(out)
+    assert code == {"ok": 0, "disagree": 1, "undecided": 3, "failed": 3}[obj["outcome"]]
     _validate(obj, "order")
     assert COMMON <= set(obj) and obj["kind"] == "framework"
 
