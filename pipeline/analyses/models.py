@@ -26,6 +26,7 @@ MAX_TIMEOUT = 7 * 24 * 3600.0  # seconds: a longer time limit is no limit
 
 MANIPULATOR_MODELS = ("bar-plate", "bar-joint")  # how flexion_order reads a 3-RPR file
 
+
 def checked_timeout(timeout: float) -> float:
     """``timeout`` as seconds, if it is a finite number in (0, :data:`MAX_TIMEOUT`].
 
@@ -41,7 +42,6 @@ def checked_timeout(timeout: float) -> float:
     return float(timeout)
 
 
-
 def load(path: str | Path) -> Model:
     """The model in a definition file: a :class:`Framework`, a :class:`Linkage` or a
     :class:`ConstraintSpace`.  Raises :class:`~pipeline.errors.DefinitionError` (naming the
@@ -49,12 +49,10 @@ def load(path: str | Path) -> Model:
     return load_definition(path)
 
 
-
 def from_dict(data: dict[str, Any], name: str = "<python>") -> Model:
     """The model of definition-file data given as a dict (the same keys as a TOML file);
     ``name`` stands for the file in messages."""
     return model_from_dict(data, name)
-
 
 
 def polynomial_system(model: Model, deadline: float | None = None) -> PolySystem:
@@ -121,7 +119,6 @@ def model_of(model_or_path: Model | str | Path) -> Model:
     return load(model_or_path) if isinstance(model_or_path, (str, Path)) else model_or_path
 
 
-
 def bar_joint_model(model_or_path: Model | str | Path) -> Framework:
     """The 3-RPR manipulator of a file with a pose as a bar-joint framework: base and platform
     triangles as bar triangles, the legs as bars, M1 and M2 pinned (8 distance equations in
@@ -130,7 +127,6 @@ def bar_joint_model(model_or_path: Model | str | Path) -> Framework:
     from pipeline.manipulators.bar_joint import bar_joint_framework
 
     return bar_joint_framework(bar_joint_manipulator(model_or_path))
-
 
 
 def bar_joint_manipulator(model_or_path: Model | str | Path) -> Manipulator:

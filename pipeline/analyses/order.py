@@ -34,7 +34,7 @@ from pipeline.frameworks.system import BuildTimeout, SystemShape, framework_shap
     framework_system
 from pipeline.methods.peeled import lifted
 from pipeline.methods.registry import METHOD_CHOICES, methods_named, run_method
-from pipeline.methods.results import FlexionResult, MethodResult
+from pipeline.methods.results import ORDER_SCHEMA, FlexionResult, MethodResult
 from pipeline.systems.polysystem import PolySystem
 from pipeline.texts.text import flexion_text
 
@@ -142,14 +142,13 @@ def compute_order(case: OrderCase, options: OrderOptions) -> dict[str, Any]:
 
 
 def _unbuilt_raw(case: OrderCase, options: OrderOptions) -> dict[str, Any]:
-    """The raw output when the system could not be built in time: every method timed out."""
+    """The raw output when the system could not be built in time (only a framework's build
+    has a deadline): every method timed out."""
     model = case.model
-    free = [p for p in model.points if model.pinned is None or p not in model.pinned] \
-        if isinstance(model, Framework) else []
     answers = [MethodResult(m, status="timeout", message=case.unbuilt) for m in options.methods]
     context = {"file": model.file, "name": model.name, "kind": case.kind,
-               "unknowns": model.dimension * len(free) if free else 0,
-               "equations": len(model.bars) + len(model.equations) if free else 0,
+               "unknowns": len(model.unknown_labels),
+               "equations": len(model.bars) + len(model.equations),
                "field": model.field.describe(), "trivial_motions": "not built",
                "unknown_names": [], "peel": None, "peel_summary": ""}
     return {"analysis": "order", "raw_version": RAW_VERSION, "context": context,
@@ -174,5 +173,5 @@ ORDER = Analysis(
     help="the flexion order of X: multiplicity - 1, or infinity (seed 001), method by method",
     kinds=("framework", "linkage", "constraints", "manipulator"),
     options=OrderOptions, prepare=prepare_order, compute=compute_order, judge=judge_order,
-    text=flexion_text, schema="flexion-order/1",
+    text=flexion_text, schema=ORDER_SCHEMA,
     file_help="framework definition file (TOML)")

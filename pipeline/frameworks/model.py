@@ -66,6 +66,17 @@ class Framework:
     expect_rigidity: RigidityExpectation | None = None
     expect_classical: ClassicalExpectation | None = None
 
+    @property
+    def free_points(self) -> list[str]:
+        """The points that are not pinned, in the file's order: their coordinates are the
+        unknowns."""
+        return [p for p in self.points if self.pinned is None or p not in self.pinned]
+
+    @property
+    def unknown_labels(self) -> tuple[str, ...]:
+        """The unknowns' labels ``x_P``, ``y_P`` (``z_P``) of the free points, in order."""
+        return tuple(f"{ax}_{p}" for p in self.free_points for ax in "xyz"[: self.dimension])
+
     def coordinates(self, name: str) -> tuple[Poly, ...]:
         """Coordinates at X of a point or a derived point."""
         if name in self.points:

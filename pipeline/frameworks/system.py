@@ -107,7 +107,7 @@ def framework_system(fw: Framework, deadline: float | None = None) -> PolySystem
                                f"equations in {fw.dimension * len(free)} unknowns did not "
                                f"finish within the time limit ({done} equations built)")
 
-    free = [p for p in fw.points if fw.pinned is None or p not in fw.pinned]
+    free = fw.free_points
     ring = PolyRing(fw.field, unknown_names(fw.dimension * len(free)))
     gens_list = []   # built once (each is a polynomial in all the unknowns), within the limit
     for i in range(1, ring.nvars):
@@ -116,8 +116,7 @@ def framework_system(fw: Framework, deadline: float | None = None) -> PolySystem
         gens_list.append(Poly.var(ring.nvars, i))
     gens = tuple(gens_list)
     check(0)
-    axes = "xyz"[: fw.dimension]
-    labels = tuple(f"{ax}_{p}" for p in free for ax in axes)
+    labels = fw.unknown_labels
 
     coord: dict[str, list[Poly]] = {}
     index = 1
@@ -238,8 +237,7 @@ def framework_shape(fw: Framework) -> SystemShape | None:
     run on the core of a Henneberg peel."""
     if fw.equations:
         return None
-    free = [p for p in fw.points if fw.pinned is None or p not in fw.pinned]
-    labels = tuple(f"{ax}_{p}" for p in free for ax in "xyz"[: fw.dimension])
+    free, labels = fw.free_points, fw.unknown_labels
     if fw.pinned is not None:
         _check_pinning(fw)
         return SystemShape(len(labels), len(fw.bars), f"pinned points {', '.join(fw.pinned)} "

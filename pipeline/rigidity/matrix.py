@@ -104,10 +104,10 @@ def rigidity_matrix(fw: Framework, system: PolySystem | None = None) -> Rigidity
     """R(X) of ``fw`` (module docstring).  A file with equations or pinned points is checked
     as for ``flexion order`` (X satisfies the equations; the pins fix the rigid motions);
     ``system``: ``framework_system(fw)`` if it was already built (the guidance rows use it)."""
-    free = [p for p in fw.points if fw.pinned is None or p not in fw.pinned]
+    free = fw.free_points
     index = {p: i for i, p in enumerate(free)}
     d = fw.dimension
-    columns = tuple(f"{ax}_{p}" for p in free for ax in "xyz"[:d])
+    columns = fw.unknown_labels
     rows: list[dict[int, Poly]] = []
     labels, weights_list, hessians, spreads = [], [], [], []
     for p, q in fw.bars:
