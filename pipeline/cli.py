@@ -437,9 +437,10 @@ def _run_analysis(analysis: Any, args: argparse.Namespace,
                   after: Callable[[list[Any], Any], int | None] | None = None) -> int:
     """Run a declared analysis on every FILE of ``args``: the options from the declared
     arguments (a bad value: exit status 2), every file read and prepared before any is
-    computed (bad input: one message, exit status 2), then each computed, judged and printed;
-    ``after(results, options)`` may end with its own exit status.  The exit status is that of
-    the worst outcome (:data:`pipeline.analyses.protocol.EXIT_STATUS`)."""
+    computed (:func:`_each_file`: bad input is one message and exit status 2), then each
+    computed and judged, and the results printed; ``after(results, options)`` may end with
+    its own exit status.  The exit status is that of the worst outcome
+    (:data:`pipeline.analyses.protocol.EXIT_STATUS`)."""
     from pipeline.analyses.protocol import EXIT_STATUS, option_fields, worst_outcome
 
     try:
@@ -448,20 +449,17 @@ def _run_analysis(analysis: Any, args: argparse.Namespace,
     except ValueError as e:
         print(f"flexion: --{e}", file=sys.stderr)
         return 2
-    prepared = []
-    for f in args.files:
-        try:
-            model = load(f)
-            analysis.accepts(model)
-            prepared.append(analysis.prepare(model, options))
-        except DefinitionError as e:
-            print(f"flexion: {e}", file=sys.stderr)
-            return 2
-    results = []
-    for case in prepared:
-        res = analysis.judge(analysis.compute(case, options))
-        results.append(res)
-        print(_json_text(res.to_json()) if args.json else analysis.text(res), flush=True)
+
+    def prepare(model: Any) -> Any:
+        analysis.accepts(model)
+        return analysis.prepare(model, options)
+
+    results = _each_file(args.files, prepare,
+                         lambda _, case: analysis.judge(analysis.compute(case, options)))
+    if results is None:
+        return 2
+    for res in results:
+        print(_json_text(res.to_json()) if args.json else analysis.text(res))
     status = after(results, options) if after else None
     return status if status is not None else EXIT_STATUS[worst_outcome(
         [r.outcome for r in results])]
@@ -775,25 +773,17 @@ def _regress(root: str, methods: tuple[str, ...], timeout: float, as_json: bool,
             and not any(r.failed for r in hier)}
     print(_json_text(data, indent=2) if as_json else text)
     if report:
+        from pipeline.io.values import write_atomically
+
         try:
             Path(report).parent.mkdir(parents=True, exist_ok=True)
-            _write_atomically(Path(report + ".txt"), text + "\n")
-            _write_atomically(Path(report + ".json"), _json_text(data, indent=2) + "\n")
+            write_atomically(Path(report + ".txt"), text + "\n")
+            write_atomically(Path(report + ".json"), _json_text(data, indent=2) + "\n")
         except OSError as e:
             print(f"flexion: --report: cannot write {report}.txt and {report}.json "
                   f"({e.strerror or e}); the table above is complete", file=sys.stderr)
             return 4
     return 0 if data["all_ok"] else 1
-
-
-def _write_atomically(path: Path, text: str) -> None:
-    """Write a file so that a reader sees the old or the new content, never a partial one."""
-    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
-    try:
-        tmp.write_text(text)
-        os.replace(tmp, path)
-    finally:
-        tmp.unlink(missing_ok=True)
 
 
 if __name__ == "__main__":

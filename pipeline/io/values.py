@@ -123,6 +123,19 @@ def read_file_bytes(path: str | Path, limit: int | None = None) -> bytes:
     return raw
 
 
+def write_atomically(path: Path, text: str) -> None:
+    """Write a file so that a reader sees the old or the new content, never a partial one
+    (a temporary file beside it, renamed when complete)."""
+    import os
+
+    tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
+    try:
+        tmp.write_text(text, encoding="utf-8")
+        os.replace(tmp, path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
 def read_toml(path: str | Path) -> dict[str, Any]:
     """The parsed TOML of a definition file (a regular file of at most
     :data:`MAX_FILE_BYTES`: :func:`read_file_bytes`); a problem reading it is a

@@ -285,10 +285,8 @@ def write_report(store_path: str | Path, output: str | Path) -> dict[str, Any]:
     when complete); the summary with the output's path.  ``output`` may not be the store, its
     ``-wal``, ``-shm`` or ``.lock`` file, or any SQLite database (:class:`OutputIsNotAPage`):
     the page never replaces results."""
-    import os
-    import tempfile
-
     from pipeline.batch.store import SQLITE_MAGIC
+    from pipeline.io.values import write_atomically
 
     store, out = Path(store_path).resolve(), Path(output).resolve()
     companions = {store} | {Path(str(store) + x) for x in ("-wal", "-shm", ".lock")}
@@ -301,17 +299,6 @@ def write_report(store_path: str | Path, output: str | Path) -> dict[str, Any]:
                 raise OutputIsNotAPage(f"{output} is an SQLite database, not a page; it is "
                                        "left as it is")
     page, summary = html_report(store_path)
-    fd, tmp = tempfile.mkstemp(dir=out.parent, prefix=f".{out.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(page)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, out)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    write_atomically(out, page)
     return dict(summary, output=str(output))
 
