@@ -304,6 +304,11 @@ class PerturbationCount:
     start_points: dict[int, tuple[float, list[np.ndarray]]] = field(default_factory=dict,
                                                                     repr=False)
 
+    @property
+    def answered(self) -> bool:
+        """Whether the count found a stable cluster (status ``ok`` and a count)."""
+        return self.status == "ok" and bool(self.count)
+
     def finish(self, started: float, status: str, message: str = "") -> PerturbationCount:
         """End the count with ``status`` and ``message`` (added to the evidence) and the time
         since ``started`` (a ``time.perf_counter()`` value); returns the count itself."""

@@ -89,15 +89,14 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
     elif len(fs.polys) == fs.m:
         count = perturbation_count(fs, timeout=left())
         evidence += [f"perturbation count: {e}" for e in count.evidence]
-        if not (count.status == "ok" and count.count):
+        if not count.answered:
             evidence.append(f"perturbation count: {count.status}" +
                             (f" ({count.message})" if count.message else ""))
     else:
         evidence.append(f"perturbation count: not run ({len(fs.polys)} equations for {fs.m} "
                         "unknowns: the system is not square, so X cannot be isolated in a "
                         "square perturbation; a count could not decide infinity anyway)")
-    counted = count is not None and (bool(count.status == "ok" and count.count)
-                                     or count.status in PRECISION_LIMITED)
+    counted = count is not None and (count.answered or count.status in PRECISION_LIMITED)
     iso = isolation_evidence(fs, timeout=left(), dual=counted)
     evidence += [f"isolation: {e}" for e in iso.evidence]
     backend = f"PHCpack {iso.slices.version if iso.slices else (count.version if count else '')}"
@@ -107,7 +106,7 @@ def numeric_method(system: PolySystem, timeout: float) -> MethodResult:
     if count and count.status in PRECISION_LIMITED and iso.status == "isolated":
         # X is isolated: the count may only lack precision
         count, qd_note = _quad_double_count(system, fs, count, left(), evidence)
-    if count and count.status == "ok" and count.count:
+    if count and count.answered:
         return _count_answer(count, iso, evidence, start)
     return _no_answer(count, fibre, paths, iso, qd_note, evidence, start, backend.strip())
 
@@ -143,7 +142,7 @@ def _count_answer(count: PerturbationCount, iso: IsolationEvidence, evidence: li
 def _curve_answer(fs: FloatSystem, count: PerturbationCount | None, timeout: float,
                   evidence: list[str], start: float, backend: str) -> MethodResult:
     """Infinity (X on a curve over C), with the real-branch check's verdict."""
-    if count and count.status == "ok" and count.count:
+    if count and count.answered:
         evidence.append(f"perturbation count: its {count.count} solutions near X are points of "
                         "the curve through X broken up by the perturbation, not a multiplicity")
     real = real_branch_check(fs, timeout=timeout)
