@@ -20,6 +20,20 @@ needs_phcpy = pytest.mark.skipif(importlib.util.find_spec("phcpy") is None,
                                  reason="phcpy (python3-phcpy) not installed")
 
 
+def some_slow(values, slow, key=lambda v: v) -> list:
+    """``values`` as ``pytest.param`` cases, those whose ``key`` is in ``slow`` marked slow.
+
+    A case moves to the slow set (``./dev test-slow``) when it costs more than about ten
+    seconds and what it checks is also checked live on a cheaper case of the same test, by
+    the recordings (``tests/recordings/``) or by the main job; ``docs/architecture.md``,
+    "What the slow set holds", lists them with the reason.
+    """
+    return [pytest.param(*(v if isinstance(v, tuple) else (v,)),
+                         marks=[pytest.mark.slow] if key(v) in slow else [],
+                         id=str(key(v)))
+            for v in values]
+
+
 def validate_json(obj, command: str) -> None:
     """``obj`` must be valid against the schema of ``flexion COMMAND --json`` (itself a valid
     Draft 2020-12 schema)."""

@@ -14,7 +14,8 @@ realizations for the file's leg lengths counted exactly over C and over R
 
 >>> from pipeline.analyses.models import load
 >>> from pipeline.analyses.protocol import run
->>> res = run(SG_SOLVE, load("data/platforms/octahedral_generic_pose.toml"), SolveOptions())
+>>> octahedral = load("data/platforms/octahedral_generic_pose.toml")
+>>> res = run(SG_SOLVE, octahedral, SolveOptions(cross_check=False))   # msolve only
 >>> res.outcome, res.complex_count, res.real_count % 2   # 16 (published), mirrored pairs
 ('ok', 16, 0)
 """

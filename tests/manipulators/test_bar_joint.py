@@ -16,7 +16,7 @@ from pipeline.api import bar_joint_model, load
 from pipeline.frameworks.system import framework_system
 from pipeline.manipulators.bar_joint import platform_in_fixed_frame
 from pipeline.manipulators.regions import N_STAR, SEED_FACTORS, bar_joint_region
-from tests.conftest import REPO, needs_singular, validate_json
+from tests.conftest import REPO, needs_singular, some_slow, validate_json
 
 REGIONS = sorted((REPO / "data" / "manipulators" / "bar_joint_regions").glob("*.toml"))
 FLEXION23 = REPO / "data" / "manipulators" / "flexion23_bar_plate.toml"
@@ -182,7 +182,12 @@ def _truncated_local_length(eqs, xs, n: int) -> int:
 SIX = [p for p in REGIONS if load(p).expect.multiplicity == 6]
 
 
-@pytest.mark.parametrize("path", SIX, ids=lambda p: p.stem)
+# sympy's Groebner bases take 7 to 12 s on these three (some_slow's rule); the others stay
+# live, and the recordings and the main job check all seven with the CAS methods
+SLOW_SIX = {"s1_s3", "s3_only", "s2_s3"}
+
+
+@pytest.mark.parametrize("path", some_slow(SIX, SLOW_SIX, key=lambda p: p.stem))
 def test_the_bar_plate_multiplicity_6_without_a_cas(path):
     # an independent route to [expect] = 6: the pose (identity in these files) in the chart
     # (t_x, t_y, t = tan(phi/2)) of SE(2), the leg conditions multiplied by n^2 = (1 + t^2)^2,

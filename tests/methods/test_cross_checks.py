@@ -6,6 +6,7 @@ on the whole system (``peel=False``): the Henneberg peel has its own tests
 
 from __future__ import annotations
 
+import functools
 import random
 
 import pytest
@@ -19,7 +20,7 @@ from pipeline.io.values import read_toml
 from pipeline.methods.registry import METHODS
 from pipeline.methods.results import INF
 from pipeline.reports.regression import reference_files
-from tests.conftest import DATA, needs_m2, needs_singular
+from tests.conftest import DATA, needs_m2, needs_singular, some_slow
 
 # every reference file except the known slow cases ([expect] timeout: some methods need
 # minutes there; tests/methods/test_flexion23.py covers them)
@@ -35,12 +36,28 @@ def _check_against_published(m, expect):
         assert m.multiplicity == expect.flexion_order + 1
 
 
+# files on which a method takes 15 to 30 s (some_slow's rule): the main job checks them with
+# these methods in --all-methods, ./dev test-slow runs them live; double_watt_guided and
+# double_watt_free stay live (the one shares its run with the vanishing-resultant test)
+SLOW_URESULTANT = {"double_watt_cusp_guided.toml", "double_watt_cusp_free.toml"}
+SLOW_NUMERIC = {"double_watt_cusp_free.toml", "double_watt_free.toml"}
+
+
+@functools.cache
+def _uresultant_of(name: str):
+    """The uresultant method's answer on the whole system of ``name`` (one run per file for
+    the tests of this module)."""
+    (m,) = flexion_order(load_framework(DATA / name), ("uresultant",), timeout=200,
+                         peel=False).methods
+    return m
+
+
 @needs_singular
 @needs_m2
-@pytest.mark.parametrize("name", FILES)
+@pytest.mark.parametrize("name", some_slow(FILES, SLOW_URESULTANT))
 def test_uresultant_route(name):
     fw = load_framework(DATA / name)
-    (m,) = flexion_order(fw, ("uresultant",), timeout=200, peel=False).methods
+    m = _uresultant_of(name)
     if fw.expect.flexion_order == INF:
         # no 0-dimensional component through X: the route must say so, not answer
         assert m.status == "not-applicable" and not m.answered
@@ -54,8 +71,7 @@ def test_plain_u_resultant_of_a_distance_system_is_detected_as_zero():
     # docs/backends.md, "Macaulay2": the homogenised distance system meets infinity in a
     # positive-dimensional set of isotropic configurations, so the classical U-resultant of
     # the whole system vanishes identically; it must be reported, never read.
-    (m,) = flexion_order(load_framework(DATA / "double_watt_guided.toml"), ("uresultant",),
-                         timeout=200, peel=False).methods
+    m = _uresultant_of("double_watt_guided.toml")
     assert "vanishes identically" in m.evidence[0]
 
 
@@ -70,7 +86,7 @@ def test_generalised_characteristic_polynomial_when_the_resultant_vanishes():
     assert [a.exponent for a in answers] == [4, 4]
 
 
-@pytest.mark.parametrize("name", FILES)
+@pytest.mark.parametrize("name", some_slow(FILES, SLOW_NUMERIC))
 def test_perturbation_count_and_real_branch(name):
     fw = load_framework(DATA / name)
     (m,) = flexion_order(fw, ("numeric",), timeout=200, peel=False).methods

@@ -29,14 +29,26 @@ def _peels(name: str) -> bool:
 
 # (file, peel): the whole system for every file, and the peel's core where a point peels
 # (elsewhere "peel" runs the very same system again: the double-Watts peel nothing)
-CASES = [pytest.param(n, False, id=f"whole-{n}") for n in FILES] + \
-    [pytest.param(n, True, id=f"peel-{n}") for n in FILES if _peels(n)]
+WHOLE_AND_PEEL = [(n, False) for n in FILES] + [(n, True) for n in FILES if _peels(n)]
+
+
+def _cases(methods: tuple[str, ...], slow: set[tuple[str, str]]) -> list:
+    """(name, peel, method) cases, ``slow`` naming (file, method) pairs of the whole system
+    that take 10 to 50 s: the recordings (tests/recordings/order/) and the main job check
+    those files with these methods, and the test-slow set runs them live."""
+    return [pytest.param(n, peel, m, id=f"{'peel' if peel else 'whole'}-{n}-{m}",
+                         marks=[pytest.mark.slow] if not peel and (n, m) in slow else [])
+            for n, peel in WHOLE_AND_PEEL for m in methods]
+
+
+SLOW_SINGULAR = {("double_watt_cusp_free.toml", "global"), ("double_watt_free.toml", "global")}
+SLOW_M2 = {(n, "global-m2") for n in ("double_watt_cusp_free.toml", "double_watt_free.toml",
+                                      "double_watt_cusp_guided.toml")}
 
 
 @needs_singular
-@pytest.mark.parametrize("method", ["local", "global"])
-@pytest.mark.parametrize("name, peel", CASES)
-def test_singular_methods_match_published(name, method, peel):
+@pytest.mark.parametrize("name, peel, method", _cases(("local", "global"), SLOW_SINGULAR))
+def test_singular_methods_match_published(name, peel, method):
     fw = load_framework(DATA / name)
     res = flexion_order(fw, (method,), timeout=120, peel=peel)
     (m,) = res.methods
@@ -47,10 +59,10 @@ def test_singular_methods_match_published(name, method, peel):
 
 
 @needs_m2
-@pytest.mark.parametrize("name, peel", CASES)
-def test_macaulay2_matches_published(name, peel):
+@pytest.mark.parametrize("name, peel, method", _cases(("global-m2",), SLOW_M2))
+def test_macaulay2_matches_published(name, peel, method):
     fw = load_framework(DATA / name)
-    (m,) = flexion_order(fw, ("global-m2",), timeout=300, peel=peel).methods
+    (m,) = flexion_order(fw, (method,), timeout=300, peel=peel).methods
     assert m.status == "ok", m.message
     assert m.flexion_order == fw.expect.flexion_order
 

@@ -10,6 +10,7 @@ import csv
 import itertools
 
 import mpmath
+import pytest
 import sympy
 
 from pipeline.io.values import read_toml
@@ -42,6 +43,10 @@ def _v3_generators(base, platform):
     return q, rows, [s] + level2, [(f, j) for f in level2 for j in range(4)]
 
 
+# about 30 s of mpmath at 30 digits (the slow set, docs/architecture.md): the points file is
+# data and changes only with it; the hierarchy recording of this design (judged in
+# milliseconds) and the main job check the same counts through Singular and Macaulay2
+@pytest.mark.slow
 def test_the_listed_points_are_the_32_points_of_v3():
     data = read_toml(DESIGN)
     q, rows, low, level3 = _v3_generators(data["base"], data["platform"])
