@@ -291,10 +291,10 @@ def kinematic_analysis(model_or_path: Linkage | ConstraintSpace | str | Path,
     shakiness, rank strata and the singularity statements (``docs/background.md``,
     "Linkages")."""
     from pipeline.analyses.linkage import LINKAGE, LinkageOptions
+    from pipeline.analyses.protocol import run
 
-    options = LinkageOptions(order=order, timeout=timeout)
-    model = kinematic_model(model_or_path)
-    return LINKAGE.compute(LINKAGE.prepare(model, options), options)
+    return run(LINKAGE, kinematic_model(model_or_path), LinkageOptions(order=order,
+                                                                       timeout=timeout))
 
 
 def kinematic_model(model_or_path: Model | str | Path) -> Linkage | ConstraintSpace:

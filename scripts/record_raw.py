@@ -5,13 +5,16 @@ files, for the tests of their judging (``tests/recordings/ANALYSIS/``;
 
 order: every file under data/ with a published ``[expect]`` (bar-plate or framework) or
 ``[expect_bar_joint]`` value; hierarchy: every file with ``[expect_hierarchy]``, one level
-past the deepest published one, its real poses checked by dual and numeric.  Each is prepared
+past the deepest published one, its real poses checked by dual and numeric; linkage: every
+linkage and constraint-equation file with ``[expect]``, with the main job's options (the raw
+output is the definition and the transcript of Singular's answers,
+:mod:`pipeline.analyses.replayed`).  Each is prepared
 and computed with the real back-ends, and the raw output is written with what produced it:
 this package's version, the back-end versions, the date, the options.  The recordings are
 data, not expected values: the tests judge them and compare with the published values in the
 data files.
 
-    .venv/bin/python scripts/record_raw.py [--analysis order|hierarchy]
+    .venv/bin/python scripts/record_raw.py [--analysis order|hierarchy|linkage]
                                            [--methods local,global,modular,dual] [--timeout 20]
 
 ``tests/analyses/test_recordings_live.py`` (slow) checks that today's back-ends still give
@@ -71,6 +74,41 @@ def record_hierarchy(path: Path, levels: int) -> dict:
                         "timeout": HIERARCHY_TIMEOUT}, "raw": raw}
 
 
+LINKAGE_TIMEOUT = 300.0
+
+
+def record_linkage(path: Path) -> dict:
+    """The raw output of ``flexion linkage`` on ``path`` with the main job's options."""
+    from pipeline.analyses.linkage import LINKAGE, LinkageOptions
+    from pipeline.reports.kinematic_regression import regression_order
+
+    model = load(path)
+    options = LinkageOptions(order=regression_order(model), timeout=LINKAGE_TIMEOUT)
+    raw = LINKAGE.compute(LINKAGE.prepare(model, options), options)
+    raw["file"] = str(path.relative_to(REPO))
+    backend = LINKAGE.judge(raw).backend
+    return {"recorded_by": {"flexion": __version__, "backends": [backend] if backend else [],
+                            "date": datetime.date.today().isoformat(),
+                            "command": "scripts/record_raw.py --analysis linkage"},
+            "file": raw["file"], "raw": raw}
+
+
+def _record_linkages(only: set[Path]) -> int:
+    from pipeline.reports.kinematic_regression import kinematic_reference_files
+
+    out = RECORDINGS / "linkage"
+    out.mkdir(parents=True, exist_ok=True)
+    for path in kinematic_reference_files(REPO / "data"):
+        if only and path.resolve() not in only:
+            continue
+        rec = record_linkage(path)
+        target = out / recording_name(path, "linkage")
+        target.write_text(json.dumps(rec, indent=1, sort_keys=True) + "\n")
+        print(f"{target.relative_to(REPO)}: {len(rec['raw']['calls'])} Singular calls",
+              flush=True)
+    return 0
+
+
 def reference_cases(root: Path) -> list[tuple[Path, str]]:
     """(file, model) for every published flexion order under ``root``."""
     cases = []
@@ -103,7 +141,7 @@ def record(path: Path, model: str, methods: tuple[str, ...], timeout: float) -> 
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--analysis", choices=("order", "hierarchy"), default="order")
+    p.add_argument("--analysis", choices=("order", "hierarchy", "linkage"), default="order")
     p.add_argument("--methods", default=DEFAULT_METHODS)
     p.add_argument("--timeout", type=float, default=20.0)
     p.add_argument("files", nargs="*", help="only these data files (default: all)")
@@ -112,6 +150,8 @@ def main() -> int:
     only = {Path(f).resolve() for f in args.files}
     if args.analysis == "hierarchy":
         return _record_hierarchies(only)
+    if args.analysis == "linkage":
+        return _record_linkages(only)
     out = RECORDINGS / "order"
     out.mkdir(parents=True, exist_ok=True)
     for path, model in reference_cases(REPO / "data"):

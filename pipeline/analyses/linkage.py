@@ -5,10 +5,12 @@ shakiness, rank strata and the singularity statements (seed 002; ``docs/backgrou
 
 - prepare: the model, if it is a linkage or a constraint-equation file;
 - compute: :func:`pipeline.kinematics.cones.linkage_analysis` or
-  :func:`pipeline.kinematics.cspace.cspace_analysis`, which still decide as they compute
-  (the cones of each order decide whether the next is needed), so compute returns the typed
-  :class:`~pipeline.kinematics.results.LinkageResult` and judge is
-  :func:`~pipeline.analyses.protocol.already_judged`;
+  :func:`pipeline.kinematics.cspace.cspace_analysis` with their back-end calls recorded
+  (:mod:`pipeline.analyses.replayed`): they decide as they compute (the cones of each order
+  decide whether the next order and which rank strata are needed), so the raw output is the
+  file's definition data and the transcript of Singular's answers;
+- judge: the same function run again on the transcript, without Singular; the result is a
+  :class:`~pipeline.kinematics.results.LinkageResult`;
 - outcome: :attr:`LinkageResult.outcome` (``disagree`` when two routes contradict each
   other, ``failed`` for a back-end failure, ``undecided`` for a time-out or cones that did
   not stabilise).
@@ -26,7 +28,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from pipeline.analyses.models import model_kind
-from pipeline.analyses.protocol import Analysis, Options, already_judged, option
+from pipeline.analyses.protocol import Analysis, Options, option
+from pipeline.analyses.replayed import replayed_compute, replayed_judge
 from pipeline.kinematics import DEFAULT_MAX_ORDER
 from pipeline.kinematics.results import LINKAGE_SCHEMA, LinkageResult
 from pipeline.texts.text import linkage_text
@@ -59,8 +62,9 @@ def prepare_linkage(model: Any, options: LinkageOptions) -> Any:
     return model
 
 
-def compute_linkage(model: Any, options: LinkageOptions) -> LinkageResult:
-    """The kinematic analysis of ``model`` up to the cones of order ``options.order``."""
+def analyse_linkage(model: Any, options: LinkageOptions) -> LinkageResult:
+    """The kinematic analysis of ``model`` up to the cones of order ``options.order`` (the
+    domain function that compute records and judge replays)."""
     if model_kind(model) == "constraints":
         from pipeline.kinematics.cspace import cspace_analysis
 
@@ -76,6 +80,8 @@ LINKAGE = Analysis(
          "equations h(q) = 0 at a point: cones K^1, K^2, ..., delta_diff, delta_loc, "
          "shakiness, rank strata",
     kinds=("linkage", "constraints"),
-    options=LinkageOptions, prepare=prepare_linkage, compute=compute_linkage,
-    judge=already_judged, text=linkage_text, schema=LINKAGE_SCHEMA,
+    options=LinkageOptions, prepare=prepare_linkage,
+    compute=replayed_compute(analyse_linkage, ("seconds", "strata_seconds")),
+    judge=replayed_judge(analyse_linkage, LinkageOptions), text=linkage_text,
+    schema=LINKAGE_SCHEMA,
     file_help="linkage definition file or constraint-equation file (TOML)")

@@ -19,6 +19,7 @@ from pipeline.backends.runner import (
     run_script,
     scripts_dir,
 )
+from pipeline.backends.transcript import taped
 from pipeline.systems.polysystem import PolySystem
 
 NAME = "Singular"
@@ -324,6 +325,7 @@ def kinematic_cones_script(n: int, screws: list[list[str]], cycles: list[list[tu
     return "".join(lines)
 
 
+@taped("singular.kinematic_cones")
 @reads_cas_output(NAME)
 def kinematic_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
                     field: Field, max_order: int,
@@ -404,6 +406,7 @@ def reduced_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
     return "".join(lines)
 
 
+@taped("singular.reduced_cones")
 @reads_cas_output(NAME)
 def reduced_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
                   field: Field, max_order: int, jac: ConstantJacobian,
@@ -435,6 +438,7 @@ def parse_cones(out: CasOutput) -> list[ConeData]:
     return cones
 
 
+@taped("singular.intersection_dimensions")
 @reads_cas_output(NAME)
 def intersection_dimensions(n: int, field: Field,
                             components: list[tuple[list[str], bool]], forms: list[str],

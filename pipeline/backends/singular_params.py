@@ -32,6 +32,7 @@ from pipeline.backends.singular import (
     run,
     singular_version,
 )
+from pipeline.backends.transcript import taped
 
 
 def parametric_cone_script(n: int, m: int, screws: list[list[str]],
@@ -57,6 +58,7 @@ def parametric_cone_script(n: int, m: int, screws: list[list[str]],
     return "".join(lines)
 
 
+@taped("singular_params.parametric_cones")
 @reads_cas_output(NAME)
 def parametric_cones(n: int, m: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
                      field: Field, max_order: int,

@@ -33,6 +33,7 @@ from pipeline.backends.singular import (
     run,
     singular_version,
 )
+from pipeline.backends.transcript import taped
 
 
 def stratum_cones_script(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
@@ -48,6 +49,7 @@ def stratum_cones_script(n: int, screws: list[list[str]], cycles: list[list[tupl
     return "".join(lines)
 
 
+@taped("singular_strata.stratum_cones")
 @reads_cas_output(NAME)
 def stratum_cones(n: int, screws: list[list[str]], cycles: list[list[tuple[int, int]]],
                   rows: list[list[int]], field: Field,
@@ -86,6 +88,7 @@ def cspace_cones_script(n: int, equations: list[str], point: list[str], field: F
     return "".join(lines)
 
 
+@taped("singular_strata.cspace_cones")
 @reads_cas_output(NAME)
 def cspace_cones(n: int, equations: list[str], point: list[str], field: Field, max_order: int,
                  s: int | None, timeout: float) -> tuple[list[ConeData], float, str]:
@@ -109,6 +112,7 @@ def local_dimensions_script(n: int, equations: list[str], point: list[str], fiel
         '{ print("@@localdim " + string(sizes[i]) + " " + string(dim(std(hl + minor(Jl, sizes[i]))))); }\n'])
 
 
+@taped("singular_strata.local_dimensions")
 @reads_cas_output(NAME)
 def local_dimensions(n: int, equations: list[str], point: list[str], field: Field,
                      sizes: list[int], timeout: float) -> tuple[dict[str, int], float]:
@@ -137,6 +141,7 @@ def real_tangent_cone_script(n: int, equations: list[str], point: list[str],
         'print("@@realtc " + string(dim(std(realrad(TR)))));\n'])
 
 
+@taped("singular_strata.real_tangent_cone_dimension")
 @reads_cas_output(NAME)
 def real_tangent_cone_dimension(n: int, equations: list[str], point: list[str],
                                 field: Field,

@@ -3,7 +3,7 @@ directly by its equations, and a point of it (``docs/background.md``, "Constrain
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
@@ -34,6 +34,9 @@ class ConstraintSpace:
     expect: CspaceExpectation | None
     source: str = ""
     description: str = ""
+    #: the definition-file data it was read from (plain JSON types), kept so that an
+    #: analysis's raw output can name the model (:mod:`pipeline.analyses.replayed`)
+    definition: dict | None = field(default=None, compare=False, repr=False)
 
     @property
     def n(self) -> int:

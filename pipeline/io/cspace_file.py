@@ -34,6 +34,7 @@ from pipeline.io.values import (
     coordinate_tree,
     field_value,
     is_name,
+    plain_data,
     polynomial_tree,
     read_toml,
 )
@@ -108,7 +109,7 @@ def cspace_from_dict(data: dict[str, Any], file: str = "<input>") -> ConstraintS
 
     return ConstraintSpace(file, name, tuple(variables), tuple(equations), point, fld,
                            _expectation(file, data.get("expect")), data.get("source", ""),
-                           data.get("description", ""))
+                           data.get("description", ""), plain_data(data))
 
 
 def _expectation(file: str, raw: Any) -> CspaceExpectation | None:

@@ -29,6 +29,7 @@ from pipeline.io.values import (
     field_value,
     is_name,
     parameter_names,
+    plain_data,
     polynomial_tree,
     read_toml,
 )
@@ -109,7 +110,7 @@ def linkage_from_dict(data: dict[str, Any], file: str = "<input>") -> Linkage:
     inputs, output, ground = _kinematics(file, data.get("kinematics"), names, betweens)
     return Linkage(file, name, tuple(names), tuple(screws), tuple(betweens), fld, values, expect,
                    data.get("source", ""), data.get("description", ""), inputs, output, ground,
-                   params)
+                   params, plain_data(data))
 
 
 def _check_connected(file: str, betweens: list[tuple[str, str]]) -> None:

@@ -154,6 +154,24 @@ def read_toml(path: str | Path) -> dict[str, Any]:
         raise _fail(file, "", "arrays or tables nested too deeply") from None
 
 
+def plain_data(data: dict[str, Any]) -> dict[str, Any] | None:
+    """A copy of definition-file data in plain JSON types (what a raw output may hold), or
+    None if it has a value JSON cannot hold (a TOML date, say) or a float that JSON would not
+    give back as it is (NaN or an infinity: the readers refuse those anyway).
+
+    >>> plain_data({"points": {"A": [0, "1/2"]}})
+    {'points': {'A': [0, '1/2']}}
+    >>> plain_data({"when": __import__("datetime").date(2026, 1, 1)}) is None
+    True
+    """
+    import json
+
+    try:
+        return json.loads(json.dumps(data, allow_nan=False))
+    except (TypeError, ValueError):
+        return None
+
+
 def check_header(file: str, data: dict[str, Any], allowed: set[str]) -> str:
     """Unknown top-level keys, ``name`` (returned), ``source`` and ``description``."""
     unknown = sorted(set(data) - allowed)

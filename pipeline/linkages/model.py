@@ -3,7 +3,7 @@ the topology (which bodies each joint joins); ``docs/background.md``, "Linkages"
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 from pipeline.algebra.expr import Node
 from pipeline.algebra.field import Field
@@ -54,6 +54,9 @@ class Linkage:
     output: str | None = None        # the output body
     ground: str | None = None        # the fixed body (default: the first body of joint 1)
     parameters: tuple[str, ...] = ()  # symbolic parameters (variables 1..m of the field elements)
+    #: the definition-file data it was read from (plain JSON types), kept so that an
+    #: analysis's raw output can name the model (:mod:`pipeline.analyses.replayed`)
+    definition: dict | None = field(default=None, compare=False, repr=False)
 
     @property
     def n(self) -> int:

@@ -103,21 +103,31 @@ def _value(res: LinkageResult, key: str) -> tuple[Any, str]:
     return (None if v is None else v.reason or None), ""
 
 
+def regression_order(model: Any) -> int:
+    """The highest cone the main job computes for ``model``: the default, or with symbolic
+    parameters the highest published cone (each order over Q(p) is one more Singular run)."""
+    if isinstance(model, ConstraintSpace) or not model.parameters:
+        return DEFAULT_MAX_ORDER
+    return max((c.order for c in model.expect.cones), default=DEFAULT_MAX_ORDER)
+
+
 def check_kinematic_file(path: Path, timeout: float = 300.0) -> KinematicRow:
     """Analyse one file and compare every published value (module docstring)."""
     try:
-        data = read_toml(path)
-        model = model_from_dict(data, str(path))
-        if isinstance(model, ConstraintSpace):
-            cones, flags = [], ("c_space_singularity", "kinematic_singularity")
-            order = DEFAULT_MAX_ORDER
-        else:
-            cones, flags = model.expect.cones, SINGULARITY_FLAGS
-            order = max((c.order for c in cones), default=DEFAULT_MAX_ORDER) \
-                if model.parameters else DEFAULT_MAX_ORDER
-        res = kinematic_analysis(model, order, timeout)
+        model = model_from_dict(read_toml(path), str(path))
+        res = kinematic_analysis(model, regression_order(model), timeout)
     except DefinitionError as e:
         return KinematicRow(str(path), path.stem, "", None, error=str(e))
+    return kinematic_row(path, model, res)
+
+
+def kinematic_row(path: Path, model: Any, res: LinkageResult) -> KinematicRow:
+    """Every published value of ``model`` against the analysis ``res`` (module docstring);
+    the published cones are compared as sets of components over C by Singular."""
+    if isinstance(model, ConstraintSpace):
+        cones, flags = [], ("c_space_singularity", "kinematic_singularity")
+    else:
+        cones, flags = model.expect.cones, SINGULARITY_FLAGS
     exp = model.expect
     row = KinematicRow(str(path), model.name, exp.source, res)
     acceptable = res.status == "ok" or (getattr(model, "parameters", ()) and

@@ -1,5 +1,5 @@
-"""The recordings of tests/recordings/order/ and hierarchy/ are still what today's back-ends
-compute (slow: every reference file with the recorded options; ``./dev test-slow``).
+"""The recordings of tests/recordings/order/, hierarchy/ and linkage/ are still what today's
+back-ends compute (slow: every reference file with the recorded options; ``./dev test-slow``).
 
 A method that answered in the recording must give the same answer today; one that did not
 (a time-out, say) is not compared, since whether it finishes depends on the machine's load.
@@ -62,3 +62,25 @@ def test_the_hierarchy_recording_is_what_the_backends_compute_today(path):
                     if m["status"] == "ok"}
         today = {m["method"]: m["multiplicity"] for m in new["engine"]["methods"]}
         assert all(today[m] == k for m, k in answered.items()), (new["index"], today)
+
+
+LINKAGE_RECORDINGS = sorted((REPO / "tests" / "recordings" / "linkage").glob("*.json"))
+
+
+@pytest.mark.parametrize("path", LINKAGE_RECORDINGS, ids=lambda p: p.stem)
+def test_the_linkage_transcript_is_what_singular_answers_today(path):
+    # the same calls in the same order, and the result judged from today's transcript equal
+    # to the one judged from the recording (seconds and the version line aside)
+    from pipeline.analyses.linkage import LINKAGE, LinkageOptions
+
+    rec = json.loads(path.read_text())
+    options = LinkageOptions(**rec["raw"]["options"])
+    raw = LINKAGE.compute(LINKAGE.prepare(load(REPO / rec["file"]), options), options)
+    assert [c["call"] for c in raw["calls"]] == [c["call"] for c in rec["raw"]["calls"]]
+    raw["file"] = rec["raw"]["file"]
+
+    def judged(r):
+        obj = LINKAGE.judge(r).to_json()
+        return {k: v for k, v in obj.items() if k not in ("seconds", "strata_seconds",
+                                                           "backend")}
+    assert judged(raw) == judged(rec["raw"])

@@ -1,6 +1,7 @@
-"""Linkages (seed 000): the cones K^k, delta_diff, delta_loc and shakiness of the data files
-against the published values, the reduced computation against the direct one (the
-definition), the mobility count, and bad input."""
+"""Linkages (seed 000): the reduced computation of the cones against the direct one (the
+definition), the mobility count, singularities of hand-made linkages, symbolic parameters,
+and bad input.  The published values of the data files: tests/analyses/test_linkage_judge.py
+(recorded) and the slow set (live)."""
 
 from __future__ import annotations
 
@@ -11,34 +12,15 @@ import pytest
 from pipeline.io.linkage_file import load_linkage
 from pipeline.kinematics.cones import linkage_analysis
 from pipeline.linkages.screws import bracket, lie_closure_dimension, mobility_counts
-from pipeline.reports.published_cones import same_component_sets
 from tests.conftest import REPO, needs_singular
 
 LINKAGES = REPO / "data" / "linkages"
 FILES = sorted(p.name for p in LINKAGES.glob("*.toml"))
 
 
-@needs_singular
-@pytest.mark.parametrize("name", FILES)
-def test_linkage_matches_published(name):
-    lk = load_linkage(LINKAGES / name)
-    exp = lk.expect
-    # with symbolic parameters only the published orders (K^3 of the 7R takes 50 s)
-    order = max(c.order for c in exp.cones) if lk.parameters else 4
-    res = linkage_analysis(lk, max_order=order, timeout=120)
-    assert res.status == "ok" or (lk.parameters and res.status == "not-stabilised"), res.message
-    if exp.delta_diff is not None:
-        assert res.delta_diff == exp.delta_diff
-    if exp.delta_loc is not None:
-        assert res.delta_loc == exp.delta_loc
-    if exp.shaky_order is not None:
-        assert res.shaky_order == exp.shaky_order
-    by_order = {c.order: c for c in res.cones}
-    for pub in exp.cones:
-        # the computation stops after the first cone {0}: every higher cone is {0} too
-        cone = by_order.get(pub.order, res.cones[-1])
-        assert pub.order in by_order or cone.real_dimension == 0
-        assert same_component_sets(lk, pub.components, cone.components), (pub.order, cone)
+# The published values of every reference file are checked on the recorded transcripts
+# (tests/analyses/test_linkage_judge.py, in milliseconds) and live in the slow set
+# (tests/analyses/test_recordings_live.py) and the main job.
 
 
 NUMERIC_FILES = [f for f in FILES if not load_linkage(LINKAGES / f).parameters]
@@ -423,20 +405,6 @@ def test_parameter_names_never_reach_the_cas(tmp_path):
     f.write_text(body)
     row = check_kinematic_file(f)
     assert row.status == "ok", [c.to_json() for c in row.checks]
-
-
-@needs_singular
-def test_reference_files_stay_decided():
-    # what the tool decides on the published examples must not silently become "not decided"
-    from pipeline.reports.kinematic_regression import (
-        check_kinematic_file,
-        kinematic_reference_files,
-    )
-    status = {p.name: check_kinematic_file(p, 300).status
-              for p in kinematic_reference_files(REPO / "data")}
-    assert status == {"double_watt.toml": "ok", "geometry_vs_kinematics.toml": "ok",
-                      "kong_pfurner_7r.toml": "ok", "planar_4bar.toml": "ok",
-                      "planar_5bar.toml": "ok", "spherical_4bar_pathological.toml": "ok"}
 
 
 @needs_singular
