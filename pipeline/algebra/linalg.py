@@ -135,7 +135,9 @@ def rational_rank_kernel(rows: Sequence[Sequence[Fraction]], ncols: int
 
     if not rows:
         return 0, [[Fraction(int(i == j)) for i in range(ncols)] for j in range(ncols)]
-    m = flint.fmpz_mat([_integer_row(dict(enumerate(row)), ncols) for row in rows])
+    # only the nonzero entries are scaled (a rigidity matrix row has 2d of them)
+    m = flint.fmpz_mat([_integer_row({j: v for j, v in enumerate(row) if v}, ncols)
+                        for row in rows])
     null, nullity = m.nullspace()
     kernel = []
     for j in range(nullity):
