@@ -55,7 +55,6 @@ if TYPE_CHECKING:  # the other domains' classes are imported where they are need
     from pipeline.rigidity.analysis import InfinitesimalResult
     from pipeline.rigidity.classical import ClassicalResult
     from pipeline.rigidity.compare import Comparison
-    from pipeline.rigidity.matrix import RigidityMatrix
     from pipeline.shakiness.bar_joint import BarJointResult
     from pipeline.shakiness.framework_levels import ShakinessResult
     from pipeline.shakiness.hierarchy import HierarchyResult
@@ -174,16 +173,15 @@ def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str
     return judge_order(compute_order(case, options))
 
 
-def infinitesimal_rigidity(model_or_path: Framework | str | Path, timeout: float = 60.0,
-                           matrix: "RigidityMatrix | None" = None) -> "InfinitesimalResult":
+def infinitesimal_rigidity(model_or_path: Framework | str | Path, timeout: float = 60.0
+                           ) -> "InfinitesimalResult":
     """First- and second-order rigidity of a framework at X: the rank of the rigidity
     matrix, a basis of the nontrivial infinitesimal flexes and of the self-stresses,
     infinitesimal rigidity, prestress stability and second-order rigidity (each verdict with
     the criterion that decided it, or ``None`` with the reason), and the generic rigidity of
     the graph (``docs/background.md``, "Infinitesimal and second-order rigidity").  Exact over
     the field of the coordinates; within a stated tolerance for approximate coordinates.
-    ``timeout`` bounds the one CAS call of the general second-order case; ``matrix``: the
-    framework's rigidity matrix if it was already built.
+    ``timeout`` bounds the one CAS call of the general second-order case.
 
     >>> from pipeline import framework, infinitesimal_rigidity
     >>> square = framework([(0, 1), (1, 2), (2, 3), (3, 0)],
@@ -193,17 +191,14 @@ def infinitesimal_rigidity(model_or_path: Framework | str | Path, timeout: float
     (4, 1, 0, False)
     """
     from pipeline.analyses.infinitesimal import INFINITESIMAL, InfinitesimalOptions
+    from pipeline.analyses.protocol import run
 
-    model = model_of(model_or_path)
-    INFINITESIMAL.accepts(model)
-    options = InfinitesimalOptions(timeout=timeout)
-    prepared = (model, matrix) if matrix is not None else INFINITESIMAL.prepare(model, options)
-    return INFINITESIMAL.compute(prepared, options)
+    return run(INFINITESIMAL, model_of(model_or_path), InfinitesimalOptions(timeout=timeout))
 
 
 def framework_shakiness(model_or_path: Framework | str | Path, levels: int = 3,
-                        timeout: float = 120.0, check: bool = True, all_levels: bool = False,
-                        system: PolySystem | None = None) -> "ShakinessResult":
+                        timeout: float = 120.0, check: bool = True, all_levels: bool = False
+                        ) -> "ShakinessResult":
     """The shakiness variety V_1 of a framework whose free coordinates are symbolic (the
     zero set of the r x r minors of its rigidity matrix, r the generic rank), the levels
     V_2 ⊃ V_3 ⊃ ... of seed 001 (a nontrivial flex tangent to the level before), at most
@@ -222,13 +217,11 @@ def framework_shakiness(model_or_path: Framework | str | Path, levels: int = 3,
     """
     from pipeline.analyses.shakiness import SHAKINESS, ShakinessOptions
 
+    from pipeline.analyses.protocol import run
+
     options = ShakinessOptions(levels=levels, timeout=timeout, check_multiplicity=check,
                                all_levels=all_levels)
-    model = model_of(model_or_path)
-    SHAKINESS.accepts(model)
-    prepared = (SHAKINESS.prepare(model, options) if system is None
-                else (shakiness_model(model), system))
-    return SHAKINESS.compute(prepared, options)
+    return run(SHAKINESS, model_of(model_or_path), options)
 
 
 def classical_flexes(model_or_path: Model | str | Path, max_order: int = 8, max_k: int = 3,
@@ -274,10 +267,9 @@ def compare_definitions(model_or_path: Model | str | Path, max_order: int = 8, m
         return COMPARE.compute((model, system), options)
     # a list of methods that is no --method choice: the three analyses one by one
     from pipeline.rigidity.compare import Comparison
-    from pipeline.rigidity.matrix import rigidity_matrix
 
-    infinitesimal = infinitesimal_rigidity(model, timeout, rigidity_matrix(model, system)) \
-        if isinstance(model, Framework) else None
+    infinitesimal = infinitesimal_rigidity(model, timeout) if isinstance(model, Framework) \
+        else None
     classical = classical_flexes(model, max_order, max_k, timeout, system)
     order = flexion_order(model, names, timeout, system=system)
     return Comparison(model.file, model.name, infinitesimal, classical, order)

@@ -5,9 +5,12 @@ second-order rigidity with their certificates, and the generic rigidity of the g
 
 - prepare: the framework's rigidity matrix R(X), built once;
 - compute: :func:`pipeline.rigidity.analysis.infinitesimal_analysis` (exact linear algebra,
-  one CAS call in the general second-order case), which decides as it computes: it returns
-  the typed :class:`~pipeline.rigidity.analysis.InfinitesimalResult` and judge is
-  :func:`~pipeline.analyses.protocol.already_judged`;
+  one CAS call in the general second-order case) with the kernels of R(X) and the CAS's
+  answer recorded (:mod:`pipeline.analyses.replayed`); the raw output is the file's
+  definition data and that transcript;
+- judge: the same function run again on the transcript (R(X) rebuilt, the kernels and the
+  CAS's answer read from it): an
+  :class:`~pipeline.rigidity.analysis.InfinitesimalResult`;
 - outcome: ``ok`` when second-order rigidity is decided, else ``undecided``.
 
 >>> from pipeline.analyses.models import load
@@ -23,7 +26,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from pipeline.analyses.protocol import Analysis, Options, already_judged, option
+from pipeline.analyses.protocol import Analysis, Options, option
+from pipeline.analyses.replayed import replayed_compute, replayed_judge
 from pipeline.frameworks.model import Framework
 from pipeline.rigidity.analysis import INFINITESIMAL_SCHEMA, InfinitesimalResult
 from pipeline.texts.infinitesimal_text import infinitesimal_text
@@ -59,5 +63,7 @@ INFINITESIMAL = Analysis(
          "prestress stability, second-order rigidity, and the generic rigidity of the graph",
     kinds=("framework",),
     options=InfinitesimalOptions, prepare=prepare_infinitesimal,
-    compute=compute_infinitesimal, judge=already_judged, text=infinitesimal_text,
+    compute=replayed_compute(compute_infinitesimal, ("seconds",), model_in=lambda p: p[0]),
+    judge=replayed_judge(compute_infinitesimal, InfinitesimalOptions, prepare_infinitesimal),
+    text=infinitesimal_text,
     schema=INFINITESIMAL_SCHEMA, file_help="framework definition file (TOML)")

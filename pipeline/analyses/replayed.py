@@ -39,15 +39,19 @@ from pipeline.backends.transcript import recording, replaying
 RAW_VERSION = 1
 
 
-def replayed_compute(domain: Callable[[Any, Any], Any], timing_fields: tuple[str, ...]
+def replayed_compute(domain: Callable[[Any, Any], Any], timing_fields: tuple[str, ...] = (),
+                     model_in: Callable[[Any], Any] = lambda prepared: prepared
                      ) -> Callable[[Any, Any], dict[str, Any]]:
-    """The ``compute`` of an analysis run by ``domain(model, options)`` (module docstring):
-    the domain function with its back-end calls recorded."""
-    def compute(model: Any, options: Options) -> dict[str, Any]:
+    """The ``compute`` of an analysis run by ``domain(prepared, options)`` (module
+    docstring): the domain function with its back-end calls recorded; ``model_in(prepared)``
+    is the model (``prepared`` itself by default); ``timing_fields`` the result's seconds
+    measured by the domain function itself."""
+    def compute(prepared: Any, options: Options) -> dict[str, Any]:
+        model = model_in(prepared)
         definition = definition_of(model)
         started = time.perf_counter()
         with recording() as calls:
-            result = domain(model, options)
+            result = domain(prepared, options)
         timings = {f: getattr(result, f) for f in timing_fields}
         timings.setdefault("seconds", time.perf_counter() - started)
         return plain({"raw_version": RAW_VERSION, "file": model.file, "definition": definition,
@@ -56,11 +60,12 @@ def replayed_compute(domain: Callable[[Any, Any], Any], timing_fields: tuple[str
     return compute
 
 
-def replayed_judge(domain: Callable[[Any, Any], Any], options_class: type[Options]
+def replayed_judge(domain: Callable[[Any, Any], Any], options_class: type[Options],
+                   prepare: Callable[[Any, Any], Any] = lambda model, options: model
                    ) -> Callable[[dict[str, Any]], Any]:
     """The ``judge`` that runs ``domain`` again on a raw output of :func:`replayed_compute`:
-    the model read from its definition data, the back-end answers from its transcript, the
-    seconds from its timings."""
+    the model read from its definition data and prepared by ``prepare`` (the analysis's
+    own), the back-end answers from its transcript, the seconds from its timings."""
     def judge(raw: dict[str, Any]) -> Any:
         from pipeline.analyses.models import from_dict
 
@@ -69,8 +74,9 @@ def replayed_judge(domain: Callable[[Any, Any], Any], options_class: type[Option
                              f"{RAW_VERSION}, got {raw.get('raw_version')!r}")
         model = from_dict(raw["definition"], raw["file"])
         options = options_class(**raw["options"])
+        prepared = prepare(model, options)
         with replaying(raw["calls"]):
-            result = domain(model, options)
+            result = domain(prepared, options)
         for name, value in raw["timings"].items():
             if hasattr(result, name):
                 setattr(result, name, value)

@@ -6,9 +6,11 @@ multiplicity seed 001's theorem predicts, and the engine's ``local`` multiplicit
 
 - prepare: the framework (exact coordinates) and its system, built once;
 - compute: :func:`pipeline.shakiness.framework_levels.framework_shakiness`, which decides as
-  it computes (the levels stop where X is decided), so it returns the typed
-  :class:`~pipeline.shakiness.framework_levels.ShakinessResult` and judge is
-  :func:`~pipeline.analyses.protocol.already_judged`;
+  it computes (the levels stop where X is decided), with Singular's levels and the ``local``
+  check recorded (:mod:`pipeline.analyses.replayed`): the raw output is the file's
+  definition data and that transcript;
+- judge: the same function run again on the transcript: a
+  :class:`~pipeline.shakiness.framework_levels.ShakinessResult`;
 - outcome: ``disagree`` when the engine's multiplicity differs from the prediction, ``ok``
   when the levels were computed as asked, ``failed`` for a back-end failure, else
   ``undecided``.
@@ -26,7 +28,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from pipeline.analyses.models import checked_levels, polynomial_system
-from pipeline.analyses.protocol import Analysis, Options, already_judged, option
+from pipeline.analyses.protocol import Analysis, Options, option
+from pipeline.analyses.replayed import replayed_compute, replayed_judge
 from pipeline.errors import DefinitionError
 from pipeline.frameworks.model import Framework
 from pipeline.shakiness.framework_levels import SCHEMA, ShakinessResult
@@ -84,6 +87,8 @@ SHAKINESS = Analysis(
          "V2, V3, ... of seed 001, where X lies on them, and what that predicts for its "
          "multiplicity",
     kinds=("framework",),
-    options=ShakinessOptions, prepare=prepare_shakiness, compute=compute_shakiness,
-    judge=already_judged, text=shakiness_text, schema=SCHEMA,
+    options=ShakinessOptions, prepare=prepare_shakiness,
+    compute=replayed_compute(compute_shakiness, model_in=lambda p: p[0]),
+    judge=replayed_judge(compute_shakiness, ShakinessOptions, prepare_shakiness),
+    text=shakiness_text, schema=SCHEMA,
     file_help="framework definition file (TOML)")

@@ -10,6 +10,7 @@ from pipeline.algebra.poly import Poly
 from pipeline.algebra.ring import PolyRing
 from pipeline.backends.runner import reads_cas_output
 from pipeline.backends.singular import NAME, ideal_text, library_line, ring_lines, run
+from pipeline.backends.transcript import taped
 
 
 def forms_text(forms: list[list[list[Poly]]], k: int) -> list[str]:
@@ -26,6 +27,7 @@ def forms_text(forms: list[list[list[Poly]]], k: int) -> list[str]:
     return out
 
 
+@taped("singular_forms.common_zeros")
 @reads_cas_output(NAME)
 def common_zeros(forms: list[list[list[Poly]]], k: int, field: Field,
                  timeout: float) -> tuple[int, list[str]]:
@@ -49,6 +51,7 @@ def common_zeros(forms: list[list[list[Poly]]], k: int, field: Field,
     return int(out.one("dimension")), lines
 
 
+@taped("singular_forms.real_jet_flexible")
 @reads_cas_output(NAME)
 def real_jet_flexible(ring: PolyRing, conditions: list[Poly], d: int, timeout: float) -> bool:
     """Does ``conditions = 0`` have a real zero with one of the first ``d`` variables nonzero

@@ -32,6 +32,7 @@ from pipeline.backends.singular import (
     run,
     singular_version,
 )
+from pipeline.backends.transcript import taped
 from pipeline.systems.polysystem import PolySystem
 
 
@@ -106,6 +107,7 @@ def parse_levels(out: CasOutput) -> LevelsData:
                       singular_version(out))
 
 
+@taped("singular_shakiness.shakiness_levels_data")
 @reads_cas_output(NAME)
 def shakiness_levels_data(system: PolySystem, rank: int, point_rank: int, max_level: int,
                           check_above: bool, all_levels: bool, timeout: float) -> LevelsData:

@@ -3,7 +3,9 @@ the analysis can be run again on the transcript alone, without the CAS.
 
 An analysis whose Python side decides as it computes (the cones of each order decide whether
 the next order or a rank stratum is computed: ``flexion linkage``) cannot hand ``judge`` a
-fixed set of CAS outputs.  Instead, its back-end entry points are marked :func:`taped`.
+fixed set of CAS outputs.  Instead, its back-end entry points are marked :func:`taped`, and
+so are the exact computations too costly to repeat when judging (the kernels of a large
+rigidity matrix, the flexion-order methods run as a check).
 Inside :func:`recording`, each call of a taped function runs as usual and its answer (the
 returned value, or the :class:`~pipeline.backends.runner.CasError` it raised) is appended to
 the transcript, encoded as plain JSON (:func:`encode`).  Inside :func:`replaying`, the same
@@ -38,6 +40,7 @@ from contextlib import contextmanager
 from fractions import Fraction
 from typing import Any, Callable, Iterator
 
+from pipeline.algebra.poly import Poly
 from pipeline.backends import runner
 
 
@@ -140,8 +143,8 @@ def error_from_json(data: dict[str, str]) -> runner.CasError:
 def encode(value: Any) -> Any:
     """``value`` as plain JSON data that :func:`decode` turns back into an equal value:
     numbers, strings, booleans and None as they are; lists as lists; tuples, dicts,
-    fractions and the dataclasses of this package tagged (``{"tuple": [...]}``,
-    ``{"dict": [[key, value], ...]}``, ``{"fraction": "p/q"}``,
+    fractions, polynomials and the dataclasses of this package tagged (``{"tuple": [...]}``,
+    ``{"dict": [[key, value], ...]}``, ``{"fraction": "p/q"}``, ``{"poly": [nvars, terms]}``,
     ``{"dataclass": "module:Name", "fields": {...}}``), so that every dict in the result is a
     tag.
 
@@ -160,6 +163,8 @@ def encode(value: Any) -> Any:
         return {"tuple": [encode(v) for v in value]}
     if isinstance(value, dict):
         return {"dict": [[encode(k), encode(v)] for k, v in value.items()]}
+    if isinstance(value, Poly):
+        return {"poly": [value.nvars, encode(value.monomials)]}
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         cls = type(value)
         if not cls.__module__.startswith("pipeline."):
@@ -182,6 +187,9 @@ def decode(data: Any) -> Any:
         return {decode(k): decode(v) for k, v in data["dict"]}
     if "fraction" in data:
         return Fraction(data["fraction"])
+    if "poly" in data:
+        nvars, monomials = data["poly"]
+        return Poly.from_monomials(nvars, decode(monomials))
     if "dataclass" in data:
         module, _, name = data["dataclass"].partition(":")
         if not module.startswith("pipeline."):

@@ -3,7 +3,8 @@ directly by its equations, and a point of it (``docs/background.md``, "Constrain
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 
 from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
@@ -36,7 +37,7 @@ class ConstraintSpace:
     description: str = ""
     #: the definition-file data it was read from (plain JSON types), kept so that an
     #: analysis's raw output can name the model (:mod:`pipeline.analyses.replayed`)
-    definition: dict | None = field(default=None, compare=False, repr=False)
+    definition: dict | None = dataclass_field(default=None, compare=False, repr=False)
 
     @property
     def n(self) -> int:

@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 from fractions import Fraction
 
 from pipeline.algebra.expr import Node
@@ -65,6 +66,9 @@ class Framework:
     accuracy: Fraction | None = None
     expect_rigidity: RigidityExpectation | None = None
     expect_classical: ClassicalExpectation | None = None
+    #: the definition-file data it was read from (plain JSON types), kept so that an
+    #: analysis's raw output can name the model (:mod:`pipeline.analyses.replayed`)
+    definition: dict | None = dataclass_field(default=None, compare=False, repr=False)
 
     @property
     def free_points(self) -> list[str]:

@@ -33,6 +33,7 @@ from pipeline.io.values import (
     coordinate_tree,
     field_value,
     is_name,
+    plain_data,
     polynomial_tree,
     read_toml,
 )
@@ -78,7 +79,7 @@ def framework_from_dict(data: dict[str, Any], file: str = "<input>") -> Framewor
     expect_classical = read_classical_expectation(file, data.get("expect_classical"))
     return Framework(file, name, dim, points, fld, derived, bars, tuple(equations),
                      values, pinned, expect, data.get("source", ""), data.get("description", ""),
-                     accuracy, expect_rigidity, expect_classical)
+                     accuracy, expect_rigidity, expect_classical, plain_data(data))
 
 
 def _point_trees(file: str, pts: Any, dim: int, approximate: bool) -> dict[str, list[Node]]:

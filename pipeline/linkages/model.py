@@ -3,7 +3,8 @@ the topology (which bodies each joint joins); ``docs/background.md``, "Linkages"
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 
 from pipeline.algebra.expr import Node
 from pipeline.algebra.field import Field
@@ -56,7 +57,7 @@ class Linkage:
     parameters: tuple[str, ...] = ()  # symbolic parameters (variables 1..m of the field elements)
     #: the definition-file data it was read from (plain JSON types), kept so that an
     #: analysis's raw output can name the model (:mod:`pipeline.analyses.replayed`)
-    definition: dict | None = field(default=None, compare=False, repr=False)
+    definition: dict | None = dataclass_field(default=None, compare=False, repr=False)
 
     @property
     def n(self) -> int:

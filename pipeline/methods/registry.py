@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from typing import Sequence
 
+from pipeline.backends.transcript import taped
 from pipeline.methods.results import FlexionResult, MethodResult
 from pipeline.systems.polysystem import PolySystem
 
@@ -67,6 +68,7 @@ def methods_named(methods: str | Sequence[str]) -> tuple[str, ...]:
     return names
 
 
+@taped("methods.flexion_order_of_system")
 def flexion_order_of_system(file: str, name: str, system: PolySystem,
                             methods: tuple[str, ...] = METHODS,
                             timeout: float = 120.0, kind: str = "framework") -> FlexionResult:

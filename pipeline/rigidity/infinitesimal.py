@@ -20,6 +20,7 @@ from dataclasses import dataclass
 
 from pipeline.algebra.linalg import rank_kernel, rational_rank_kernel
 from pipeline.algebra.poly import Poly
+from pipeline.backends.transcript import taped
 from pipeline.rigidity.matrix import RigidityMatrix, Vector
 
 
@@ -35,6 +36,7 @@ class FlexesAndStresses:
     stresses: list[Vector]
 
 
+@taped("rigidity.flexes_and_stresses")
 def flexes_and_stresses(matrix: RigidityMatrix) -> FlexesAndStresses:
     """Rank, nontrivial flexes and self-stresses of R(X), exactly (module docstring)."""
     f, n = matrix.field, matrix.ncols
