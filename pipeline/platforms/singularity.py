@@ -1,0 +1,211 @@
+r"""Singular poses of a Stewart–Gough platform: the leg lines, their rank, the platform's
+infinitesimal motion, the singularity surface of a fixed orientation, and architecturally
+singular designs (``docs/background.md``, "Singularities of a Stewart–Gough platform").
+
+At a pose, leg i lies on the line through ``b = B_i`` and ``x = R P_i + t`` with direction
+``d = x - b``.  A twist of the platform (angular velocity ω, velocity v of the point at the
+origin) moves x with velocity ``v + ω × x``, and the leg's squared length changes at the rate
+``2 d·(v + ω × x) = 2 (d·v + (b × d)·ω)`` (since ``x × d = b × d``).  So the pose is singular
+-- the platform moves infinitesimally with all six legs locked -- exactly when the 6 x 6
+matrix of rows ``(b × d, d)`` (the Plücker coordinates of the leg lines, moment and
+direction) has rank below 6; its kernel is the platform's infinitesimal motions (ω, v)
+(Merlet, "Singular configurations of parallel manipulators and Grassmann geometry", IJRR
+8(5), 1989).  The same matrix with ``t`` left symbolic, for the pose's rotation, has a
+determinant in ``t``: its zero set is the singularity surface of that orientation, a cubic
+for a general platform (Mayer St-Onge and Gosselin, "Singularity analysis and representation
+of the general Gough-Stewart platform", IJRR 19(3), 2000).  A design is architecturally
+singular when the determinant vanishes at every pose.
+
+Everything here is exact, over the field of the coordinates.
+
+>>> from pipeline.io.platform_file import platform_from_dict
+>>> sg = platform_from_dict({"name": "octahedral", "base": [[0, 0, 0], [0, 0, 0], [4, 0, 0],
+...     [4, 0, 0], [0, 4, 0], [0, 4, 0]], "platform": [[0, 0, 0], [1, 0, 0], [1, 0, 0],
+...     [0, 1, 0], [0, 1, 0], [0, 0, 0]], "quaternion": [1, 0, 0, 0],
+...     "translation": [1, 1, 2]})
+>>> line_rank(sg), study_jacobian_rank(sg)
+(6, 8)
+"""
+
+from __future__ import annotations
+
+import itertools
+import time
+from fractions import Fraction
+from typing import Sequence
+
+from pipeline.algebra.linalg import echelon
+from pipeline.algebra.poly import Poly
+from pipeline.algebra.ring import PolyRing
+from pipeline.platforms.model import LEGS, StewartGough
+from pipeline.platforms.study import conjugate, norm2, pure, quaternion_product
+from pipeline.systems.polysystem import unknown_names
+
+#: the names the singularity surface is printed with (the translation's coordinates)
+TRANSLATION_NAMES = ("tx", "ty", "tz")
+
+
+def cross(a: Sequence, b: Sequence) -> tuple:
+    """``a × b`` of two 3-vectors (ring or field elements)."""
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def rotated(E: Sequence, p: Sequence, field) -> tuple:
+    """``Δ R p = E p Ē`` (not divided by Δ), as a 3-vector; ``E`` field elements or ring
+    elements, ``p`` of the same kind."""
+    zero = p[0] - p[0]
+    q = quaternion_product(quaternion_product(E, pure(p, zero)), conjugate(E))
+    return tuple(field.reduce(x) for x in q[1:])
+
+
+def leg_rows(base: Sequence, moved: Sequence, field) -> list[list]:
+    """The rows ``(b × d, d)``, ``d = x - b``, of the leg lines from the base points ``base``
+    to the moved platform points ``moved`` (module docstring)."""
+    rows = []
+    for b, x in zip(base, moved):
+        d = tuple(field.reduce(xi - bi) for xi, bi in zip(x, b))
+        rows.append([field.reduce(m) for m in cross(b, d)] + list(d))
+    return rows
+
+
+def moved_points(sg: StewartGough) -> list[tuple]:
+    """``R P_i + t`` at the pose (field elements)."""
+    from pipeline.platforms.study import moved_point
+
+    return [moved_point(sg.study, p, sg.field) for p in sg.platform]
+
+
+def line_matrix(sg: StewartGough) -> list[list[Poly]]:
+    """The 6 x 6 matrix of the leg lines at the pose (module docstring)."""
+    return leg_rows(sg.base, moved_points(sg), sg.field)
+
+
+def line_rank(sg: StewartGough) -> int:
+    """The rank of :func:`line_matrix` (6 at a regular pose)."""
+    return echelon(line_matrix(sg), sg.field).rank
+
+
+def infinitesimal_motions(sg: StewartGough) -> list[list[Poly]]:
+    """A basis of the platform's infinitesimal motions with the legs locked: the kernel of
+    :func:`line_matrix`, each vector ``(ω1, ω2, ω3, v1, v2, v3)``; empty at a regular pose."""
+    return echelon(line_matrix(sg), sg.field).kernel
+
+
+def study_jacobian_rank(sg: StewartGough) -> int:
+    """The rank of the 8 x 8 Jacobian of the system of the pose in Study parameters (the six
+    leg forms, the Study quadric, the chart; :mod:`pipeline.platforms.system`): 8 exactly when
+    the pose is a simple solution.  An independent formulation of the same question as
+    :func:`line_rank` (the leg forms, not the leg lines)."""
+    from pipeline.platforms.system import platform_system
+
+    system = platform_system(sg)
+    return echelon(system.ring.jacobian_at(system.equations, system.point), sg.field).rank
+
+
+def determinant(rows: list[list[Poly]], ring: PolyRing) -> Poly:
+    """The determinant of a square matrix of ring elements, by expansion along the rows
+    with the minors of the columns chosen so far shared (2^n products, no division)."""
+    n = len(rows)
+    minors: dict[frozenset, Poly] = {frozenset(): ring.const(1)}
+    for k in range(n):
+        nxt: dict[frozenset, Poly] = {}
+        for cols, minor in minors.items():
+            if minor.is_zero():
+                continue
+            for j in range(n):
+                if j in cols or rows[k][j].is_zero():
+                    continue
+                sign = -1 if sum(1 for c in cols if c > j) % 2 else 1
+                key = cols | {j}
+                term = ring.reduce(minor * rows[k][j] * sign)
+                nxt[key] = nxt[key] + term if key in nxt else term
+        minors = nxt
+    return ring.reduce(minors.get(frozenset(range(n)), ring.zero()))
+
+
+def translation_ring(sg: StewartGough) -> PolyRing:
+    """``field[t1, t2, t3]``, the translation left symbolic (generated names)."""
+    return PolyRing(sg.field, unknown_names(3))
+
+
+def orientation_surface(sg: StewartGough, rotation: Sequence[Poly] | None = None
+                        ) -> tuple[PolyRing, Poly]:
+    """The singularity surface of the orientation ``rotation`` (a quaternion of field
+    elements; default the pose's): the determinant of the leg-line matrix with the translation
+    ``t = (t1, t2, t3)`` symbolic, a polynomial in t over the field (scaled by the positive
+    constant Δ^6)."""
+    field = sg.field
+    E = tuple(rotation if rotation is not None else sg.study[:4])
+    ring = translation_ring(sg)
+    delta = ring.from_field(field.reduce(norm2(E)))
+    t = ring.gens
+    base = [tuple(ring.from_field(c) for c in b) for b in sg.base]
+    # Δ x_i = Δ R p_i + Δ t: the rows scaled by Δ leave the zero set unchanged
+    moved = [tuple(ring.from_field(c) + delta * tk
+                   for c, tk in zip(rotated(E, p, field), t)) for p in sg.platform]
+    scaled = [tuple(delta * c for c in b) for b in base]
+    rows = []
+    for b, bs, x in zip(base, scaled, moved):
+        d = tuple(ring.reduce(xi - bi) for xi, bi in zip(x, bs))
+        rows.append([ring.reduce(m) for m in cross(b, d)] + list(d))
+    return ring, determinant(rows, ring)
+
+
+def surface_text(ring: PolyRing, p: Poly) -> str:
+    """The surface's polynomial with the names tx, ty, tz (and ``a`` for a field generator)."""
+    return ring.reduce(p).format(("a",) + TRANSLATION_NAMES)
+
+
+def degree_in_translation(p: Poly) -> int:
+    """The total degree of ``p`` in the translation (variables 1..3 of the ring; -1 for 0)."""
+    if p.is_zero():
+        return -1
+    return max(sum(e for k, e in mono if k > 0) for mono in p.monomials)
+
+
+class ArchitectureUndecided(TimeoutError):
+    """:func:`architecturally_singular` did not finish before its deadline."""
+
+
+#: degree bound of Δ^6 det in each of e1, e2, e3 (entries of degree <= 2 in each, e0 = 1)
+ROTATION_DEGREE = 12
+
+
+def architecturally_singular(sg: StewartGough, deadline: float | None = None
+                             ) -> tuple[bool, str]:
+    """Is the design singular at every pose?  (answer, how it was decided).
+
+    The determinant of the leg-line matrix, scaled by Δ^6, is a polynomial P(e, t),
+    homogeneous of degree 12 in the rotation quaternion e.  A nonzero value at one pose
+    proves the design is not architecturally singular (the orientations tried first are the
+    pose's and a few fixed ones).  Otherwise P is proven zero by the combinatorial
+    Nullstellensatz (Alon 1999): with e0 = 1, P has degree at most 12 in each of e1, e2, e3,
+    so if the surface polynomial in t vanishes identically at the 13^3 orientations
+    (1, i, j, k), i, j, k = 0..12, then P(1, e1, e2, e3, t) = 0, hence P = 0 (homogeneity).
+    Raises :class:`ArchitectureUndecided` at ``deadline`` (``time.monotonic()``)."""
+    one = Poly.const(1, 1)
+    field = sg.field
+    tries = [tuple(sg.study[:4])] if sg.study is not None else []
+    tries += [tuple(Poly.const(1, Fraction(c)) for c in q)
+              for q in ((1, 0, 0, 0), (3, 1, -2, 5), (2, -7, 1, 3))]
+    for E in tries:
+        ring, p = orientation_surface(sg, E)
+        if not p.is_zero():
+            what = "the pose's orientation" if sg.study is not None and E == tries[0] else \
+                f"the orientation {[str(x.constant_value()) for x in E]}"
+            return False, (f"the singularity surface of {what} is a nonzero polynomial of "
+                           f"degree {degree_in_translation(p)} in t")
+    grid = range(ROTATION_DEGREE + 1)
+    for i, j, k in itertools.product(grid, grid, grid):
+        if deadline is not None and time.monotonic() > deadline:
+            raise ArchitectureUndecided(f"the grid of {len(grid) ** 3} orientations was not "
+                                        "finished within the time limit")
+        E = (one, Poly.const(1, i), Poly.const(1, j), Poly.const(1, k))
+        ring, p = orientation_surface(sg, E)
+        if not p.is_zero():
+            return False, (f"the singularity surface of the orientation (1, {i}, {j}, {k}) is "
+                           f"nonzero (degree {degree_in_translation(p)} in t)")
+    return True, (f"the surface polynomial in t vanishes at all {len(grid) ** 3} orientations "
+                  f"(1, i, j, k), i, j, k = 0..{ROTATION_DEGREE}: the determinant (degree at "
+                  f"most {ROTATION_DEGREE} in each of e1, e2, e3) is zero at every pose "
+                  "(combinatorial Nullstellensatz)")
