@@ -149,12 +149,17 @@ def _add_rpr(sub: Any) -> None:
 
 
 def _add_sg(sub: Any) -> None:
-    """The subcommand ``sg`` (Stewart–Gough platforms) with ``solve``."""
+    """The subcommand ``sg`` (Stewart–Gough platforms): every analysis declared as
+    ``sg NAME`` (:data:`pipeline.analyses.registry.DECLARED`) is ``flexion sg NAME``."""
+    from pipeline.analyses.registry import DECLARED
+
     sg = sub.add_parser("sg", help="Stewart-Gough platforms (six legs, Study parameters)")
     if isinstance(sg, _Skipped):
         return
-    _add_analysis(_Subcommands(sg.add_subparsers(dest="sg_command", required=True), None),
-                  "sg solve")
+    group = _Subcommands(sg.add_subparsers(dest="sg_command", required=True), None)
+    for command in DECLARED:
+        if command.startswith("sg "):
+            _add_analysis(group, command)
 
 
 COMMANDS = ("order", "linkage", "infinitesimal", "shakiness", "draw", "report", "batch",
@@ -325,7 +330,7 @@ def _command(argv: list[str] | None) -> int:
         print(f"flexion: --{e}", file=sys.stderr)
         return 2
     if args.command == "sg":
-        return _run_analysis(declared("sg solve"), args)
+        return _run_analysis(declared(f"sg {args.sg_command}"), args)
     if args.command == "rpr":
         if args.rpr_command == "hierarchy":
             return _run_analysis(declared("rpr hierarchy"), args)

@@ -24,6 +24,7 @@ DECLARED: dict[str, tuple[str, str]] = {
     "compare": ("pipeline.analyses.classical", "COMPARE"),
     "rpr hierarchy": ("pipeline.analyses.hierarchy", "HIERARCHY"),
     "sg solve": ("pipeline.analyses.sg_solve", "SG_SOLVE"),
+    "sg singularity": ("pipeline.analyses.sg_singularity", "SG_SINGULARITY"),
 }
 
 

@@ -31,8 +31,9 @@ from __future__ import annotations
 
 import itertools
 import time
+from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import Sequence
+from typing import Any, Sequence
 
 from pipeline.algebra.linalg import echelon
 from pipeline.algebra.poly import Poly
@@ -40,6 +41,8 @@ from pipeline.algebra.ring import PolyRing
 from pipeline.platforms.model import LEGS, StewartGough
 from pipeline.platforms.study import conjugate, norm2, pure, quaternion_product
 from pipeline.systems.polysystem import unknown_names
+
+SINGULARITY_SCHEMA = "flexion-sg-singularity/1"
 
 #: the names the singularity surface is printed with (the translation's coordinates)
 TRANSLATION_NAMES = ("tx", "ty", "tz")
@@ -209,3 +212,53 @@ def architecturally_singular(sg: StewartGough, deadline: float | None = None
                   f"(1, i, j, k), i, j, k = 0..{ROTATION_DEGREE}: the determinant (degree at "
                   f"most {ROTATION_DEGREE} in each of e1, e2, e3) is zero at every pose "
                   "(combinatorial Nullstellensatz)")
+
+
+@dataclass
+class PoseSingularity:
+    """The answer of ``flexion sg singularity`` for one file (keys in docs/commands.md)."""
+
+    file: str
+    name: str
+    field: str
+    line_rank: int
+    study_rank: int
+    motions: list[list[str]]
+    surface: str
+    surface_degree: int
+    pose_on_surface: bool
+    architecturally_singular: bool | None
+    architecture_reason: str
+    seconds: float
+    evidence: list[str] = field(default_factory=list)
+
+    schema = SINGULARITY_SCHEMA
+
+    @property
+    def singular(self) -> bool:
+        """The pose is singular: the leg lines have rank below 6."""
+        return self.line_rank < 6
+
+    @property
+    def agree(self) -> bool:
+        """The three say the same: the lines have rank below 6 exactly when the Study
+        Jacobian has rank below 8, exactly when the pose's translation is on the surface."""
+        return (self.line_rank < 6) == (self.study_rank < 8) == self.pose_on_surface
+
+    @property
+    def outcome(self) -> str:
+        """``disagree`` when the two ranks and the surface contradict each other, ``undecided`` when the
+        architectural test was not finished, else ``ok``."""
+        if not self.agree:
+            return "disagree"
+        return "undecided" if self.architecturally_singular is None else "ok"
+
+    def to_json(self) -> dict[str, Any]:
+        return {"schema": SINGULARITY_SCHEMA, "outcome": self.outcome, "file": self.file, "name": self.name, "field": self.field,
+                "singular": self.singular, "line_rank": self.line_rank,
+                "study_jacobian_rank": self.study_rank, "agree": self.agree,
+                "infinitesimal_motions": self.motions, "surface": self.surface,
+                "surface_degree": self.surface_degree, "pose_on_surface": self.pose_on_surface,
+                "architecturally_singular": self.architecturally_singular,
+                "architecture_reason": self.architecture_reason,
+                "evidence": self.evidence, "seconds": round(self.seconds, 4)}

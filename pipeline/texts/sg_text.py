@@ -1,8 +1,10 @@
-"""The text report of ``flexion sg solve`` (:class:`~pipeline.platforms.kinematics.DirectKinematics`)."""
+"""The text reports of ``flexion sg solve`` (:class:`~pipeline.platforms.kinematics.DirectKinematics`)
+and ``flexion sg singularity`` (:class:`~pipeline.platforms.singularity.PoseSingularity`)."""
 
 from __future__ import annotations
 
 from pipeline.platforms.kinematics import DirectKinematics
+from pipeline.platforms.singularity import PoseSingularity
 
 
 def direct_kinematics_text(res: DirectKinematics) -> str:
@@ -23,4 +25,24 @@ def direct_kinematics_text(res: DirectKinematics) -> str:
     lines += [f"  {line}" for line in res.evidence]
     verdict = {"ok": "counted", "undecided": "not decided", "failed": "failed"}[res.outcome]
     lines.append(f"=> {verdict}: {res.message}")
+    return "\n".join(lines)
+
+
+def singularity_text(res: PoseSingularity) -> str:
+    """Singular or not, the ranks, the infinitesimal motions, the surface and the
+    architecture."""
+    lines = [f"{res.name}  ({res.file})",
+             f"  pose: {'SINGULAR' if res.singular else 'regular'} (leg lines rank "
+             f"{res.line_rank} of 6; Study Jacobian rank {res.study_rank} of 8)"]
+    for v in res.motions:
+        lines.append(f"  infinitesimal motion with the legs locked: omega = ({', '.join(v[:3])}), "
+                     f"v = ({', '.join(v[3:])})")
+    surface = res.surface if len(res.surface) <= 300 else res.surface[:300] + " ..."
+    lines.append(f"  singularity surface of this orientation (degree {res.surface_degree} in "
+                 f"t): {surface} = 0")
+    arch = {True: "yes", False: "no", None: "not decided"}[res.architecturally_singular]
+    lines.append(f"  architecturally singular: {arch}")
+    lines += [f"  {line}" for line in res.evidence]
+    verdict = {"ok": "decided", "disagree": "DISAGREE", "undecided": "not decided"}[res.outcome]
+    lines.append(f"=> {verdict}: the pose is {'singular' if res.singular else 'regular'}")
     return "\n".join(lines)
