@@ -38,7 +38,7 @@ from typing import Any, Sequence
 from pipeline.algebra.linalg import echelon
 from pipeline.algebra.poly import Poly
 from pipeline.algebra.ring import PolyRing
-from pipeline.platforms.model import LEGS, StewartGough
+from pipeline.platforms.model import StewartGough
 from pipeline.platforms.study import conjugate, norm2, pure, quaternion_product
 from pipeline.systems.polysystem import unknown_names
 
@@ -187,7 +187,6 @@ def architecturally_singular(sg: StewartGough, deadline: float | None = None
     (1, i, j, k), i, j, k = 0..12, then P(1, e1, e2, e3, t) = 0, hence P = 0 (homogeneity).
     Raises :class:`ArchitectureUndecided` at ``deadline`` (``time.monotonic()``)."""
     one = Poly.const(1, 1)
-    field = sg.field
     tries = [tuple(sg.study[:4])] if sg.study is not None else []
     tries += [tuple(Poly.const(1, Fraction(c)) for c in q)
               for q in ((1, 0, 0, 0), (3, 1, -2, 5), (2, -7, 1, 3))]

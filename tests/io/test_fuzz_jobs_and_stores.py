@@ -52,8 +52,12 @@ HOSTILE = ["nan", "inf", "-1", "0", "1e300", "true", "[]", "{}", '""', '"[a].tom
            '"infinitesimal"', '"nope"', '"' + "x" * 5000 + '"', "9" * 400, '"local", "local"',
            '"numeric", "all"', '"A", "Z"']
 
+# integers: small ones, and ones past every limit (copies above 10^6 are refused); a valid
+# count near the limit would only make the reader build that many cases (minutes), which
+# says nothing about the messages this module tests
 literal = st.one_of(st.sampled_from(HOSTILE), st.text(max_size=30).map(json.dumps),
-                    st.integers(-10**6, 10**9).map(str))
+                    st.integers(-10**6, 10**4).map(str),
+                    st.integers(10**6 + 1, 10**9).map(str))
 
 
 @st.composite
