@@ -94,6 +94,9 @@ def compute_solve(prepared: dict[str, Any], options: SolveOptions) -> dict[str, 
         raw["version"] = msolve.version()
     except CasError as e:
         raw["error"] = {"kind": e.kind, "message": str(e)}
+    if "msolve" in raw and parse_real_solutions(raw["msolve"], raw["names"]).dimension == 0:
+        raw["quotients"] = _quotients_mod_p(prepared, options.timeout
+                                            - (time.perf_counter() - start))
     if options.cross_check:
         expected = None
         if "msolve" in raw:
@@ -101,6 +104,36 @@ def compute_solve(prepared: dict[str, Any], options: SolveOptions) -> dict[str, 
         raw["phc"] = _homotopy_endpoints(prepared, options.timeout - (time.perf_counter() - start),
                                          expected)
     return plain(raw)
+
+
+#: the primes of the multiplicity check (those of the modular method)
+SIMPLE_PRIMES = (2147483647, 2147483629)
+#: the number of realizations of a general 6-6 platform over C (Raghavan 1993; Husty 1996)
+GENERIC_COUNT = 40
+
+
+def _quotients_mod_p(prepared: dict[str, Any], left: float) -> list[dict[str, Any]]:
+    """``dim F_p[z]/I`` of the design's ideal (msolve's Gröbner basis over F_p, counting
+    multiplicities) for the primes :data:`SIMPLE_PRIMES`: [{prime, dimension, seconds}] or
+    [{prime, error}]."""
+    import time
+
+    from pipeline.backends import msolve
+    from pipeline.backends.runner import CasError
+
+    out = []
+    deadline = time.perf_counter() + left
+    for p in SIMPLE_PRIMES:
+        remaining = deadline - time.perf_counter()
+        if remaining <= 1:
+            out.append({"prime": p, "error": "no time left"})
+            continue
+        try:
+            run = msolve.quotient_over_prime(prepared["names"], prepared["polys"], p, remaining)
+            out.append({"prime": p, "dimension": run.dimension, "seconds": run.seconds})
+        except (CasError, ValueError) as e:
+            out.append({"prime": p, "error": str(e)})
+    return out
 
 
 def _homotopy_endpoints(prepared: dict[str, Any], left: float,
@@ -201,13 +234,106 @@ def direct_kinematics(raw: dict[str, Any]) -> DirectKinematics:
                      for b in answer.boxes]
         res.message = (f"{res.complex_count} realizations over C, {res.real_count} of them "
                        "real")
+        if answer.ideal_degree is not None and answer.ideal_degree != answer.degree:
+            res.message = (f"{res.complex_count} distinct realizations over C "
+                           f"({answer.ideal_degree} with multiplicity), {res.real_count} of "
+                           "them real")
         res.evidence.append("msolve over Q: the rational parametrization has an eliminating "
                             f"polynomial of degree {answer.degree} (the distinct complex "
                             f"solutions); real root isolation gives {len(answer.boxes)} boxes")
     res.evidence.append(res.message)
     if "phc" in raw:
         _cross_check(res, raw["phc"])
+    if res.complex_count:
+        _multiplicities(res, raw, answer)
     return res
+
+
+def _multiplicities(res: DirectKinematics, raw: dict[str, Any], answer: Any) -> None:
+    """Is every realization simple?  The tests, each stated in the evidence:
+
+    - msolve over Q (exact): the parametrization's header counts the solutions with
+      multiplicity, its eliminating polynomial the distinct ones; equal exactly when every
+      solution is simple (``res.with_multiplicity``);
+    - the count: for the family of all 6-6 designs the number of isolated solutions of a
+      member, counted with multiplicity, is at most the generic number 40 (parameter
+      continuation: Morgan and Sommese 1989; Sommese and Wampler 2005, Theorem 7.1.1), so 40
+      distinct solutions are all simple (a proof, independent of msolve's header);
+    - msolve over F_p: ``dim F_p[z]/I`` for two primes, a Gröbner basis instead of a
+      parametrization: the count with multiplicity again (a prime that divides the wrong
+      numbers can differ: stated, not decided on);
+    - phcpy: in a total-degree homotopy with a random gamma, a solution of multiplicity m is
+      the end of m paths; each solution reached by exactly one path of its run (merged within
+      :data:`SAME`) is numerical evidence of multiplicity 1.
+
+    The outcome is ``disagree`` when the count's proof and msolve over Q contradict each
+    other."""
+    n, total = res.complex_count, answer.ideal_degree
+    res.with_multiplicity = total
+    exact = None if total is None else total == n
+    if exact is not None:
+        res.evidence.append(f"multiplicities (msolve over Q): {total} solutions counted with "
+                            f"multiplicity, {n} distinct: "
+                            + ("every realization is simple" if exact else
+                               f"some realization is multiple ({total - n} more with "
+                               "multiplicity than distinct)"))
+    if n == GENERIC_COUNT:
+        res.evidence.append(f"multiplicities (count): {n} distinct realizations, and a design "
+                            f"has at most {GENERIC_COUNT} counted with multiplicity (parameter "
+                            "continuation, Sommese and Wampler 2005, Thm 7.1.1): every "
+                            "realization is simple")
+        if exact is False:
+            res.simple_disagreement = True
+            res.evidence.append("DISAGREE: the count proves every realization simple, msolve's "
+                                "header counts more with multiplicity")
+    dims = [q.get("dimension") for q in raw.get("quotients", []) if "error" not in q]
+    res.modular_dimensions = dims
+    if dims:
+        same = all(d == total for d in dims)
+        res.evidence.append(f"msolve over F_p (p = {', '.join(str(q['prime']) for q in raw['quotients'] if 'error' not in q)}): "
+                            f"dim F_p[z]/I = {', '.join(map(str, dims))}"
+                            + (", the count with multiplicity over Q" if same else
+                               f", not the {total} over Q (an unlucky prime, or a mistake: "
+                               "shown, not used)"))
+    if raw.get("quotients") and len(dims) < len(raw["quotients"]):
+        res.evidence.append("msolve over F_p did not answer for every prime: "
+                            + "; ".join(q["error"] for q in raw["quotients"] if "error" in q))
+    res.all_simple = True if n == GENERIC_COUNT else exact
+    if "phc" in raw and "error" not in raw["phc"]:
+        res.paths_per_solution = _paths_per_solution(raw["phc"])
+        if res.paths_per_solution is not None:
+            res.evidence.append(f"phcpy: each solution found is the end of at most "
+                                f"{res.paths_per_solution} path(s) of its run"
+                                + (" (numerical evidence of multiplicity 1)"
+                                   if res.paths_per_solution == 1 else ""))
+
+
+def _paths_per_solution(phc_raw: dict[str, Any]) -> int | None:
+    """The largest number of endpoints of one run on one solution (scaled residual at most
+    :data:`RESIDUAL_TOL`, merged within :data:`SAME`), over the runs; None without solutions."""
+    import numpy as np
+
+    from pipeline.systems.compiled import CompiledSystem
+
+    polys = [{tuple(e): complex(c) for e, c in f} for f in phc_raw["polys"]]
+    system = CompiledSystem(polys, len(polys))
+    most = None
+    for run in phc_raw["runs"]:
+        found: list[tuple[np.ndarray, int]] = []
+        for pair in run["finite"]:
+            z = np.array([complex(a, b) for a, b in pair])
+            scale = np.maximum(system.absolute(z), 1e-300)
+            if float(np.max(np.abs(system.values(z)) / scale)) > RESIDUAL_TOL:
+                continue
+            for k, (w, c) in enumerate(found):
+                if np.linalg.norm(z - w) <= SAME * max(1.0, np.linalg.norm(z)):
+                    found[k] = (w, c + 1)
+                    break
+            else:
+                found.append((z, 1))
+        if found:
+            most = max(most or 0, max(c for _, c in found))
+    return most
 
 
 def _cross_check(res: DirectKinematics, phc_raw: dict[str, Any]) -> None:

@@ -197,16 +197,19 @@ class RealSolutions:
     """What msolve says about a system over Q (``-P 1``): ``dimension`` 0 for finitely many
     complex solutions (-1: none; 1: infinitely many), ``degree`` the degree of the eliminating
     polynomial of its rational parametrization (the number of distinct complex solutions),
-    ``boxes`` one isolating box per real solution: for each variable, in the order of
-    ``names``, an interval ``(lo, hi)`` of rationals (as pairs numerator, denominator).
-    msolve may reorder the variables (it prints its order in the parametrization: a
-    separating last variable); ``names`` is the input's order, and the boxes are put back
-    into it."""
+    ``ideal_degree`` the degree msolve prints in the parametrization's header (the solutions
+    counted with multiplicity: it exceeds ``degree`` exactly when some solution is multiple;
+    docs/backends.md, "msolve"), ``boxes`` one isolating box per real solution: for each
+    variable, in the order of ``names``, an interval ``(lo, hi)`` of rationals (as pairs
+    numerator, denominator).  msolve may reorder the variables (it prints its order in the
+    parametrization: a separating last variable); ``names`` is the input's order, and the
+    boxes are put back into it."""
 
     dimension: int
     degree: int | None
     boxes: tuple[tuple[tuple[tuple[int, int], tuple[int, int]], ...], ...]
     names: tuple[str, ...] = ()
+    ideal_degree: int | None = None
 
 
 def _rational(token: str) -> tuple[int, int]:
@@ -231,6 +234,14 @@ def parse_real_solutions(text: str, names: Sequence[str] | None = None) -> RealS
     ...                          "[0, 0]], [[1, 3 / 2^1], [0, 0]]]]]:", ["x", "y"])
     >>> r.dimension, r.degree, len(r.boxes), r.boxes[0]    # x's interval first again
     (0, 2, 2, (((0, 1), (0, 1)), ((-3, 2), (-1, 1))))
+
+    x^2 = 0, y = x: one solution of multiplicity 2; the header says 2, the eliminating
+    polynomial y (coefficients [0, 1]) has degree 1:
+
+    >>> r = parse_real_solutions("[0, [0, 2, 2, ['x', 'y'], [0, 1], [1, [[1, [0, 1]], "
+    ...                          "[0, [1]], [[0, [0]], 1]]]], [1, [[[0, 0], [0, 0]]]]]:")
+    >>> r.degree, r.ideal_degree
+    (1, 2)
     """
     import ast
 
@@ -249,7 +260,11 @@ def parse_real_solutions(text: str, names: Sequence[str] | None = None) -> RealS
     if dimension != 0:
         return RealSolutions(int(dimension if isinstance(dimension, int) else -1), None, ())
     param, real = data[1], data[2]
-    degree = param[2][0] if isinstance(param[2], tuple) else param[2]
+    header = param[2][0] if isinstance(param[2], tuple) else param[2]
+    # the eliminating polynomial: [degree, [its coefficients]] first in the parametrization
+    # (as (n, 1) pairs after the rational conversion); an empty parametrization: the header
+    polys = param[5][1] if len(param) > 5 and len(param[5]) > 1 else []
+    degree = len(polys[0][1]) - 1 if polys else header
     order = list(param[3])
     wanted = list(names) if names is not None else order
     if sorted(order) != sorted(wanted):
@@ -257,7 +272,7 @@ def parse_real_solutions(text: str, names: Sequence[str] | None = None) -> RealS
                              text)
     index = [order.index(n) for n in wanted]
     boxes = tuple(tuple((tuple(box[k][0]), tuple(box[k][1])) for k in index) for box in real[1])
-    return RealSolutions(0, int(degree), boxes, tuple(wanted))
+    return RealSolutions(0, int(degree), boxes, tuple(wanted), int(header))
 
 
 def solve_over_q(names: Sequence[str], polys: Sequence[IntPoly], timeout: float,

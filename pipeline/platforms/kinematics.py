@@ -62,13 +62,24 @@ class DirectKinematics:
     numeric_real: int | None = None
     numeric_failed: int | None = None
     agree: bool | None = None
+    #: every realization has multiplicity 1 (True), one has more (False), or not decided;
+    #: from msolve over Q (its count with multiplicity against the distinct count) and the
+    #: count (40 distinct: the generic number), with msolve over F_p and the paths of phcpy
+    #: per solution beside them
+    all_simple: bool | None = None
+    with_multiplicity: int | None = None
+    modular_dimensions: list[int | None] = field(default_factory=list)
+    paths_per_solution: int | None = None
+
+    #: two of the multiplicity tests contradict each other (shown in the evidence)
+    simple_disagreement: bool = False
 
     @property
     def outcome(self) -> str:
         """``ok`` when counted (and the cross-check, if complete, agrees); ``disagree`` when
         the numerical count contradicts the exact one; ``undecided`` for a time-out or an
         infinite solution set; ``failed`` for a back-end failure."""
-        if self.agree is False:
+        if self.agree is False or self.simple_disagreement:
             return "disagree"
         if self.status in ("ok", "no-solution"):
             return "ok"
@@ -82,7 +93,10 @@ class DirectKinematics:
                 "backend": self.backend, "seconds": self.seconds, "message": self.message,
                 "evidence": list(self.evidence), "numeric_count": self.numeric_count,
                 "numeric_real": self.numeric_real, "numeric_failed": self.numeric_failed,
-                "agree": self.agree}
+                "agree": self.agree, "all_simple": self.all_simple,
+                "with_multiplicity": self.with_multiplicity,
+                "modular_dimensions": list(self.modular_dimensions),
+                "paths_per_solution": self.paths_per_solution}
 
 
 def _float(pair: Any) -> float:

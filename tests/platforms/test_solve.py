@@ -102,14 +102,16 @@ def test_the_judge_shows_a_contradicting_numerical_count_as_a_disagreement(monke
     agree = sg_solve.direct_kinematics(_raw_with_counts(2))
     assert (agree.complex_count, agree.real_count, agree.agree, agree.outcome) == (2, 2, True, "ok")
     fewer = sg_solve.direct_kinematics(_raw_with_counts(1))
-    assert fewer.agree is None and fewer.outcome == "ok" and "incomplete" in fewer.evidence[-1]
+    assert fewer.agree is None and fewer.outcome == "ok"
+    assert any("incomplete" in e for e in fewer.evidence)
     raw = _raw_with_counts(2)
     raw["msolve"] = raw["msolve"].replace("[[1, 1], [0, 0]]", "[[1, 1], [5, 5]]").replace(
         ", 2, 2,", ", 2, 3,")    # msolve claims 3 complex, one real point fewer on y = 0
     raw["msolve"] = raw["msolve"].replace("[[-1, -1], [0, 0]], ", "")
     odd = sg_solve.direct_kinematics(raw)
     assert (odd.complex_count, odd.real_count) == (3, 1)
-    assert odd.agree is False and odd.outcome == "disagree" and "DISAGREES" in odd.evidence[-1]
+    assert odd.agree is False and odd.outcome == "disagree"
+    assert any("DISAGREES" in e for e in odd.evidence)
 
 
 @pytest.mark.slow
@@ -140,3 +142,40 @@ def test_the_regression_compares_published_counts_and_refuses_bad_expectations(t
         with pytest.raises(DefinitionError) as info:
             _expected(path)
         assert info.value.field == field
+
+
+def test_every_realization_of_dietmaiers_design_is_simple():
+    # 40 distinct: a design has at most 40 counted with multiplicity (parameter continuation),
+    # so all are simple; msolve's count with multiplicity over Q and over two primes says 40
+    res = _solve(load(PLATFORMS / "dietmaier_40_real.toml"))
+    assert (res.complex_count, res.with_multiplicity, res.all_simple) == (40, 40, True)
+    assert res.modular_dimensions == [40, 40]
+    assert any("parameter continuation" in e for e in res.evidence)
+
+
+def test_the_constructed_double_realization_is_counted_once_and_shown_multiple():
+    # data/platforms/legs_meeting_an_axis.toml: its pose is a fold (multiplicity 2, derived in
+    # tests/platforms/test_singularity.py), so the distinct realizations are fewer than the
+    # count with multiplicity, which is at most the generic 40
+    res = _solve(load(PLATFORMS / "legs_meeting_an_axis.toml"))
+    assert res.all_simple is False and res.outcome == "ok"
+    assert res.with_multiplicity - res.complex_count >= 1 and res.with_multiplicity <= 40
+    assert res.modular_dimensions == [res.with_multiplicity] * 2
+    assert "with multiplicity" in res.message
+
+
+def test_the_count_and_msolves_header_contradicting_is_a_disagreement(monkeypatch):
+    # a hand-made answer: 2 distinct solutions, 3 with multiplicity; with a generic number of
+    # 2 the count would prove both simple: the two must be shown contradicting
+    from pipeline.analyses import sg_solve
+
+    monkeypatch.setattr(sg_solve, "real_pose", lambda *a: None)
+    raw = _raw_with_counts(2)
+    raw["msolve"] = ("[0, [0, 2, 3, ['x', 'y'], [1, 0], [1, [[1, [-1, 0, 1]], [1, [0, 2]], "
+                     "[[0, [0]], 1]]]], [1, [[[-1, -1], [0, 0]], [[1, 1], [0, 0]]]]]:")
+    res = sg_solve.direct_kinematics(raw)
+    assert (res.complex_count, res.with_multiplicity, res.all_simple) == (2, 3, False)
+    assert res.outcome == "ok"
+    monkeypatch.setattr(sg_solve, "GENERIC_COUNT", 2)
+    res = sg_solve.direct_kinematics(raw)
+    assert res.outcome == "disagree" and any(e.startswith("DISAGREE") for e in res.evidence)
