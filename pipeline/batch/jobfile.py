@@ -279,7 +279,11 @@ def _sweep(file: str, base: Path, i: int, raw: Any) -> list[Case]:
     if not isinstance(template, str):
         raise _fail(file, f"{where}.template", "must be the path of a definition file")
     path = template if Path(template).is_absolute() else str(base / template)
-    if not Path(path).is_file():
+    try:
+        is_file = Path(path).is_file()
+    except OSError as e:        # a name too long for the file system, say
+        raise _fail(file, f"{where}.template", f"cannot be looked up: {e.strerror}") from None
+    if not is_file:
         raise _fail(file, f"{where}.template", f"{template!r} is not a file")
     data = read_toml(path)
     copies, seed = raw.get("copies"), raw.get("seed", 0)

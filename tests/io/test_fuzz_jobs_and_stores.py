@@ -83,6 +83,17 @@ def test_the_job_template_is_valid(tmp_path):
     assert len(job.cases) == 3
 
 
+def test_a_sweep_template_named_beyond_the_file_systems_limit_is_one_line(tmp_path):
+    # found by the fuzz below: Path.is_file() raised OSError (File name too long)
+    values = list(VALID)
+    values[7] = '"' + "x" * 5000 + '"'          # the sweep's template
+    path = tmp_path / "job.toml"
+    path.write_text(JOB.format(**{f"v{i}": v for i, v in enumerate(values)}))
+    with pytest.raises(DefinitionError, match=r"sweeps\[0\]\.template: cannot be looked up: "
+                                              "File name too long"):
+        read_job(path)
+
+
 @settings(max_examples=400, derandomize=True, deadline=None, database=None,
           suppress_health_check=[HealthCheck.too_slow, HealthCheck.function_scoped_fixture])
 @given(text=job_file())
