@@ -44,7 +44,6 @@ from pipeline.io.values import is_name
 from pipeline.kinematics import DEFAULT_MAX_ORDER
 from pipeline.methods.registry import METHOD_CHOICES, methods_named
 from pipeline.methods.results import FlexionResult
-from pipeline.systems.polysystem import PolySystem
 
 if TYPE_CHECKING:  # the other domains' classes are imported where they are needed
     from pipeline.cspaces.model import ConstraintSpace
@@ -139,15 +138,13 @@ def framework(graph: Any, positions: Mapping[Any, Sequence[Number]], *,
 
 def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str] = "local",
                   timeout: float = 120.0, manipulator_model: str = "bar-plate",
-                  system: PolySystem | None = None, peel: bool = True) -> FlexionResult:
+                  peel: bool = True) -> FlexionResult:
     """Run the flexion-order ``methods`` (a name of ``flexion order --method``, or a list of
     method names) independently on the model's system at X, each within ``timeout`` seconds;
     the result says what each answered, with its evidence, and whether they agree.  A 3-RPR
     manipulator is read in the bar-plate model (at most 6 realizations) or, with
     ``manipulator_model="bar-joint"``, as the framework of :func:`bar_joint_model` (at most
-    24).  ``system``: the model's system if it was already built (by
-    :func:`polynomial_system`, of the bar-joint model for ``"bar-joint"``), so that a large
-    framework is not built twice.
+    24).
 
     ``peel``: for a framework, first remove the points attached by d bars
     (:func:`~pipeline.frameworks.peel.henneberg_peel`), run the methods on the core and lift
@@ -162,15 +159,12 @@ def flexion_order(model_or_path: Model | str | Path, methods: str | Sequence[str
     >>> flexion_order(chain, peel=False).multiplicity
     4
     """
-    from pipeline.analyses.order import ORDER, OrderOptions, compute_order, judge_order, \
-        prepare_order
+    from pipeline.analyses.order import ORDER, OrderOptions
+    from pipeline.analyses.protocol import run
 
     options = OrderOptions(timeout=timeout, model=manipulator_model, peel=peel,
                            methods=methods_named(methods))
-    model = model_of(model_or_path)
-    ORDER.accepts(model)
-    case = prepare_order(model, options, system)
-    return judge_order(compute_order(case, options))
+    return run(ORDER, model_of(model_or_path), options)
 
 
 def infinitesimal_rigidity(model_or_path: Framework | str | Path, timeout: float = 60.0
@@ -225,14 +219,12 @@ def framework_shakiness(model_or_path: Framework | str | Path, levels: int = 3,
 
 
 def classical_flexes(model_or_path: Model | str | Path, max_order: int = 8, max_k: int = 3,
-                     timeout: float = 120.0, system: PolySystem | None = None
-                     ) -> "ClassicalResult":
+                     timeout: float = 120.0) -> "ClassicalResult":
     """The classical power-series analysis of the configuration: for k = 1..max_k the largest
     n (up to ``max_order``) of a real (k, n)-flex, its irreducibility where the count decides
     it, the classical order (k = 1), Gáspár–Tarnai's (from k = 2) and Stachel's sequence
     (``docs/background.md``, "Classical higher-order flexes"); exact, by real radicals in
-    Singular within ``timeout`` seconds in all.  ``system``: the model's polynomial system if
-    it was already built.
+    Singular within ``timeout`` seconds in all.
 
     >>> from pipeline import framework, classical_flexes
     >>> flat = framework([(0, 1), (1, 2)], {0: [0, 0], 1: [1, 0], 2: [2, 0]}, pinned=[0, 2])
@@ -240,38 +232,38 @@ def classical_flexes(model_or_path: Model | str | Path, max_order: int = 8, max_
     'flexible of order 1, rigid of order 2'
     """
     from pipeline.analyses.classical import CLASSICAL, ClassicalOptions
+    from pipeline.analyses.protocol import run
 
     options = ClassicalOptions(max_order=max_order, max_k=max_k, timeout=timeout)
-    model = model_of(model_or_path)
-    CLASSICAL.accepts(model)
-    return CLASSICAL.compute((model, system or polynomial_system(model)), options)
+    return run(CLASSICAL, model_of(model_or_path), options)
 
 
 def compare_definitions(model_or_path: Model | str | Path, max_order: int = 8, max_k: int = 3,
-                        methods: str | Sequence[str] = "local", timeout: float = 120.0,
-                        system: PolySystem | None = None) -> "Comparison":
+                        methods: str | Sequence[str] = "local", timeout: float = 120.0
+                        ) -> "Comparison":
     """The definitions side by side: first and second order (frameworks), classical,
     Gáspár–Tarnai, Stachel's sequence, and the global flexion order by ``methods``, with a
-    plain-language verdict and the disagreements between definitions stated.  The model's
-    polynomial system (``system``, if already built) is built once for all three."""
+    plain-language verdict and the disagreements between definitions stated.  With
+    ``methods`` one of the ``--method`` choices the model's polynomial system is built once for
+    all three (``flexion compare``); another list of methods runs the three analyses one by
+    one."""
     from pipeline.analyses.classical import COMPARE, CompareOptions
+    from pipeline.analyses.protocol import run
 
     names = methods_named(methods)
     method = next((k for k, v in METHOD_CHOICES.items() if v == names), None)
     model = model_of(model_or_path)
     COMPARE.accepts(model)
-    system = system or polynomial_system(model)
     if method is not None:
         options = CompareOptions(max_order=max_order, max_k=max_k, timeout=timeout,
                                  method=method)
-        return COMPARE.compute((model, system), options)
-    # a list of methods that is no --method choice: the three analyses one by one
+        return run(COMPARE, model, options)
     from pipeline.rigidity.compare import Comparison
 
     infinitesimal = infinitesimal_rigidity(model, timeout) if isinstance(model, Framework) \
         else None
-    classical = classical_flexes(model, max_order, max_k, timeout, system)
-    order = flexion_order(model, names, timeout, system=system)
+    classical = classical_flexes(model, max_order, max_k, timeout)
+    order = flexion_order(model, names, timeout)
     return Comparison(model.file, model.name, infinitesimal, classical, order)
 
 

@@ -9,10 +9,12 @@ Stachel, and the flexion order of seed 001), the system built once for all of th
 - prepare: the model's polynomial system at X (and for ``compare`` a framework's rigidity
   matrix);
 - compute: :func:`pipeline.rigidity.classical.classical_analysis` (real radicals in
-  Singular, k after k within the shared time limit), which decides as it computes, so
-  compute returns the typed result and judge is
-  :func:`~pipeline.analyses.protocol.already_judged`; ``compare`` runs the order analysis
-  (:mod:`pipeline.analyses.order`) on the same system;
+  Singular, k after k within the shared time limit), which decides as it computes, with
+  Singular's answers recorded (:mod:`pipeline.analyses.replayed`); ``compare`` runs the
+  infinitesimal analysis and the order analysis (:mod:`pipeline.analyses.order`, each
+  method's answer taped: ``methods.run_method``) on the same system; the raw output is the
+  file's definition data and the transcript;
+- judge: the same function run again on the transcript, without a CAS;
 - outcome: ``classical``: ``ok``, or ``undecided`` where it does not apply (approximate
   coordinates); ``compare``: the outcome of the flexion order.
 
@@ -30,7 +32,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from pipeline.analyses.models import polynomial_system
-from pipeline.analyses.protocol import Analysis, Options, already_judged, option
+from pipeline.analyses.protocol import Analysis, Options, option
+from pipeline.analyses.replayed import replayed_compute, replayed_judge
 from pipeline.frameworks.model import Framework
 from pipeline.methods.registry import METHOD_CHOICES
 from pipeline.rigidity.classical import CLASSICAL_SCHEMA, ClassicalResult
@@ -117,13 +120,17 @@ CLASSICAL = Analysis(
          "(k, n)-flex, irreducibility, the classical order, Gaspar-Tarnai's and Stachel's "
          "sequence",
     kinds=("framework", "linkage", "constraints", "manipulator"),
-    options=ClassicalOptions, prepare=prepare_classical, compute=compute_classical,
-    judge=already_judged, text=classical_text, schema=CLASSICAL_SCHEMA)
+    options=ClassicalOptions, prepare=prepare_classical,
+    compute=replayed_compute(compute_classical, ("seconds",), model_in=lambda p: p[0]),
+    judge=replayed_judge(compute_classical, ClassicalOptions, prepare_classical),
+    text=classical_text, schema=CLASSICAL_SCHEMA)
 
 COMPARE = Analysis(
     name="compare",
     help="the definitions side by side: first and second order, classical, Gaspar-Tarnai, "
          "Stachel, and the global flexion order",
     kinds=("framework", "linkage", "constraints", "manipulator"),
-    options=CompareOptions, prepare=prepare_classical, compute=compute_comparison,
-    judge=already_judged, text=comparison_text, schema=COMPARE_SCHEMA)
+    options=CompareOptions, prepare=prepare_classical,
+    compute=replayed_compute(compute_comparison, model_in=lambda p: p[0]),
+    judge=replayed_judge(compute_comparison, CompareOptions, prepare_classical),
+    text=comparison_text, schema=COMPARE_SCHEMA)

@@ -18,13 +18,13 @@ An :class:`Analysis` declares
 - ``text(result)``: the report for people.
 
 An analysis whose domain function decides as it computes (linkage, infinitesimal,
-shakiness) is split by a transcript of its back-end calls (:mod:`pipeline.analyses.replayed`):
-the raw output is the model's definition data and the transcript, and ``judge`` runs the same
-function again with the transcript answering.  One not yet split (classical, compare)
-declares a ``compute`` that returns the typed result and :func:`already_judged` as ``judge``;
-it gets the command line, the outcome and the batch status like the others, and cannot be
-tested on recordings until it is split (``docs/architecture.md``, "How an analysis is
-declared").
+shakiness, classical, compare) is split by a transcript of its back-end calls
+(:mod:`pipeline.analyses.replayed`): the raw output is the model's definition data and the
+transcript, and ``judge`` runs the same function again with the transcript answering.  One
+not yet split would declare a ``compute`` that returns the typed result and
+:func:`already_judged` as ``judge``; it gets the command line, the outcome and the batch
+status like the others, and cannot be tested on recordings until it is split
+(``docs/architecture.md``, "How an analysis is declared").
 
 :func:`run` is prepare, compute, judge.  The command line builds the sub-command from the
 declaration and maps the outcome to the exit status (:data:`EXIT_STATUS`); ``flexion batch``

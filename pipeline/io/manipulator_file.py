@@ -33,6 +33,7 @@ from pipeline.io.values import (
     coordinate_tree,
     field_value,
     parameter_names,
+    plain_data,
     polynomial_tree,
     pose_keys,
     read_toml,
@@ -104,7 +105,11 @@ def _parametric_design(file: str, name: str, data: dict[str, Any],
 
 
 def manipulator_from_dict(data: dict[str, Any], file: str = "<input>") -> Manipulator:
-    """The model of a manipulator file's data (module docstring)."""
+    """The model of a manipulator file's data (module docstring), with that data kept."""
+    return replace(_manipulator(data, file), definition=plain_data(data))
+
+
+def _manipulator(data: dict[str, Any], file: str) -> Manipulator:
     name = check_header(file, data, TOP_KEYS)
     params = parameter_names(file, data.get("parameters"), r"q[0-3]",
                              "q0, q1, q2, q3 are the pose coordinates of the output")

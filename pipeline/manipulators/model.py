@@ -6,6 +6,7 @@ its length r_i is the prismatic joint's value."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from dataclasses import field as dataclass_field
 
 from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
@@ -36,3 +37,6 @@ class Manipulator:
     expect: Expectation | None = None
     expect_bar_joint: Expectation | None = None
     parameters: tuple[str, ...] = ()   # symbolic parameters: variables 1..m of the field elements
+    #: the definition-file data it was read from (plain JSON types), kept so that an
+    #: analysis's raw output can name the model (:mod:`pipeline.analyses.replayed`)
+    definition: dict | None = dataclass_field(default=None, compare=False, repr=False)

@@ -22,6 +22,7 @@ METHOD_CHOICES["all"] = METHODS
 METHOD_CHOICES["exact"] = EXACT_METHODS
 
 
+@taped("methods.run_method")
 def run_method(method: str, system: PolySystem, timeout: float) -> MethodResult:
     """The answer of the method named ``method`` (one of :data:`METHODS`) on ``system``."""
     if method == "local":

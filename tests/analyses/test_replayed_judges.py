@@ -87,3 +87,31 @@ def test_a_model_not_read_from_definition_data_says_it_cannot_be_recorded():
     model = dataclasses.replace(load(DATA / "flat_triangle.toml"), definition=None)
     with pytest.raises(ValueError, match="was not read from definition data"):
         run(INFINITESIMAL, model, InfinitesimalOptions(timeout=60))
+
+
+@pytest.mark.parametrize("analysis_name", ["classical", "compare"])
+def test_the_judged_classical_and_comparison_are_the_live_ones_without_a_cas(analysis_name,
+                                                                              monkeypatch):
+    # compare runs the infinitesimal analysis and the order methods inside: each answer is in
+    # the transcript (methods.run_method), so judging starts no CAS
+    from pipeline.analyses.classical import (
+        CLASSICAL,
+        COMPARE,
+        ClassicalOptions,
+        CompareOptions,
+    )
+
+    analysis, options = ((CLASSICAL, ClassicalOptions(max_order=3, max_k=1, timeout=60))
+                         if analysis_name == "classical" else
+                         (COMPARE, CompareOptions(max_order=3, max_k=1, timeout=60)))
+    model = load(DATA / "flat_triangle.toml")
+    raw = analysis.compute(analysis.prepare(model, options), options)
+    live = run(analysis, load(DATA / "flat_triangle.toml"), options)
+
+    def forbidden(*args, **kwargs):
+        raise AssertionError("judging started a CAS")
+    monkeypatch.setattr("pipeline.backends.runner.run_script", forbidden)
+    monkeypatch.setattr("pipeline.backends.runner.subprocess.Popen", forbidden)
+    judged = analysis.judge(raw)
+    assert _without_seconds(judged.to_json()) == _without_seconds(live.to_json())
+    assert judged.outcome == "ok"
