@@ -100,17 +100,47 @@ def _hierarchy(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dic
     return BATCH_STATUS[res.outcome], answer, res.to_json()
 
 
+def _sg_solve(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dict, dict]:
+    """``flexion sg solve``: the counts over C and R, whether all are simple, and phcpy's
+    agreement (with ``check``)."""
+    from pipeline.analyses.protocol import BATCH_STATUS, run
+    from pipeline.analyses.sg_solve import SG_SOLVE, SolveOptions
+
+    res = run(SG_SOLVE, model, SolveOptions(cross_check=analysis.check, timeout=timeout))
+    return BATCH_STATUS[res.outcome], {"complex_count": res.complex_count,
+                                       "real_count": res.real_count,
+                                       "all_simple": res.all_simple,
+                                       "agree": res.agree}, res.to_json()
+
+
+def _sg_singularity(model: Any, analysis: Analysis, timeout: float) -> tuple[str, dict, dict]:
+    """``flexion sg singularity``: singular or not, the two ranks, the surface's degree."""
+    from pipeline.analyses.protocol import BATCH_STATUS, run
+    from pipeline.analyses.sg_singularity import SG_SINGULARITY, SingularityOptions
+
+    res = run(SG_SINGULARITY, model, SingularityOptions(timeout=timeout))
+    return BATCH_STATUS[res.outcome], {"singular": res.singular, "line_rank": res.line_rank,
+                                       "study_jacobian_rank": res.study_rank,
+                                       "surface_degree": res.surface_degree,
+                                       "architecturally_singular":
+                                           res.architecturally_singular}, res.to_json()
+
+
 def _published(data: dict[str, Any], analysis: Analysis) -> dict[str, Any] | None:
     """The definition's published values for the analysis, without the citation: its
-    ``[expect_hierarchy]`` table for the hierarchy, its ``[expect]`` table otherwise."""
-    expect = data.get("expect_hierarchy" if analysis.kind == "hierarchy" else "expect")
+    ``[expect_hierarchy]`` table for the hierarchy, ``[expect_solve]`` for ``sg-solve``, its
+    ``[expect]`` table otherwise."""
+    key = {"hierarchy": "expect_hierarchy", "sg-solve": "expect_solve"}.get(analysis.kind,
+                                                                             "expect")
+    expect = data.get(key)
     if not isinstance(expect, dict):
         return None
     return {k: v for k, v in expect.items() if k != "source"}
 
 
 RUNNERS = {"order": _order, "infinitesimal": _infinitesimal, "shakiness": _shakiness,
-           "linkage": _linkage, "hierarchy": _hierarchy}
+           "linkage": _linkage, "hierarchy": _hierarchy, "sg-solve": _sg_solve,
+           "sg-singularity": _sg_singularity}
 
 
 def run_case(case: Case, analysis: Analysis, timeout: float) -> dict[str, Any]:

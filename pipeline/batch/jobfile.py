@@ -8,13 +8,18 @@ A job file (TOML)::
     deadline = 600                         # seconds a case may run in all (default below)
 
     [[analyses]]
-    kind = "order"                         # order | infinitesimal | shakiness | linkage | hierarchy
+    kind = "order"                         # order | infinitesimal | shakiness | linkage |
+                                           # hierarchy | sg-solve | sg-singularity
     methods = ["local", "dual"]            # for kind = "order" (default ["local"])
 
     [[analyses]]
     kind = "hierarchy"                     # 3-RPR designs: flexion rpr hierarchy
     levels = 3                             # V_1 .. V_levels (default 3)
     check = false                          # check each real pose by the order methods
+
+    [[analyses]]
+    kind = "sg-solve"                      # Stewart-Gough designs: flexion sg solve
+    check = false                          # cross-check by phcpy (default true)
 
     [inputs]
     files = ["../data/frameworks/*.toml"]  # paths and globs, relative to the job file; a
@@ -27,7 +32,8 @@ A job file (TOML)::
     perturb = "1/100"                      # each coordinate moves by at most this
     denominator = 100000                   # offsets k/denominator (default 1000 * den(perturb))
     points = ["B"]                         # which points move (default: every free point;
-                                           # of a 3-RPR template M1..M3, m1..m3, default all)
+                                           # of a 3-RPR template M1..M3, m1..m3, of a
+                                           # Stewart-Gough template B1..B6, P1..P6; default all)
 
 A sweep's copy k (case ``template#i.k`` for sweep i) adds to each moved coordinate an
 independent random rational k/denominator in [-perturb, perturb], drawn from
@@ -35,7 +41,10 @@ independent random rational k/denominator in [-perturb, perturb], drawn from
 A bar's length is read from the configuration, so each copy is a new configuration of the
 same graph; a copy that violates the template's guidance equations is recorded as bad input,
 and the batch goes on.  A copy of a 3-RPR design keeps the template's pose (its leg lengths
-follow from it).  A copy drops the template's published values (``[expect*]``).
+follow from it), and so does a copy of a Stewart–Gough design with a pose; a copy of a
+Stewart–Gough design given by its leg lengths keeps the lengths (a new design with the same
+legs: the sweep of designs near Dietmaier's).  A copy drops the template's published values
+(``[expect*]``).
 ``flexion batch DIR`` is the job "every ``*.toml`` under DIR, kind order, method local".
 """
 
@@ -55,7 +64,8 @@ from typing import Any
 from pipeline.errors import DefinitionError
 from pipeline.io.values import read_toml
 
-KINDS = ("order", "infinitesimal", "shakiness", "linkage", "hierarchy")
+KINDS = ("order", "infinitesimal", "shakiness", "linkage", "hierarchy", "sg-solve",
+         "sg-singularity")
 EXPECT_KEYS = ("expect", "expect_bar_joint", "expect_hierarchy")
 TOP_KEYS = {"name", "timeout", "deadline", "analyses", "inputs", "sweeps", "description"}
 MAX_COPIES = 1_000_000
@@ -82,9 +92,11 @@ class Analysis:
     def key(self) -> str:
         """The analysis column of the store: ``order[local,dual]``, ``infinitesimal``,
         ``hierarchy[levels=3]``, ``hierarchy[levels=4,check]``, ``order[local;bar-joint]``,
-        ``order[dual;limit=60]``."""
+        ``order[dual;limit=60]``, ``sg-solve[check]``."""
         if self.kind == "hierarchy":
             parts = [f"levels={self.levels}" + (",check" if self.check else "")]
+        elif self.kind == "sg-solve":
+            parts = ["check"] if self.check else []
         else:
             parts = [",".join(self.methods)] if self.methods else []
         if self.model:
@@ -174,8 +186,10 @@ def _analyses(file: str, raw: Any) -> tuple[Analysis, ...]:
         unknown = set(a) - {"kind", "methods", "levels", "check"}
         if unknown:
             raise _fail(file, where, f"unknown key {sorted(unknown)[0]!r}")
-        if a["kind"] != "hierarchy" and ({"levels", "check"} & set(a)):
-            raise _fail(file, where, "only kind 'hierarchy' takes levels and check")
+        if a["kind"] != "hierarchy" and "levels" in a:
+            raise _fail(file, where, "only kind 'hierarchy' takes levels")
+        if a["kind"] not in ("hierarchy", "sg-solve") and "check" in a:
+            raise _fail(file, where, "only kinds 'hierarchy' and 'sg-solve' take check")
         methods: tuple[str, ...] = ()
         if a["kind"] == "order":
             m = a.get("methods", ["local"])
@@ -195,6 +209,12 @@ def _analyses(file: str, raw: Any) -> tuple[Analysis, ...]:
             if not isinstance(check, bool):
                 raise _fail(file, f"{where}.check", "must be true or false")
             out.append(Analysis("hierarchy", (), levels, check))
+            continue
+        if a["kind"] == "sg-solve":
+            check = a.get("check", True)
+            if not isinstance(check, bool):
+                raise _fail(file, f"{where}.check", "must be true or false")
+            out.append(Analysis("sg-solve", (), 0, check))
             continue
         out.append(Analysis(a["kind"], methods))
     return tuple(out)
@@ -242,7 +262,11 @@ def _fraction(file: str, where: str, value: Any) -> Fraction:
 
 MANIPULATOR_POINTS = {"M1": ("base", 0), "M2": ("base", 1), "M3": ("base", 2),
                       "m1": ("platform", 0), "m2": ("platform", 1), "m3": ("platform", 2)}
-TEMPLATE_POSE_KEYS = ("pose", "rotation", "position")   # a design's pose: its legs follow
+PLATFORM_POINTS = {**{f"B{i + 1}": ("base", i) for i in range(6)},
+                   **{f"P{i + 1}": ("platform", i) for i in range(6)}}
+#: a design's pose (3-RPR: pose, rotation, position; Stewart–Gough: quaternion,
+#: translation, study): a copy's leg lengths follow from it
+TEMPLATE_POSE_KEYS = ("pose", "rotation", "position", "quaternion", "translation", "study")
 
 
 def _movable_points(file: str, where: str, template: str, path: str,
@@ -254,7 +278,11 @@ def _movable_points(file: str, where: str, template: str, path: str,
     from pipeline.frameworks.model import Framework
     from pipeline.manipulators.model import Manipulator
 
+    from pipeline.platforms.model import StewartGough
+
     model = from_dict(data, path)  # a bad template: its own message
+    if isinstance(model, StewartGough):
+        return dict(PLATFORM_POINTS), list(PLATFORM_POINTS)
     if isinstance(model, Manipulator):
         if model.parameters:
             raise _fail(file, f"{where}.template", f"{template!r} has symbolic parameters: "
@@ -262,7 +290,8 @@ def _movable_points(file: str, where: str, template: str, path: str,
         return dict(MANIPULATOR_POINTS), list(MANIPULATOR_POINTS)
     if not isinstance(model, Framework):
         raise _fail(file, f"{where}.template",
-                    "must be a framework file (points and bars) or a 3-RPR manipulator file")
+                    "must be a framework file (points and bars), a 3-RPR manipulator file or "
+                    "a Stewart-Gough platform file")
     pinned = set(data.get("pinned") or [])
     names = {p: ("points", p) for p in data["points"]}
     return names, [p for p in names if p not in pinned]
