@@ -104,8 +104,8 @@ def _record_linkages(only: set[Path]) -> int:
         rec = record_linkage(path)
         target = out / recording_name(path, "linkage")
         target.write_text(json.dumps(rec, indent=1, sort_keys=True) + "\n")
-        print(f"{target.relative_to(REPO)}: {len(rec['raw']['calls'])} Singular calls",
-              flush=True)
+        calls = [c for c in rec["raw"]["calls"] if c["call"] != "clock"]
+        print(f"{target.relative_to(REPO)}: {len(calls)} Singular calls", flush=True)
     return 0
 
 

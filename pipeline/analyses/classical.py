@@ -121,7 +121,7 @@ CLASSICAL = Analysis(
          "sequence",
     kinds=("framework", "linkage", "constraints", "manipulator"),
     options=ClassicalOptions, prepare=prepare_classical,
-    compute=replayed_compute(compute_classical, ("seconds",), model_in=lambda p: p[0]),
+    compute=replayed_compute(compute_classical, model_in=lambda p: p[0]),
     judge=replayed_judge(compute_classical, ClassicalOptions, prepare_classical),
     text=classical_text, schema=CLASSICAL_SCHEMA)
 

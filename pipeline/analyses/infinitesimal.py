@@ -63,7 +63,7 @@ INFINITESIMAL = Analysis(
          "prestress stability, second-order rigidity, and the generic rigidity of the graph",
     kinds=("framework",),
     options=InfinitesimalOptions, prepare=prepare_infinitesimal,
-    compute=replayed_compute(compute_infinitesimal, ("seconds",), model_in=lambda p: p[0]),
+    compute=replayed_compute(compute_infinitesimal, model_in=lambda p: p[0]),
     judge=replayed_judge(compute_infinitesimal, InfinitesimalOptions, prepare_infinitesimal),
     text=infinitesimal_text,
     schema=INFINITESIMAL_SCHEMA, file_help="framework definition file (TOML)")

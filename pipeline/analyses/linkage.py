@@ -81,7 +81,7 @@ LINKAGE = Analysis(
          "shakiness, rank strata",
     kinds=("linkage", "constraints"),
     options=LinkageOptions, prepare=prepare_linkage,
-    compute=replayed_compute(analyse_linkage, ("seconds", "strata_seconds")),
+    compute=replayed_compute(analyse_linkage),
     judge=replayed_judge(analyse_linkage, LinkageOptions), text=linkage_text,
     schema=LINKAGE_SCHEMA,
     file_help="linkage definition file or constraint-equation file (TOML)")

@@ -13,15 +13,16 @@ recording tests all of them in milliseconds.  The raw output is self-contained:
 - ``definition``: the definition-file data the model was read from (the model's
   ``definition``; a model built in Python without it cannot be analysed this way, and says so);
 - ``options``: the analysis's options as plain data;
-- ``calls``: the transcript;
-- ``timings``: the result's seconds measured live (judging takes none).
+- ``calls``: the transcript, the clock's readings among them (:func:`pipeline.backends.
+  transcript.clock`), so that the judged result has the seconds measured live and every
+  branch a time budget took.
 
 >>> from pipeline.analyses.linkage import LINKAGE, LinkageOptions
 >>> from pipeline.analyses.models import load
 >>> options = LinkageOptions(timeout=60)
 >>> raw = LINKAGE.compute(load("data/linkages/planar_4bar.toml"), options)
 >>> sorted(raw), [c["call"] for c in raw["calls"]][:1]
-(['calls', 'definition', 'file', 'options', 'raw_version', 'timings'], ['singular.reduced_cones'])
+(['calls', 'definition', 'file', 'options', 'raw_version'], ['clock'])
 >>> LINKAGE.judge(raw).delta_loc     # the four-bar moves with one degree of freedom
 1
 """
@@ -29,34 +30,28 @@ recording tests all of them in milliseconds.  The raw output is self-contained:
 from __future__ import annotations
 
 import dataclasses
-import time
 from typing import Any, Callable
 
 from pipeline.analyses.protocol import Options, plain
 from pipeline.backends.transcript import recording, replaying
 
 #: the version of the raw outputs written here (tests/recordings/)
-RAW_VERSION = 1
+RAW_VERSION = 2
 
 
-def replayed_compute(domain: Callable[[Any, Any], Any], timing_fields: tuple[str, ...] = (),
+def replayed_compute(domain: Callable[[Any, Any], Any],
                      model_in: Callable[[Any], Any] = lambda prepared: prepared
                      ) -> Callable[[Any, Any], dict[str, Any]]:
     """The ``compute`` of an analysis run by ``domain(prepared, options)`` (module
     docstring): the domain function with its back-end calls recorded; ``model_in(prepared)``
-    is the model (``prepared`` itself by default); ``timing_fields`` the result's seconds
-    measured by the domain function itself."""
+    is the model (``prepared`` itself by default)."""
     def compute(prepared: Any, options: Options) -> dict[str, Any]:
         model = model_in(prepared)
         definition = definition_of(model)
-        started = time.perf_counter()
         with recording() as calls:
-            result = domain(prepared, options)
-        timings = {f: getattr(result, f) for f in timing_fields}
-        timings.setdefault("seconds", time.perf_counter() - started)
+            domain(prepared, options)
         return plain({"raw_version": RAW_VERSION, "file": model.file, "definition": definition,
-                      "options": dataclasses.asdict(options), "calls": calls,
-                      "timings": timings})
+                      "options": dataclasses.asdict(options), "calls": calls})
     return compute
 
 
@@ -65,7 +60,7 @@ def replayed_judge(domain: Callable[[Any, Any], Any], options_class: type[Option
                    ) -> Callable[[dict[str, Any]], Any]:
     """The ``judge`` that runs ``domain`` again on a raw output of :func:`replayed_compute`:
     the model read from its definition data and prepared by ``prepare`` (the analysis's
-    own), the back-end answers from its transcript, the seconds from its timings."""
+    own), the back-end answers and the clock's readings from its transcript."""
     def judge(raw: dict[str, Any]) -> Any:
         from pipeline.analyses.models import from_dict
 
@@ -76,11 +71,7 @@ def replayed_judge(domain: Callable[[Any, Any], Any], options_class: type[Option
         options = options_class(**raw["options"])
         prepared = prepare(model, options)
         with replaying(raw["calls"]):
-            result = domain(prepared, options)
-        for name, value in raw["timings"].items():
-            if hasattr(result, name):
-                setattr(result, name, value)
-        return result
+            return domain(prepared, options)
     return judge
 
 

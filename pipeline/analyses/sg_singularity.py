@@ -57,17 +57,18 @@ def compute_singularity(sg: Any, options: SingularityOptions) -> dict[str, Any]:
 
     start = time.perf_counter()
     fmt = lambda x: sg.field.reduce(x).format(["a"])  # noqa: E731
-    rank = s.line_rank(sg)
-    motions = [[fmt(x) for x in v] for v in s.infinitesimal_motions(sg)]
+    rank, kernel = s.line_rank_and_motions(sg)
+    motions = [[fmt(x) for x in v] for v in kernel]
     study_rank = s.study_jacobian_rank(sg)
     ring, surface = s.orientation_surface(sg)
+    from pipeline.algebra.poly import Poly
     from pipeline.platforms.study import moved_point
 
-    zero = sg.field.reduce(sg.base[0][0] - sg.base[0][0])
-    t = moved_point(sg.study, (zero, zero, zero), sg.field)    # the pose's translation
+    t = moved_point(sg.study, (Poly(1),) * 3, sg.field)    # the pose's translation
     on_surface = ring.evaluate(surface, list(t)).is_zero()
     try:
-        value, reason = s.architecturally_singular(sg, time.monotonic() + options.timeout)
+        value, reason = s.architecturally_singular(sg, time.monotonic() + options.timeout,
+                                                   surface)
     except s.ArchitectureUndecided as e:
         value, reason = None, f"not decided: {e}"
     return plain({"file": sg.file, "name": sg.name, "field": sg.field.describe(),

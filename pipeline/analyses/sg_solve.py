@@ -29,6 +29,7 @@ from typing import Any
 from pipeline.analyses.protocol import Analysis, Options, option, plain
 from pipeline.errors import DefinitionError
 from pipeline.backends.msolve import parse_real_solutions
+from pipeline.methods.modular import PRIMES
 from pipeline.platforms.kinematics import SOLVE_SCHEMA, DirectKinematics, real_pose
 from pipeline.texts.sg_text import direct_kinematics_text
 
@@ -94,20 +95,18 @@ def compute_solve(prepared: dict[str, Any], options: SolveOptions) -> dict[str, 
         raw["version"] = msolve.version()
     except CasError as e:
         raw["error"] = {"kind": e.kind, "message": str(e)}
-    if "msolve" in raw and parse_real_solutions(raw["msolve"], raw["names"]).dimension == 0:
+    answer = parse_real_solutions(raw["msolve"], raw["names"]) if "msolve" in raw else None
+    if options.cross_check:
+        raw["phc"] = _homotopy_endpoints(prepared, options.timeout - (time.perf_counter() - start),
+                                         answer.degree if answer else None)
+    if answer is not None and answer.dimension == 0:   # after phcpy: evidence beside it only
         raw["quotients"] = _quotients_mod_p(prepared, options.timeout
                                             - (time.perf_counter() - start))
-    if options.cross_check:
-        expected = None
-        if "msolve" in raw:
-            expected = parse_real_solutions(raw["msolve"], raw["names"]).degree
-        raw["phc"] = _homotopy_endpoints(prepared, options.timeout - (time.perf_counter() - start),
-                                         expected)
     return plain(raw)
 
 
-#: the primes of the multiplicity check (those of the modular method)
-SIMPLE_PRIMES = (2147483647, 2147483629)
+#: the primes of the multiplicity check: the first two of the modular method
+SIMPLE_PRIMES = PRIMES[:2]
 #: the number of realizations of a general 6-6 platform over C (Raghavan 1993; Husty 1996)
 GENERIC_COUNT = 40
 
@@ -178,32 +177,54 @@ def _homotopy_endpoints(prepared: dict[str, Any], left: float,
     return out
 
 
-def numerical_counts(phc_raw: dict[str, Any]) -> tuple[int, int, int]:
-    """The distinct solutions among the finite endpoints of every run (scaled residual at
-    most :data:`RESIDUAL_TOL`, merged within :data:`SAME`), the real ones among them
-    (:data:`REAL`), and the fewest paths of one run that did not end on a solution."""
+def _clusters(phc_raw: dict[str, Any]) -> list[tuple[list[tuple[Any, int]], int]]:
+    """Per run of phcpy: its solutions (the finite endpoints whose scaled residual is at most
+    :data:`RESIDUAL_TOL`, merged within :data:`SAME`), each with the number of its paths that
+    ended there, and the number of paths that did not end on a solution."""
     import numpy as np
 
     from pipeline.systems.compiled import CompiledSystem
 
     polys = [{tuple(e): complex(c) for e, c in f} for f in phc_raw["polys"]]
     system = CompiledSystem(polys, len(polys))
-    distinct: list[np.ndarray] = []
-    missed = []
+    out = []
     for run in phc_raw["runs"]:
-        good = 0
+        found: list[tuple[np.ndarray, int]] = []
         for pair in run["finite"]:
             z = np.array([complex(a, b) for a, b in pair])
             scale = np.maximum(system.absolute(z), 1e-300)
             if float(np.max(np.abs(system.values(z)) / scale)) > RESIDUAL_TOL:
                 continue
-            good += 1
-            if not any(np.linalg.norm(z - w) <= SAME * max(1.0, np.linalg.norm(z))
-                       for w in distinct):
+            for k, (w, c) in enumerate(found):
+                if _same(z, w):
+                    found[k] = (w, c + 1)
+                    break
+            else:
+                found.append((z, 1))
+        out.append((found, sum(run["kinds"].values()) - sum(c for _, c in found)))
+    return out
+
+
+def _same(z: Any, w: Any) -> bool:
+    import numpy as np
+
+    return bool(np.linalg.norm(z - w) <= SAME * max(1.0, np.linalg.norm(z)))
+
+
+def numerical_counts(phc_raw: dict[str, Any]) -> tuple[int, int, int]:
+    """The distinct solutions among the finite endpoints of every run (:func:`_clusters`,
+    merged across the runs), the real ones among them (:data:`REAL`), and the fewest paths of
+    one run that did not end on a solution."""
+    import numpy as np
+
+    runs = _clusters(phc_raw)
+    distinct: list[Any] = []
+    for found, _ in runs:
+        for z, _ in found:
+            if not any(_same(z, w) for w in distinct):
                 distinct.append(z)
-        missed.append(sum(run["kinds"].values()) - good)
     real = sum(1 for z in distinct if np.linalg.norm(z.imag) <= REAL * max(1.0, np.linalg.norm(z)))
-    return len(distinct), real, min(missed, default=0)
+    return len(distinct), real, min((missed for _, missed in runs), default=0)
 
 
 def direct_kinematics(raw: dict[str, Any]) -> DirectKinematics:
@@ -309,31 +330,10 @@ def _multiplicities(res: DirectKinematics, raw: dict[str, Any], answer: Any) -> 
 
 
 def _paths_per_solution(phc_raw: dict[str, Any]) -> int | None:
-    """The largest number of endpoints of one run on one solution (scaled residual at most
-    :data:`RESIDUAL_TOL`, merged within :data:`SAME`), over the runs; None without solutions."""
-    import numpy as np
-
-    from pipeline.systems.compiled import CompiledSystem
-
-    polys = [{tuple(e): complex(c) for e, c in f} for f in phc_raw["polys"]]
-    system = CompiledSystem(polys, len(polys))
-    most = None
-    for run in phc_raw["runs"]:
-        found: list[tuple[np.ndarray, int]] = []
-        for pair in run["finite"]:
-            z = np.array([complex(a, b) for a, b in pair])
-            scale = np.maximum(system.absolute(z), 1e-300)
-            if float(np.max(np.abs(system.values(z)) / scale)) > RESIDUAL_TOL:
-                continue
-            for k, (w, c) in enumerate(found):
-                if np.linalg.norm(z - w) <= SAME * max(1.0, np.linalg.norm(z)):
-                    found[k] = (w, c + 1)
-                    break
-            else:
-                found.append((z, 1))
-        if found:
-            most = max(most or 0, max(c for _, c in found))
-    return most
+    """The largest number of paths of one run that ended on one solution (:func:`_clusters`);
+    None without solutions."""
+    counts = [c for found, _ in _clusters(phc_raw) for _, c in found]
+    return max(counts) if counts else None
 
 
 def _cross_check(res: DirectKinematics, phc_raw: dict[str, Any]) -> None:

@@ -14,7 +14,8 @@ one recorded is a :class:`TranscriptMismatch` (the analysis took another path th
 recorded: the recording is stale).  Outside both, a taped function is the function itself.
 
 A taped call made by another taped function is part of the outer call and is not recorded
-on its own.  The state is a context variable: threads and the workers of ``flexion batch``
+on its own.  The domain functions read the time through :func:`clock`, which is taped too, so
+their measured seconds and their time budgets replay as they were.  The state is a context variable: threads and the workers of ``flexion batch``
 each start without a transcript.
 
 >>> @taped("example.square")
@@ -36,6 +37,7 @@ import contextvars
 import dataclasses
 import functools
 import importlib
+import time
 from contextlib import contextmanager
 from fractions import Fraction
 from typing import Any, Callable, Iterator
@@ -82,6 +84,14 @@ def taped(name: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
             return answer
         return call
     return mark
+
+
+@taped("clock")
+def clock() -> float:
+    """``time.perf_counter()``, recorded like a back-end answer: a domain function that
+    measures its seconds or shares a time budget with this clock replays the same seconds and
+    takes the same branches (a budget used up live is used up when judged)."""
+    return time.perf_counter()
 
 
 def _replay(state: _State, name: str) -> Any:

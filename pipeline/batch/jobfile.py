@@ -66,7 +66,6 @@ from pipeline.io.values import read_toml
 
 KINDS = ("order", "infinitesimal", "shakiness", "linkage", "hierarchy", "sg-solve",
          "sg-singularity")
-EXPECT_KEYS = ("expect", "expect_bar_joint", "expect_hierarchy")
 TOP_KEYS = {"name", "timeout", "deadline", "analyses", "inputs", "sweeps", "description"}
 MAX_COPIES = 1_000_000
 HIERARCHY_LEVELS = 3   # V_1 .. V_3: the 32 points of a generic design
@@ -355,8 +354,8 @@ def _sweep(file: str, base: Path, i: int, raw: Any) -> list[Case]:
                                                                      den))
                                      for x in data[key][index]]
         copy_data["name"] = f"{data.get('name', template)} (copy {k} of sweep {i})"
-        for key in EXPECT_KEYS:  # a published value is about the template itself
-            copy_data.pop(key, None)
+        for key in [k for k in copy_data if k.startswith("expect")]:
+            copy_data.pop(key)   # a published value is about the template itself
         if any(key in data for key in TEMPLATE_POSE_KEYS):
             copy_data.pop("legs", None)  # the copy's leg lengths follow from its pose
         cases.append(Case(f"{_case_id(path, base)}#{i}.{k}", copy_data))

@@ -32,12 +32,12 @@ Definitions (seed 000; ``docs/background.md``, "Linkages"):
 
 from __future__ import annotations
 
-import time
 
 from pipeline.algebra.linalg import echelon
 from pipeline.algebra.poly import Poly
 from pipeline.backends import singular
 from pipeline.backends.runner import CasError
+from pipeline.backends.transcript import clock
 from pipeline.kinematics import DEFAULT_MAX_ORDER
 from pipeline.kinematics.results import Cone, ConeComponent, LinkageResult, Verdict, cones_from_data
 from pipeline.linkages.model import Linkage
@@ -77,7 +77,7 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
     constant Jacobian and eliminates only the free parameters; ``direct`` eliminates all
     higher jets of the series (the definition itself; slow beyond a few joints).  Both give
     the same cones; the tests compare them."""
-    start = time.perf_counter()
+    start = clock()
     cycles = fundamental_cycles(lk)
     rows = jacobian_at_zero(lk, cycles)
     r = rank(rows, lk)
@@ -99,11 +99,11 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
             _serial_io_by_rank(res, lk)
         else:
             _input_output(res, lk, timeout)
-        res.seconds = time.perf_counter() - start
+        res.seconds = clock() - start
         return res
     if lk.parameters:
         _parametric(res, lk, cycles, max_order, timeout)
-        res.seconds = time.perf_counter() - start
+        res.seconds = clock() - start
         return res
     screws = [[c.format(["a"]) for c in y] for y in lk.screws]
     try:
@@ -115,14 +115,14 @@ def linkage_analysis(lk: Linkage, max_order: int = DEFAULT_MAX_ORDER,
                 lk.n, screws, cycles, lk.field, max_order,
                 constant_jacobian(lk, cycles), timeout)
     except CasError as e:
-        return res.stopped(e, time.perf_counter() - start)
+        return res.stopped(e, clock() - start)
     res.backend = version
     res.cones = cones_from_data(data, res.evidence)
     decide_cone_verdicts(res, data, max_order)
     if res.kappa is not None:
-        _input_output(res, lk, max(1.0, timeout - (time.perf_counter() - start)))
-        _strata(res, lk, cycles, max_order, max(1.0, timeout - (time.perf_counter() - start)))
-    res.seconds = time.perf_counter() - start
+        _input_output(res, lk, max(1.0, timeout - (clock() - start)))
+        _strata(res, lk, cycles, max_order, max(1.0, timeout - (clock() - start)))
+    res.seconds = clock() - start
     return res
 
 

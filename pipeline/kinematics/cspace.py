@@ -21,7 +21,6 @@ linkage (:mod:`pipeline.kinematics.cones`), with ``J = dh/dq``.
 
 from __future__ import annotations
 
-import time
 
 from pipeline.algebra.linalg import echelon
 from pipeline.algebra.poly import Poly
@@ -31,6 +30,7 @@ from pipeline.backends.singular_strata import (
     local_dimensions,
     real_tangent_cone_dimension,
 )
+from pipeline.backends.transcript import clock
 from pipeline.cspaces.model import ConstraintSpace
 from pipeline.kinematics import DEFAULT_MAX_ORDER
 from pipeline.kinematics.cones import (
@@ -51,7 +51,7 @@ def jacobian_at_point(cs: ConstraintSpace) -> list[list[Poly]]:
 def cspace_analysis(cs: ConstraintSpace, max_order: int = DEFAULT_MAX_ORDER,
                     timeout: float = 120.0) -> LinkageResult:
     """The analysis of the module docstring; keys as for ``flexion linkage`` (docs/commands.md)."""
-    start = time.perf_counter()
+    start = clock()
     r = echelon(jacobian_at_point(cs), cs.field).rank
     max_rank = min(len(cs.equations), cs.n)
     field_text = cs.field.describe()
@@ -60,12 +60,12 @@ def cspace_analysis(cs: ConstraintSpace, max_order: int = DEFAULT_MAX_ORDER,
     res.constraint_singularity = r < max_rank
     eqs, pt, fld = cs.equation_texts(), cs.point_texts(), cs.field
     deadline = start + timeout
-    left = lambda: max(1.0, deadline - time.perf_counter())  # noqa: E731
+    left = lambda: max(1.0, deadline - clock())  # noqa: E731
     try:
         data, _, version = cspace_cones(cs.n, eqs, pt, fld, max_order, None, left())
         dims, _ = local_dimensions(cs.n, eqs, pt, fld, list(range(r + 1, max_rank + 1)), left())
     except CasError as e:
-        return res.stopped(e, time.perf_counter() - start)
+        return res.stopped(e, clock() - start)
     res.backend = version
     res.cones = cones_from_data(data, res.evidence)
     res.complex_local_dimension = dims.get("V")
@@ -79,7 +79,7 @@ def cspace_analysis(cs: ConstraintSpace, max_order: int = DEFAULT_MAX_ORDER,
             st.complex_local_dimension = dims.get(str(st.below))
         apply_stratification(res, max_rank, len(cs.equations))
     _proofs(res, cs, dims, left())
-    res.seconds = time.perf_counter() - start
+    res.seconds = clock() - start
     return res
 
 

@@ -26,11 +26,11 @@ What the strata decide (``stratification_verdict``), with r = rank J(q):
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
 from pipeline.backends.runner import CasError
+from pipeline.backends.transcript import clock
 from pipeline.kinematics.results import Verdict, cones_from_data
 
 
@@ -151,13 +151,13 @@ def collect_strata(res, max_rank: int, compute: Callable[[int, float], list],
     ``compute(s, seconds)`` returns the back-end's cone data of ``L_s``.  Stops after the
     first stratum whose cones equal those of V (the larger ones lie between it and V) and
     after a back-end failure (recorded in the stratum)."""
-    begin = time.perf_counter()
+    begin = clock()
     deadline = begin + timeout
     for s in range(res.rank_j + 1, max_rank + 1):
         st = RankStratum(s)
         res.rank_strata.append(st)
         try:
-            st.cones = cones_from_data(compute(s, max(1.0, deadline - time.perf_counter())))
+            st.cones = cones_from_data(compute(s, max(1.0, deadline - clock())))
         except CasError as e:
             st.status, st.message = e.kind, str(e)
             break
@@ -167,4 +167,4 @@ def collect_strata(res, max_rank: int, compute: Callable[[int, float], list],
                             + (" and equals K^k(V) at that order" if st.same_as_v else ""))
         if st.same_as_v:
             break
-    res.strata_seconds = time.perf_counter() - begin
+    res.strata_seconds = clock() - begin

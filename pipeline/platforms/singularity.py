@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any, Sequence
 
-from pipeline.algebra.linalg import echelon
+from pipeline.algebra.linalg import echelon, rank_kernel
 from pipeline.algebra.poly import Poly
 from pipeline.algebra.ring import PolyRing
 from pipeline.platforms.model import StewartGough
@@ -85,13 +85,14 @@ def line_matrix(sg: StewartGough) -> list[list[Poly]]:
 
 def line_rank(sg: StewartGough) -> int:
     """The rank of :func:`line_matrix` (6 at a regular pose)."""
-    return echelon(line_matrix(sg), sg.field).rank
+    return line_rank_and_motions(sg)[0]
 
 
-def infinitesimal_motions(sg: StewartGough) -> list[list[Poly]]:
-    """A basis of the platform's infinitesimal motions with the legs locked: the kernel of
-    :func:`line_matrix`, each vector ``(ω1, ω2, ω3, v1, v2, v3)``; empty at a regular pose."""
-    return echelon(line_matrix(sg), sg.field).kernel
+def line_rank_and_motions(sg: StewartGough) -> tuple[int, list[list[Poly]]]:
+    """The rank of :func:`line_matrix` and a basis of its kernel: the platform's
+    infinitesimal motions with the legs locked, each ``(ω1, ω2, ω3, v1, v2, v3)`` (none at a
+    regular pose)."""
+    return rank_kernel(line_matrix(sg), 6, sg.field)
 
 
 def study_jacobian_rank(sg: StewartGough) -> int:
@@ -170,47 +171,64 @@ class ArchitectureUndecided(TimeoutError):
     """:func:`architecturally_singular` did not finish before its deadline."""
 
 
-#: degree bound of Δ^6 det in each of e1, e2, e3 (entries of degree <= 2 in each, e0 = 1)
+#: the degree of Δ^6 det in the rotation quaternion e (entries of degree 2 in e)
 ROTATION_DEGREE = 12
 
 
-def architecturally_singular(sg: StewartGough, deadline: float | None = None
-                             ) -> tuple[bool, str]:
+def orientation_grid(degree: int = ROTATION_DEGREE) -> list[tuple[int, int, int]]:
+    """The points (i, j, k) of nonnegative integers with i + j + k <= ``degree``.  A
+    polynomial in three variables of total degree at most ``degree`` that vanishes at all of
+    them is zero: on the plane i = 0 it is a polynomial in two variables vanishing on the
+    triangle of the same kind, hence 0 there (the same argument one dimension down), so it
+    is e1 Q with Q of degree ``degree - 1`` vanishing at the points with i >= 1, the grid of
+    ``degree - 1`` moved by one (induction on the degree; in one variable: a nonzero
+    polynomial of degree d has at most d roots).
+
+    >>> len(orientation_grid())
+    455
+    """
+    return [(i, j, k) for i in range(degree + 1) for j in range(degree + 1 - i)
+            for k in range(degree + 1 - i - j)]
+
+
+def architecturally_singular(sg: StewartGough, deadline: float | None = None,
+                             first: Poly | None = None) -> tuple[bool, str]:
     """Is the design singular at every pose?  (answer, how it was decided).
 
     The determinant of the leg-line matrix, scaled by Δ^6, is a polynomial P(e, t),
     homogeneous of degree 12 in the rotation quaternion e.  A nonzero value at one pose
     proves the design is not architecturally singular (the orientations tried first are the
-    pose's and a few fixed ones).  Otherwise P is proven zero by the combinatorial
-    Nullstellensatz (Alon 1999): with e0 = 1, P has degree at most 12 in each of e1, e2, e3,
-    so if the surface polynomial in t vanishes identically at the 13^3 orientations
-    (1, i, j, k), i, j, k = 0..12, then P(1, e1, e2, e3, t) = 0, hence P = 0 (homogeneity).
-    Raises :class:`ArchitectureUndecided` at ``deadline`` (``time.monotonic()``)."""
+    pose's, whose surface may be given as ``first``, and a few fixed ones).  Otherwise: with
+    e0 = 1, P(1, e1, e2, e3, t) has total degree at most 12 in (e1, e2, e3); if the surface
+    polynomial in t vanishes identically at the 455 orientations (1, i, j, k), i + j + k <= 12
+    (:func:`orientation_grid`), then P(1, e1, e2, e3, t) = 0, hence P = 0 (homogeneity: P(e) =
+    e0^12 P(1, e1/e0, ...) where e0 != 0, and by continuity everywhere).  Raises
+    :class:`ArchitectureUndecided` at ``deadline`` (``time.monotonic()``)."""
     one = Poly.const(1, 1)
     tries = [tuple(sg.study[:4])] if sg.study is not None else []
     tries += [tuple(Poly.const(1, Fraction(c)) for c in q)
               for q in ((1, 0, 0, 0), (3, 1, -2, 5), (2, -7, 1, 3))]
-    for E in tries:
-        ring, p = orientation_surface(sg, E)
+    for n, E in enumerate(tries):
+        p = first if n == 0 and first is not None and sg.study is not None else \
+            orientation_surface(sg, E)[1]
         if not p.is_zero():
-            what = "the pose's orientation" if sg.study is not None and E == tries[0] else \
+            what = "the pose's orientation" if sg.study is not None and n == 0 else \
                 f"the orientation {[str(x.constant_value()) for x in E]}"
             return False, (f"the singularity surface of {what} is a nonzero polynomial of "
                            f"degree {degree_in_translation(p)} in t")
-    grid = range(ROTATION_DEGREE + 1)
-    for i, j, k in itertools.product(grid, grid, grid):
+    grid = orientation_grid()
+    for i, j, k in grid:
         if deadline is not None and time.monotonic() > deadline:
-            raise ArchitectureUndecided(f"the grid of {len(grid) ** 3} orientations was not "
+            raise ArchitectureUndecided(f"the grid of {len(grid)} orientations was not "
                                         "finished within the time limit")
         E = (one, Poly.const(1, i), Poly.const(1, j), Poly.const(1, k))
         ring, p = orientation_surface(sg, E)
         if not p.is_zero():
             return False, (f"the singularity surface of the orientation (1, {i}, {j}, {k}) is "
                            f"nonzero (degree {degree_in_translation(p)} in t)")
-    return True, (f"the surface polynomial in t vanishes at all {len(grid) ** 3} orientations "
-                  f"(1, i, j, k), i, j, k = 0..{ROTATION_DEGREE}: the determinant (degree at "
-                  f"most {ROTATION_DEGREE} in each of e1, e2, e3) is zero at every pose "
-                  "(combinatorial Nullstellensatz)")
+    return True, (f"the surface polynomial in t vanishes at all {len(grid)} orientations "
+                  f"(1, i, j, k), i + j + k <= {ROTATION_DEGREE}: the determinant (degree "
+                  f"{ROTATION_DEGREE} in e) is zero at every pose")
 
 
 @dataclass

@@ -4,13 +4,13 @@ second-order rigidity" and "Generic rigidity")."""
 
 from __future__ import annotations
 
-import time
 from dataclasses import dataclass
 from dataclasses import field as dataclass_field
 from typing import Any
 
 from pipeline import __version__
 from pipeline.algebra.poly import Poly
+from pipeline.backends.transcript import clock
 from pipeline.frameworks.model import Framework
 from pipeline.rigidity.infinitesimal import flexes_and_stresses
 from pipeline.rigidity.matrix import RigidityMatrix, rigidity_matrix
@@ -119,7 +119,7 @@ def infinitesimal_analysis(fw: Framework, timeout: float = 60.0,
     generic rigidity of its graph.  ``timeout`` bounds the one CAS call (the common zeros
     of the stress energies in the general second-order case); ``matrix``: R(X) of ``fw`` if
     it was already built."""
-    start = time.perf_counter()
+    start = clock()
     matrix = matrix or rigidity_matrix(fw)
     notes = []
     if fw.accuracy is None:
@@ -142,7 +142,7 @@ def infinitesimal_analysis(fw: Framework, timeout: float = 60.0,
         list(matrix.columns), rank, trivial, [_by_point(matrix, v) for v in flexes],
         [{lab: _format(x) for lab, x in zip(matrix.row_labels, w) if not _is_zero(x)}
          for w in stresses],
-        not flexes, so, generic_rigidity(fw), tol, time.perf_counter() - start, notes)
+        not flexes, so, generic_rigidity(fw), tol, clock() - start, notes)
 
 
 def _is_zero(x: Poly | float) -> bool:

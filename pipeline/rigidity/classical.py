@@ -32,6 +32,7 @@ from dataclasses import dataclass
 from dataclasses import field as dataclass_field
 from typing import Callable
 
+from pipeline.backends.transcript import clock
 from pipeline.rigidity.jets import JetConditions, jet_conditions
 from pipeline.systems.polysystem import PolySystem
 
@@ -163,14 +164,12 @@ def largest_order(system: PolySystem, k: int, max_order: int, timeout: float
     (k, n)-flex (each n its own ring, with only the jets its conditions use: the real radical
     grows quickly with the number of variables).  Returns N(k) (None: no (k, k)-flex), why
     the search stopped before a rigid order ("" if it did not) and the evidence lines."""
-    import time
-
     from pipeline.backends.runner import CasError
 
-    start = time.perf_counter()
+    start = clock()
     found, evidence = None, []
     for n in range(k, max_order + 1):
-        left = timeout - (time.perf_counter() - start)
+        left = timeout - (clock() - start)
         if left <= 0:
             return found, "the time limit", evidence
         conds = jet_conditions(system, k, n)
@@ -192,9 +191,7 @@ def classical_analysis(system: PolySystem, max_order: int = 8, max_k: int = 3,
     """N(k) for k = 1..max_k (:func:`largest_order`) with the irreducibility count; the
     ``timeout`` budget is shared, each k getting an equal part of what is left.  Exact input
     only (the real radical needs exact coefficients)."""
-    import time
-
-    start = time.perf_counter()
+    start = clock()
     if not system.exact:
         return ClassicalResult(file, name, max_order, [], status="not-applicable",
                                message="approximate coordinates: the power-series analysis "
@@ -203,14 +200,14 @@ def classical_analysis(system: PolySystem, max_order: int = 8, max_k: int = 3,
     unbounded: set[int] = set()
     out, evidence = [], []
     for k in range(1, max_k + 1):
-        left = (timeout - (time.perf_counter() - start)) / (max_k - k + 1)
+        left = (timeout - (clock() - start)) / (max_k - k + 1)
         found, stopped, lines = largest_order(system, k, max_order, max(left, 0.1))
         evidence += lines
         largest[k] = found
         if stopped:
             unbounded.add(k)
         out.append(_orders_entry(k, found, bool(stopped), stopped, largest, unbounded))
-    return ClassicalResult(file, name, max_order, out, evidence, time.perf_counter() - start)
+    return ClassicalResult(file, name, max_order, out, evidence, clock() - start)
 
 
 def _orders_entry(k: int, found: int | None, at_least: bool, stopped: str,

@@ -61,11 +61,24 @@ def test_judging_needs_no_cas(monkeypatch):
         LINKAGE.judge(json.loads(path.read_text())["raw"])
 
 
+def _cas_calls(raw: dict) -> list[str]:
+    """The back-end calls of a transcript, without the clock's readings."""
+    return [c["call"] for c in raw["calls"] if c["call"] != "clock"]
+
+
+def _index(raw: dict, name: str) -> int:
+    return next(i for i, c in enumerate(raw["calls"]) if c["call"] == name)
+
+
 def test_a_time_out_in_the_first_call_is_a_time_out_not_an_answer():
     raw = _recording("linkages__planar_4bar")["raw"]
-    raw["calls"] = [{"call": raw["calls"][0]["call"],
-                     "error": {"class": "CasTimeout", "backend": "Singular",
-                               "message": "no answer within 300 s"}}]
+    first = _index(raw, "singular.reduced_cones")
+    # the clock read before the call, the call timed out, the clock read for the seconds
+    raw["calls"] = raw["calls"][:first] + [
+        {"call": "singular.reduced_cones",
+         "error": {"class": "CasTimeout", "backend": "Singular",
+                   "message": "no answer within 300 s"}},
+        {"call": "clock", "answer": raw["calls"][first - 1]["answer"] + 300.0}]
     res = LINKAGE.judge(raw)
     assert res.status == "timeout" and res.outcome == "undecided"
     assert res.delta_loc is None and res.cones == []
@@ -75,12 +88,11 @@ def test_a_crash_in_a_rank_stratum_keeps_the_cones_and_says_where():
     # the four-bar's second call is the stratum L_4; a crash there leaves the cones of V
     # (decided by the first call) and marks the stratum, without a guess about it
     raw = _recording("linkages__planar_4bar")["raw"]
-    assert [c["call"] for c in raw["calls"]] == ["singular.reduced_cones",
-                                                 "singular_strata.stratum_cones"]
+    assert _cas_calls(raw) == ["singular.reduced_cones", "singular_strata.stratum_cones"]
     whole = LINKAGE.judge(copy.deepcopy(raw))
-    raw["calls"][1] = {"call": "singular_strata.stratum_cones",
-                       "error": {"class": "CasCrash", "backend": "Singular",
-                                 "message": "killed by signal 9"}}
+    raw["calls"][_index(raw, "singular_strata.stratum_cones")] = {
+        "call": "singular_strata.stratum_cones",
+        "error": {"class": "CasCrash", "backend": "Singular", "message": "killed by signal 9"}}
     res = LINKAGE.judge(raw)
     assert res.delta_loc == whole.delta_loc == 1 and res.kappa == whole.kappa
     (stratum,) = res.rank_strata
@@ -91,15 +103,22 @@ def test_a_stale_transcript_is_refused():
     # a transcript that ends early (or has a call the analysis does not make) cannot be
     # judged: the analysis took another path than the one recorded
     raw = _recording("linkages__planar_4bar")["raw"]
-    short = dict(raw, calls=raw["calls"][:1])
+    n = len(raw["calls"])
+    short = dict(raw, calls=raw["calls"][:-1])
     with pytest.raises(TranscriptMismatch, match="after the last recorded call"):
         LINKAGE.judge(short)
     extra = dict(raw, calls=raw["calls"] + raw["calls"][-1:])
-    with pytest.raises(TranscriptMismatch, match="used 2 of the 3"):
+    with pytest.raises(TranscriptMismatch, match=f"used {n} of the {n + 1}"):
         LINKAGE.judge(extra)
+    swapped = copy.deepcopy(raw)
+    swapped["calls"][_index(raw, "singular.reduced_cones")]["call"] = "singular.kinematic_cones"
+    with pytest.raises(TranscriptMismatch, match="the transcript has singular.kinematic_cones"):
+        LINKAGE.judge(swapped)
 
 
-def test_the_recorded_seconds_are_reported():
-    rec = _recording("linkages__double_watt")
-    res = LINKAGE.judge(rec["raw"])
-    assert res.seconds == rec["raw"]["timings"]["seconds"] > 0
+def test_the_seconds_are_the_recorded_clocks():
+    # the analysis reads the clock first and last: its seconds are their difference, as live
+    raw = _recording("linkages__double_watt")["raw"]
+    clocks = [c["answer"] for c in raw["calls"] if c["call"] == "clock"]
+    res = LINKAGE.judge(raw)
+    assert res.seconds == clocks[-1] - clocks[0] > 0

@@ -43,8 +43,8 @@ def _without_seconds(obj):
 
 def test_the_judged_shakiness_is_the_live_one_and_its_prediction_holds():
     raw = _shakiness_raw()
-    assert [c["call"] for c in raw["calls"]] == ["singular_shakiness.shakiness_levels_data",
-                                                 "methods.flexion_order_of_system"]
+    assert [c["call"] for c in raw["calls"] if c["call"] != "clock"] == [
+        "singular_shakiness.shakiness_levels_data", "methods.flexion_order_of_system"]
     judged = SHAKINESS.judge(copy.deepcopy(raw))
     live = run(SHAKINESS, load(DATA / "flat_triangle.toml"), ShakinessOptions(timeout=60))
     assert _without_seconds(judged.to_json()) == _without_seconds(live.to_json())
@@ -54,7 +54,8 @@ def test_the_judged_shakiness_is_the_live_one_and_its_prediction_holds():
 
 def test_an_engine_multiplicity_against_the_prediction_is_a_disagreement():
     raw = _shakiness_raw()
-    engine = raw["calls"][1]["answer"]["fields"]["methods"][0]["fields"]
+    check = next(c for c in raw["calls"] if c["call"] == "methods.flexion_order_of_system")
+    engine = check["answer"]["fields"]["methods"][0]["fields"]
     assert engine["multiplicity"] == 2
     engine["multiplicity"] = 3
     res = SHAKINESS.judge(raw)
@@ -76,7 +77,8 @@ def test_the_judged_infinitesimal_analysis_is_the_live_one():
     path = DATA / "pyrigi" / "second_order_rigid.toml"
     options = InfinitesimalOptions(timeout=60)
     raw = INFINITESIMAL.compute(INFINITESIMAL.prepare(load(path), options), options)
-    assert [c["call"] for c in raw["calls"]] == ["rigidity.flexes_and_stresses"]
+    assert [c["call"] for c in raw["calls"] if c["call"] != "clock"] == [
+        "rigidity.flexes_and_stresses"]
     judged = INFINITESIMAL.judge(raw)
     live = run(INFINITESIMAL, load(path), options)
     assert _without_seconds(judged.to_json()) == _without_seconds(live.to_json())
@@ -115,3 +117,24 @@ def test_the_judged_classical_and_comparison_are_the_live_ones_without_a_cas(ana
     judged = analysis.judge(raw)
     assert _without_seconds(judged.to_json()) == _without_seconds(live.to_json())
     assert judged.outcome == "ok"
+
+
+def test_a_time_budget_used_up_live_is_used_up_when_judged():
+    # classical shares its time budget by reading the clock; the clock is in the transcript,
+    # so a run whose budget ran out before the CAS call for n = 2 is judged the same way:
+    # it stops there ("the time limit", N(1) at least 1), and asks the transcript for no call
+    from pipeline.analyses.classical import CLASSICAL, ClassicalOptions
+
+    options = ClassicalOptions(max_order=4, max_k=1, timeout=60)
+    raw = CLASSICAL.compute(CLASSICAL.prepare(load(DATA / "flat_triangle.toml"), options),
+                            options)
+    calls = raw["calls"]
+    cas = next(i for i, c in enumerate(calls) if c["call"] == "singular_forms.real_jet_flexible")
+    assert calls[cas - 1]["call"] == "clock"
+    over = dict(calls[cas - 1], answer=calls[0]["answer"] + 1000.0)
+    raw["calls"] = calls[:cas - 1] + [over] + calls[cas + 1:]
+    (entry,) = CLASSICAL.judge(raw).to_json()["orders"]
+    assert (entry["largest_n"], entry["at_least"]) == (1, True)
+    live = CLASSICAL.judge(CLASSICAL.compute(CLASSICAL.prepare(
+        load(DATA / "flat_triangle.toml"), options), options)).to_json()["orders"]
+    assert (live[0]["largest_n"], live[0]["at_least"]) == (1, False)    # rigid of order 2

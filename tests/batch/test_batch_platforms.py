@@ -80,6 +80,10 @@ def test_a_sweep_of_a_platform_with_a_pose_moves_its_anchor_points(tmp_path):
                 assert same != ((key, i) in moved), (key, i)
     row = run_case(job.cases[0], job.analyses[0], 60)
     assert row["status"] == "ok" and row["answer"]["real_count"] >= 1
+    # the template's published counts are about the template, not about its copies
+    assert "expect_solve" in original and "expect" in original
+    assert all(not any(k.startswith("expect") for k in c.data) for c in job.cases)
+    assert row["published"] is None
 
 
 @pytest.mark.parametrize("analysis, problem", [

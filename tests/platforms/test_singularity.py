@@ -122,26 +122,17 @@ def test_the_flexion_order_methods_agree_on_the_singular_pose():
         {"local": ("ok", 2), "modular": ("ok", 2), "dual": ("ok", 2)}
 
 
-def test_six_collinear_base_points_are_architecturally_singular_on_a_small_grid(monkeypatch):
-    # lines that all meet the base line: singular at every pose.  The proof runs the grid of
-    # 13^3 orientations (about 30 s, the slow test below); here the same path on 2^3
-    # orientations, which shows the path, not the proof
-    from pipeline.platforms import singularity
-
-    monkeypatch.setattr(singularity, "ROTATION_DEGREE", 1)
-    collinear = dict(GENERIC, base=[[k, 0, 0] for k in range(6)])
-    value, reason = singularity.architecturally_singular(from_dict(collinear))
-    assert value is True and "all 8 orientations" in reason
-    value, reason = singularity.architecturally_singular(from_dict(GENERIC))
-    assert value is False and "nonzero" in reason
-
-
-@pytest.mark.slow
 def test_six_collinear_base_points_are_proven_architecturally_singular():
+    # every leg meets the base line, at every pose: the proof runs the 455 orientations of
+    # the grid (about 5 s); the generic design is refused at its first orientation
+    from pipeline.platforms.singularity import architecturally_singular
+
     collinear = dict(GENERIC, base=[[k, 0, 0] for k in range(6)])
     res = _analyse(from_dict(collinear))
     assert res.architecturally_singular is True and res.singular and res.line_rank <= 5
-    assert "combinatorial Nullstellensatz" in res.architecture_reason
+    assert "all 455 orientations" in res.architecture_reason
+    value, reason = architecturally_singular(from_dict(GENERIC))
+    assert value is False and "pose's orientation is a nonzero polynomial" in reason
 
 
 def test_the_judge_shows_contradicting_ranks_as_a_disagreement():
