@@ -10,7 +10,7 @@ from typing import Any
 
 from pipeline import __version__
 from pipeline.algebra.poly import Poly
-from pipeline.backends.transcript import clock
+from pipeline.backends.transcript import clock, taped
 from pipeline.frameworks.model import Framework
 from pipeline.rigidity.infinitesimal import flexes_and_stresses
 from pipeline.rigidity.matrix import RigidityMatrix, rigidity_matrix
@@ -165,6 +165,7 @@ def _numerical_second_order(k: int, s: int, tol: float) -> SecondOrderVerdict:
                               "(give exact coordinates)")
 
 
+@taped("rigidity.generic_rigidity")
 def generic_rigidity(fw: Framework) -> GenericRigidity:
     """Generic rigidity of the bar graph (points joined by bars; pinned points joined to each
     other, the ground being rigid): the (2, 3)-pebble game in the plane, the rank at random

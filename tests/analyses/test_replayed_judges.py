@@ -78,7 +78,7 @@ def test_the_judged_infinitesimal_analysis_is_the_live_one():
     options = InfinitesimalOptions(timeout=60)
     raw = INFINITESIMAL.compute(INFINITESIMAL.prepare(load(path), options), options)
     assert [c["call"] for c in raw["calls"] if c["call"] != "clock"] == [
-        "rigidity.flexes_and_stresses"]
+        "rigidity.flexes_and_stresses", "rigidity.generic_rigidity"]
     judged = INFINITESIMAL.judge(raw)
     live = run(INFINITESIMAL, load(path), options)
     assert _without_seconds(judged.to_json()) == _without_seconds(live.to_json())
