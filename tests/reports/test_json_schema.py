@@ -145,3 +145,11 @@ def test_regress_reports_bad_files_as_invalid_rows_and_goes_on(run_cli, tmp_path
     problems = [line for line in err.splitlines()
                 if not line.startswith(("[", "batch:"))]  # not progress
     assert code == 4 and len(problems) == 1 and "--report: cannot write" in problems[0]
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_the_keys_every_command_shares_are_described(command):
+    # the manual's key tables come from these descriptions (docs/_ext/flexion_reference.py)
+    props = json_schema(command)["properties"]
+    shared = [k for k in ("schema", "file", "name", "seconds", "message") if k in props]
+    assert shared and all(props[k].get("description") for k in shared), command
