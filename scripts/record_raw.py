@@ -14,7 +14,7 @@ this package's version, the back-end versions, the date, the options.  The recor
 data, not expected values: the tests judge them and compare with the published values in the
 data files.
 
-    .venv/bin/python scripts/record_raw.py [--analysis order|hierarchy|linkage]
+    .venv/bin/python scripts/record_raw.py [--analysis order|hierarchy|linkage|classical]
                                            [--methods local,global,modular,dual] [--timeout 20]
 
 ``tests/analyses/test_recordings_live.py`` (slow) checks that today's back-ends still give
@@ -75,6 +75,52 @@ def record_hierarchy(path: Path, levels: int) -> dict:
 
 
 LINKAGE_TIMEOUT = 300.0
+CLASSICAL_TIMEOUT = 600.0
+#: for a published "inf": flexible at every order up to here (7 costs 2 minutes)
+CLASSICAL_INF_SEARCH = 6
+
+
+def classical_options(path: Path):
+    """The options the published sequence of ``path`` needs: one order past its largest
+    finite N(k) (at least :data:`CLASSICAL_INF_SEARCH`), k up to its largest published k."""
+    from pipeline.analyses.classical import ClassicalOptions
+
+    expect = load(path).expect_classical
+    finite = [n for _, n in expect.sequence if n != "inf"]
+    return ClassicalOptions(max_order=max(finite + [CLASSICAL_INF_SEARCH - 1]) + 1,
+                            max_k=max(k for k, _ in expect.sequence),
+                            timeout=CLASSICAL_TIMEOUT)
+
+
+def _singular_version() -> str:
+    """The installed Singular's version line (its answers do not carry one)."""
+    import subprocess
+
+    out = subprocess.run(["Singular", "-q", "-c", "print(system(\"version\")); quit;"],
+                         capture_output=True, text=True, timeout=60)
+    return f"Singular {out.stdout.strip()}"
+
+
+def _record_classical(only: set[Path]) -> int:
+    from pipeline.analyses.classical import CLASSICAL
+
+    out = RECORDINGS / "classical"
+    out.mkdir(parents=True, exist_ok=True)
+    for path in sorted((REPO / "data").rglob("*.toml")):
+        if "expect_classical" not in read_toml(str(path)) or (only and path.resolve() not in only):
+            continue
+        options = classical_options(path)
+        raw = CLASSICAL.compute(CLASSICAL.prepare(load(path), options), options)
+        raw["file"] = str(path.relative_to(REPO))
+        rec = {"recorded_by": {"flexion": __version__, "backends": [_singular_version()],
+                               "date": datetime.date.today().isoformat(),
+                               "command": "scripts/record_raw.py --analysis classical"},
+               "file": raw["file"], "raw": raw}
+        target = out / recording_name(path, "classical")
+        target.write_text(json.dumps(rec, indent=1, sort_keys=True) + "\n")
+        calls = [c for c in raw["calls"] if c["call"] != "clock"]
+        print(f"{target.relative_to(REPO)}: {len(calls)} Singular calls", flush=True)
+    return 0
 
 
 def record_linkage(path: Path) -> dict:
@@ -141,7 +187,8 @@ def record(path: Path, model: str, methods: tuple[str, ...], timeout: float) -> 
 
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    p.add_argument("--analysis", choices=("order", "hierarchy", "linkage"), default="order")
+    p.add_argument("--analysis", choices=("order", "hierarchy", "linkage", "classical"),
+                   default="order")
     p.add_argument("--methods", default=DEFAULT_METHODS)
     p.add_argument("--timeout", type=float, default=20.0)
     p.add_argument("files", nargs="*", help="only these data files (default: all)")
@@ -152,6 +199,8 @@ def main() -> int:
         return _record_hierarchies(only)
     if args.analysis == "linkage":
         return _record_linkages(only)
+    if args.analysis == "classical":
+        return _record_classical(only)
     out = RECORDINGS / "order"
     out.mkdir(parents=True, exist_ok=True)
     for path, model in reference_cases(REPO / "data"):

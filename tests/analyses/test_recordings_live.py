@@ -1,5 +1,5 @@
-"""The recordings of tests/recordings/order/, hierarchy/ and linkage/ are still what today's
-back-ends compute (slow: every reference file with the recorded options; ``./dev test-slow``).
+"""The recordings of tests/recordings/order/, hierarchy/, linkage/ and classical/ are still
+what today's back-ends compute (slow: every reference file with the recorded options; ``./dev test-slow``).
 
 A method that answered in the recording must give the same answer today; one that did not
 (a time-out, say) is not compared, since whether it finishes depends on the machine's load.
@@ -84,3 +84,20 @@ def test_the_linkage_transcript_is_what_singular_answers_today(path):
         return {k: v for k, v in obj.items() if k not in ("seconds", "strata_seconds",
                                                            "backend")}
     assert judged(raw) == judged(rec["raw"])
+
+
+CLASSICAL_RECORDINGS = sorted((REPO / "tests" / "recordings" / "classical").glob("*.json"))
+
+
+@pytest.mark.parametrize("path", CLASSICAL_RECORDINGS, ids=lambda p: p.stem)
+def test_the_classical_transcript_is_what_singular_answers_today(path):
+    # the same real-radical answers in the same order, and the same sequence judged
+    from pipeline.analyses.classical import CLASSICAL, ClassicalOptions
+
+    rec = json.loads(path.read_text())
+    options = ClassicalOptions(**rec["raw"]["options"])
+    raw = CLASSICAL.compute(CLASSICAL.prepare(load(REPO / rec["file"]), options), options)
+    answers = lambda r: [c.get("answer", c.get("error")) for c in r["calls"]  # noqa: E731
+                         if c["call"] != "clock"]
+    assert answers(raw) == answers(rec["raw"])
+    assert CLASSICAL.judge(raw).to_json()["orders"] == CLASSICAL.judge(rec["raw"]).to_json()["orders"]

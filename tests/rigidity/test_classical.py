@@ -1,8 +1,11 @@
 """The classical power-series analysis: (k, n)-flexes against seed 001's published sequences
-(the double-Watt mechanisms, cited in each data file's [expect_classical]) and against two
-cases derived by hand in the tests (independent of the jet machinery)."""
+(the double-Watt mechanisms, cited in each data file's [expect_classical]; judged from
+recorded Singular answers, tests/recordings/classical/, the live rerun in the slow set) and
+against two cases derived by hand in the tests, live (independent of the jet machinery)."""
 
 from __future__ import annotations
+
+import json
 
 import pytest
 
@@ -15,20 +18,31 @@ from pipeline.api import (
     polynomial_system,
 )
 from pipeline.rigidity.classical import largest_order
-from tests.conftest import DATA, needs_singular, validate_json
+from tests.conftest import DATA, REPO, needs_singular, validate_json
 
 FILES = sorted(p for p in DATA.glob("*.toml") if "[expect_classical]" in p.read_text())
 INF_SEARCH = 6  # for a published "inf": flexible at every order up to here (7 costs 2 minutes)
 
 
-@needs_singular
-@pytest.mark.parametrize("path", FILES, ids=lambda p: p.stem)
+RECORDINGS = sorted((REPO / "tests" / "recordings" / "classical").glob("*.json"))
+
+
+def test_there_is_a_recording_of_every_published_sequence():
+    assert {json.loads(p.read_text())["file"] for p in RECORDINGS} == \
+        {str(p.relative_to(REPO)) for p in FILES}
+
+
+@pytest.mark.parametrize("path", RECORDINGS, ids=lambda p: p.stem)
 def test_stachels_sequence_as_published(path):
-    expect = load(path).expect_classical
-    finite = [n for _, n in expect.sequence if n != "inf"]
-    max_order = max(finite + [INF_SEARCH - 1]) + 1
-    res = classical_flexes(path, max_order=max_order, max_k=max(k for k, _ in expect.sequence),
-                           timeout=600)
+    # judged from Singular's recorded answers (scripts/record_raw.py --analysis classical,
+    # with the options the published sequence needs); the live run: the slow set
+    from pipeline.analyses.classical import CLASSICAL
+
+    rec = json.loads(path.read_text())
+    expect = load(REPO / rec["file"]).expect_classical
+    res = CLASSICAL.judge(rec["raw"])
+    max_order = rec["raw"]["options"]["max_order"]
+    assert max_order > max([n for _, n in expect.sequence if n != "inf"] + [INF_SEARCH - 1])
     for k, n in expect.sequence:
         got = res.of(k)
         if n == "inf":
