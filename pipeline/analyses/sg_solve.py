@@ -66,7 +66,12 @@ def _integer_terms(poly: Any) -> dict[tuple[int, ...], int]:
 
 def prepare_solve(model: Any, options: SolveOptions) -> dict[str, Any]:
     """The design's equations as integer polynomials, and what the judge needs."""
-    from pipeline.platforms.system import DESIGN_CHART, DESIGN_UNKNOWNS, design_equations
+    from pipeline.platforms.system import (
+        DESIGN_CHART,
+        DESIGN_UNKNOWNS,
+        design_equations,
+        hyperplane_equations,
+    )
 
     if not model.field.is_rational:
         raise DefinitionError(model.file, "base", "flexion sg solve needs rational coordinates "
@@ -74,6 +79,8 @@ def prepare_solve(model: Any, options: SolveOptions) -> dict[str, Any]:
     num = lambda x: float(x.constant_value())  # noqa: E731
     return {"file": model.file, "name": model.name, "names": list(DESIGN_UNKNOWNS),
             "polys": [_integer_terms(f) for f in design_equations(model)],
+            "hyperplane_polys": [[_integer_terms(f) for f in hyperplane_equations(model, k)]
+                                 for k in range(3)],
             "chart": list(DESIGN_CHART),
             "base": [[num(x) for x in p] for p in model.base],
             "platform": [[num(x) for x in p] for p in model.platform],
@@ -88,7 +95,7 @@ def compute_solve(prepared: dict[str, Any], options: SolveOptions) -> dict[str, 
     import time
 
     start = time.perf_counter()
-    raw = {k: v for k, v in prepared.items() if k != "polys"}
+    raw = {k: v for k, v in prepared.items() if k not in ("polys", "hyperplane_polys")}
     try:
         raw["msolve"], raw["seconds"] = msolve.solve_over_q(prepared["names"],
                                                             prepared["polys"], options.timeout)
@@ -96,6 +103,9 @@ def compute_solve(prepared: dict[str, Any], options: SolveOptions) -> dict[str, 
     except CasError as e:
         raw["error"] = {"kind": e.kind, "message": str(e)}
     answer = parse_real_solutions(raw["msolve"], raw["names"]) if "msolve" in raw else None
+    if answer is not None and answer.dimension == 0:
+        raw["hyperplane"] = _hyperplane(prepared, options.timeout
+                                        - (time.perf_counter() - start))
     if options.cross_check:
         raw["phc"] = _homotopy_endpoints(prepared, options.timeout - (time.perf_counter() - start),
                                          answer.degree if answer else None)
@@ -103,6 +113,30 @@ def compute_solve(prepared: dict[str, Any], options: SolveOptions) -> dict[str, 
         raw["quotients"] = _quotients_mod_p(prepared, options.timeout
                                             - (time.perf_counter() - start))
     return plain(raw)
+
+
+def _hyperplane(prepared: dict[str, Any], left: float) -> list[dict[str, Any]]:
+    """msolve over Q on the three parts of the chart's hyperplane
+    (:func:`pipeline.platforms.system.hyperplane_equations`): [{part, dimension}] (-1: no
+    solution) or [{part, error}]."""
+    import time
+
+    from pipeline.backends import msolve
+    from pipeline.backends.runner import CasError
+
+    out, deadline = [], time.perf_counter() + left
+    for k, polys in enumerate(prepared["hyperplane_polys"]):
+        remaining = deadline - time.perf_counter()
+        if remaining <= 1:
+            out.append({"part": k, "error": "no time left"})
+            continue
+        try:
+            text, _ = msolve.solve_over_q(prepared["names"], polys, remaining)
+            out.append({"part": k, "dimension": parse_real_solutions(text, prepared["names"])
+                        .dimension})
+        except (CasError, ValueError) as e:
+            out.append({"part": k, "error": str(e)})
+    return out
 
 
 #: the primes of the multiplicity check: the first two of the modular method
@@ -267,7 +301,30 @@ def direct_kinematics(raw: dict[str, Any]) -> DirectKinematics:
         _cross_check(res, raw["phc"])
     if res.complex_count:
         _multiplicities(res, raw, answer)
+    if "hyperplane" in raw:
+        _hyperplane_check(res, raw["hyperplane"])
     return res
+
+
+def _hyperplane_check(res: DirectKinematics, parts: list[dict[str, Any]]) -> None:
+    """Are the counts complete?  Yes when no part of the chart's hyperplane has a
+    realization (msolve: no solution over C for each); a realization there is not counted,
+    and the outcome is then ``undecided`` with the reason."""
+    chart = " + ".join(f"{c}*e{i}" for i, c in enumerate(res.chart))
+    if all(p.get("dimension") == -1 for p in parts):
+        res.chart_complete = True
+        res.evidence.append(f"complete: no realization lies on the chart's hyperplane {chart} = 0 "
+                            "(msolve over Q: no solution over C with e0 = 1; e0 = 0, e1 = 1; "
+                            "or e0 = e1 = 0, e2 = 1)")
+    elif any("dimension" in p and p["dimension"] != -1 for p in parts):
+        res.chart_complete = False
+        res.status = "incomplete"
+        res.message = (f"some realization lies on the chart's hyperplane {chart} = 0 and is not "
+                       "counted: the counts are those off it")
+        res.evidence.append(res.message)
+    else:
+        res.evidence.append("completeness not decided: msolve on the chart's hyperplane: "
+                            + "; ".join(p["error"] for p in parts if "error" in p))
 
 
 def _multiplicities(res: DirectKinematics, raw: dict[str, Any], answer: Any) -> None:

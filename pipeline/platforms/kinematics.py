@@ -68,6 +68,9 @@ class DirectKinematics:
     #: per solution beside them
     all_simple: bool | None = None
     with_multiplicity: int | None = None
+    #: no realization lies on the chart's hyperplane (True, proven), one does (False: the
+    #: counts are those off it), or not decided
+    chart_complete: bool | None = None
     modular_dimensions: list[int | None] = field(default_factory=list)
     paths_per_solution: int | None = None
 
@@ -83,7 +86,8 @@ class DirectKinematics:
             return "disagree"
         if self.status in ("ok", "no-solution"):
             return "ok"
-        return "undecided" if self.status in ("timeout", "positive-dimensional") else "failed"
+        return ("undecided" if self.status in ("timeout", "positive-dimensional", "incomplete")
+                else "failed")
 
     def to_json(self) -> dict[str, Any]:
         return {"schema": SOLVE_SCHEMA, "file": self.file, "name": self.name,
@@ -95,6 +99,7 @@ class DirectKinematics:
                 "numeric_real": self.numeric_real, "numeric_failed": self.numeric_failed,
                 "agree": self.agree, "all_simple": self.all_simple,
                 "with_multiplicity": self.with_multiplicity,
+                "chart_complete": self.chart_complete,
                 "modular_dimensions": list(self.modular_dimensions),
                 "paths_per_solution": self.paths_per_solution}
 

@@ -67,8 +67,8 @@ def platform_system(sg: StewartGough) -> PolySystem:
 DESIGN_UNKNOWNS = UNKNOWNS + ("s",)
 
 #: the chart of the direct kinematics: c . e = 1 with these coefficients (fixed, so that a run
-#: can be repeated; a design with a realization on c . e = 0 would lose it, which happens only
-#: on a hypersurface of designs)
+#: can be repeated; a realization on c . e = 0 is not seen by it, and
+#: :func:`hyperplane_equations` is how ``flexion sg solve`` certifies that there is none)
 DESIGN_CHART = (3, 5, 7, 11)
 
 
@@ -84,5 +84,26 @@ def design_equations(sg: StewartGough, chart: tuple[int, ...] = DESIGN_CHART) ->
     study, s = gens[:8], gens[8]
     equations = leg_and_study_equations(sg, ring)
     equations.append(sum((c * e for c, e in zip(chart, study[:4])), ring.const(-1)))
+    equations.append(s * norm2(study[:4]) - 1)
+    return equations
+
+
+def hyperplane_equations(sg: StewartGough, k: int, chart: tuple[int, ...] = DESIGN_CHART
+                         ) -> list:
+    """The realizations the chart of :func:`design_equations` cannot see, part ``k`` (0, 1
+    or 2): those with ``chart . e = 0``, ``e_j = 0`` for j < k and ``e_k = 1`` (the leg forms,
+    the Study quadric and ``s Δ = 1`` as there).  Every realization on the hyperplane
+    ``chart . e = 0`` is in one part up to scale: e != 0 (Δ != 0), and a first nonzero
+    coordinate e_k with k = 3 would leave ``chart . e = 11 e3 != 0``.  When none of the three
+    systems has a solution over C, the design's count misses nothing."""
+    if k not in (0, 1, 2):
+        raise ValueError(f"k: the parts are 0, 1 and 2, got {k!r}")
+    field = sg.field
+    ring = PolyRing(field, unknown_names(len(DESIGN_UNKNOWNS)))
+    gens = ring.gens
+    study, s = gens[:8], gens[8]
+    equations = leg_and_study_equations(sg, ring)
+    equations.append(sum((c * e for c, e in zip(chart, study[:4])), ring.zero()))
+    equations += [study[j] for j in range(k)] + [study[k] - 1]
     equations.append(s * norm2(study[:4]) - 1)
     return equations

@@ -11,6 +11,7 @@ import pytest
 from pipeline.analyses.models import from_dict, load
 from pipeline.analyses.protocol import run
 from pipeline.analyses.sg_solve import SG_SOLVE, SolveOptions
+from pipeline.io.values import read_toml
 from tests.conftest import REPO, validate_json
 
 PLATFORMS = REPO / "data" / "platforms"
@@ -179,3 +180,23 @@ def test_the_count_and_msolves_header_contradicting_is_a_disagreement(monkeypatc
     monkeypatch.setattr(sg_solve, "GENERIC_COUNT", 2)
     res = sg_solve.direct_kinematics(raw)
     assert res.outcome == "disagree" and any(e.startswith("DISAGREE") for e in res.evidence)
+
+
+def test_the_counts_are_certified_complete_off_the_charts_hyperplane():
+    # no realization of the three designs lies on 3 e0 + 5 e1 + 7 e2 + 11 e3 = 0 (msolve: no
+    # solution on the hyperplane's three parts); the counts above are then all realizations
+    for name in ("dietmaier_40_real", "octahedral_generic_pose", "legs_meeting_an_axis"):
+        res = _solve(load(PLATFORMS / f"{name}.toml"))
+        assert res.chart_complete is True, name
+        assert any(e.startswith("complete: no realization lies on") for e in res.evidence)
+
+
+def test_a_pose_on_the_charts_hyperplane_is_reported_not_counted():
+    # the octahedral design at a pose with e = (5, -3, 0, 0): 3*5 + 5*(-3) = 0, so the chart
+    # 3 e0 + 5 e1 + 7 e2 + 11 e3 = 1 cannot see it; the answer must say the count is incomplete
+    data = read_toml(PLATFORMS / "octahedral_generic_pose.toml")
+    for key in ("legs", "expect", "expect_solve"):
+        data.pop(key, None)
+    res = _solve(from_dict(dict(data, quaternion=[5, -3, 0, 0])))
+    assert res.chart_complete is False and res.status == "incomplete"
+    assert res.outcome == "undecided" and "not counted" in res.message
