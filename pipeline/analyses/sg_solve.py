@@ -27,7 +27,6 @@ from dataclasses import dataclass
 from typing import Any
 
 from pipeline.analyses.protocol import Analysis, Options, option, plain
-from pipeline.errors import DefinitionError
 from pipeline.backends.msolve import parse_real_solutions
 from pipeline.methods.modular import PRIMES
 from pipeline.platforms.kinematics import SOLVE_SCHEMA, DirectKinematics, real_pose
@@ -54,10 +53,11 @@ SAME = 1e-6
 REAL = 1e-8
 
 
-def _integer_terms(poly: Any) -> dict[tuple[int, ...], int]:
-    """The terms of a polynomial over Q in the unknowns (variable 0, the field generator,
-    unused), times the common denominator: an integer polynomial with the same zeros."""
-    terms = {e[1:]: c for e, c in poly.terms.items()}
+def _integer_terms(poly: Any, generator: bool = False) -> dict[tuple[int, ...], int]:
+    """The terms of a polynomial in the unknowns, times the common denominator: an integer
+    polynomial with the same zeros.  Variable 0, the field generator ``a``, is left out over Q
+    and with ``generator`` becomes the last unknown."""
+    terms = {(e[1:] + e[:1]) if generator else e[1:]: c for e, c in poly.terms.items()}
     den = 1
     for c in terms.values():
         den = den * c.denominator // math.gcd(den, c.denominator)
@@ -73,18 +73,40 @@ def prepare_solve(model: Any, options: SolveOptions) -> dict[str, Any]:
         hyperplane_equations,
     )
 
-    if not model.field.is_rational:
-        raise DefinitionError(model.file, "base", "flexion sg solve needs rational coordinates "
-                              f"and squared leg lengths (the numbers generate {model.field.describe()})")
-    num = lambda x: float(x.constant_value())  # noqa: E731
-    return {"file": model.file, "name": model.name, "names": list(DESIGN_UNKNOWNS),
-            "polys": [_integer_terms(f) for f in design_equations(model)],
-            "hyperplane_polys": [[_integer_terms(f) for f in hyperplane_equations(model, k)]
-                                 for k in range(3)],
+    field = model.field
+    generator = not field.is_rational
+    names = list(DESIGN_UNKNOWNS) + (["a"] if generator else [])
+    # over Q(a): a is one more unknown, its minimal polynomial one more equation; msolve then
+    # solves for every conjugate of a at once, and the judge keeps the design's own a
+    minpoly = ([_integer_terms(field.minpoly_poly(1 + len(DESIGN_UNKNOWNS)), True)]
+               if generator else [])
+    terms = lambda fs: [_integer_terms(f, generator) for f in fs] + minpoly  # noqa: E731
+    num = field.approx_value
+    return {"file": model.file, "name": model.name, "names": names,
+            "polys": terms(design_equations(model)),
+            "hyperplane_polys": [terms(hyperplane_equations(model, k)) for k in range(3)],
+            "float_polys": _float_design(model) if generator else None,
+            "field": None if not generator else {
+                "minpoly": [str(c) for c in field.minpoly], "approx": field.approx,
+                "generator": field.generator},
             "chart": list(DESIGN_CHART),
             "base": [[num(x) for x in p] for p in model.base],
             "platform": [[num(x) for x in p] for p in model.platform],
             "legs2": [num(x) for x in model.legs2]}
+
+
+def _float_design(model: Any) -> list[list[list]]:
+    """The design's 9 equations with a's value put in (doubles): phcpy's system over C for
+    the design's own a, as [[exponents, coefficient], ...] per equation."""
+    from pipeline.platforms.system import design_equations
+
+    out = []
+    for f in design_equations(model):
+        terms: dict[tuple[int, ...], float] = {}
+        for e, c in f.terms.items():
+            terms[e[1:]] = terms.get(e[1:], 0.0) + float(c) * model.field.approx ** e[0]
+        out.append([[list(e), c] for e, c in terms.items() if c != 0])
+    return out
 
 
 def compute_solve(prepared: dict[str, Any], options: SolveOptions) -> dict[str, Any]:
@@ -95,7 +117,8 @@ def compute_solve(prepared: dict[str, Any], options: SolveOptions) -> dict[str, 
     import time
 
     start = time.perf_counter()
-    raw = {k: v for k, v in prepared.items() if k not in ("polys", "hyperplane_polys")}
+    raw = {k: v for k, v in prepared.items()
+           if k not in ("polys", "hyperplane_polys", "float_polys")}
     try:
         raw["msolve"], raw["seconds"] = msolve.solve_over_q(prepared["names"],
                                                             prepared["polys"], options.timeout)
@@ -107,8 +130,10 @@ def compute_solve(prepared: dict[str, Any], options: SolveOptions) -> dict[str, 
         raw["hyperplane"] = _hyperplane(prepared, options.timeout
                                         - (time.perf_counter() - start))
     if options.cross_check:
+        conjugates = len(prepared["field"]["minpoly"]) - 1 if prepared["field"] else 1
         raw["phc"] = _homotopy_endpoints(prepared, options.timeout - (time.perf_counter() - start),
-                                         answer.degree if answer else None)
+                                         answer.degree // conjugates if answer and
+                                         answer.degree is not None else None)
     if answer is not None and answer.dimension == 0:   # after phcpy: evidence beside it only
         raw["quotients"] = _quotients_mod_p(prepared, options.timeout
                                             - (time.perf_counter() - start))
@@ -183,12 +208,14 @@ def _homotopy_endpoints(prepared: dict[str, Any], left: float,
     # each equation divided by its largest coefficient: the integer forms of decimal data
     # have coefficients up to 1e13, with which the tracker failed on 383 of 384 paths
     # (Dietmaier's design)
+    # over Q(a): the equations with the design's a put in (phcpy solves for that a only)
+    source = ([{tuple(e): c for e, c in f} for f in prepared["float_polys"]]
+              if prepared.get("float_polys") else prepared["polys"])
     polys = [{e: complex(c / max(abs(v) for v in f.values())) for e, c in f.items()}
-             for f in prepared["polys"]]
+             for f in source]
     deadline = time.perf_counter() + left
     out: dict[str, Any] = {"runs": [],
-                           "polys": [[[list(e), int(c)] for e, c in f.items()]
-                                     for f in prepared["polys"]]}
+                           "polys": [[[list(e), c] for e, c in f.items()] for f in source]}
     for seed in (1, 2):
         remaining = deadline - time.perf_counter()
         if remaining <= 1:
@@ -196,7 +223,7 @@ def _homotopy_endpoints(prepared: dict[str, Any], left: float,
                 out["error"] = {"kind": "timeout", "message": "no time left for phcpy"}
             break
         try:
-            r = phc.solve(polys, len(prepared["names"]), timeout=remaining, seed=seed)
+            r = phc.solve(polys, len(polys), timeout=remaining, seed=seed)
         except (CasError, ValueError) as e:
             if not out["runs"]:
                 out["error"] = {"kind": getattr(e, "kind", "bad-input"), "message": str(e)}
@@ -284,15 +311,22 @@ def direct_kinematics(raw: dict[str, Any]) -> DirectKinematics:
         res.message = ("infinitely many realizations over C: a self-motion, or a degenerate "
                        "design (msolve: the ideal is positive-dimensional)")
     else:
-        res.complex_count, res.real_count = answer.degree, len(answer.boxes)
-        res.poses = [real_pose(b, raw["base"], raw["platform"], raw["legs2"])
-                     for b in answer.boxes]
+        boxes = answer.boxes
+        if raw.get("field"):
+            try:
+                boxes = _own_conjugate(res, raw["field"], answer)
+            except ValueError as e:      # the conjugates not separated: no count is claimed
+                res.status, res.message = "incomplete", f"over Q(a): {e}"
+                res.evidence.append(res.message)
+                return res
+        res.complex_count, res.real_count = answer.degree // _conjugates(raw), len(boxes)
+        res.poses = [real_pose(b, raw["base"], raw["platform"], raw["legs2"]) for b in boxes]
         res.message = (f"{res.complex_count} realizations over C, {res.real_count} of them "
                        "real")
         if answer.ideal_degree is not None and answer.ideal_degree != answer.degree:
             res.message = (f"{res.complex_count} distinct realizations over C "
-                           f"({answer.ideal_degree} with multiplicity), {res.real_count} of "
-                           "them real")
+                           f"({answer.ideal_degree // _conjugates(raw)} with multiplicity), "
+                           f"{res.real_count} of them real")
         res.evidence.append("msolve over Q: the rational parametrization has an eliminating "
                             f"polynomial of degree {answer.degree} (the distinct complex "
                             f"solutions); real root isolation gives {len(answer.boxes)} boxes")
@@ -327,6 +361,42 @@ def _hyperplane_check(res: DirectKinematics, parts: list[dict[str, Any]]) -> Non
                             + "; ".join(p["error"] for p in parts if "error" in p))
 
 
+def _conjugates(raw: dict[str, Any]) -> int:
+    """The degree of the field of the design's numbers (1 over Q): msolve, solving with a as
+    an unknown, finds the realizations of every conjugate design, as many for each."""
+    return len(raw["field"]["minpoly"]) - 1 if raw.get("field") else 1
+
+
+def _own_conjugate(res: DirectKinematics, field: dict[str, Any], answer: Any) -> tuple:
+    """The real boxes of the design's own a: those whose interval of a lies in the isolating
+    interval of the real root of a's minimal polynomial nearest to its value (sympy's exact
+    isolation).  The counts over C of the conjugate designs are equal (each is the image of
+    the other under an automorphism of C), so the complex count is msolve's divided by the
+    degree; each conjugate's count is checked to be an integer."""
+    from fractions import Fraction
+
+    from pipeline.algebra.real_roots import isolating_interval
+
+    minpoly = tuple(Fraction(c) for c in field["minpoly"])
+    lo, hi = isolating_interval(minpoly, field["approx"])
+    d = len(minpoly) - 1
+    if answer.degree % d or (answer.ideal_degree or 0) % d:
+        raise ValueError(f"msolve found {answer.degree} solutions for {d} conjugate designs")
+    own = []
+    for box in answer.boxes:
+        a_lo, a_hi = (Fraction(*box[-1][0]), Fraction(*box[-1][1]))
+        if lo <= a_lo and a_hi <= hi:
+            own.append(box)
+        elif not (a_hi < lo or a_lo > hi):
+            raise ValueError("a box of a overlaps the isolating interval of the design's a")
+    res.evidence.append(f"over Q(a), a = {field['generator']} (minimal polynomial of degree "
+                        f"{d}): msolve solved for a too, {answer.degree} solutions for the "
+                        f"{d} conjugate designs; the design's own a lies in [{float(lo):.12g}, "
+                        f"{float(hi):.12g}], which holds {len(own)} of the "
+                        f"{len(answer.boxes)} real ones")
+    return tuple(own)
+
+
 def _multiplicities(res: DirectKinematics, raw: dict[str, Any], answer: Any) -> None:
     """Is every realization simple?  The tests, each stated in the evidence:
 
@@ -346,7 +416,9 @@ def _multiplicities(res: DirectKinematics, raw: dict[str, Any], answer: Any) -> 
 
     The outcome is ``disagree`` when the count's proof and msolve over Q contradict each
     other."""
-    n, total = res.complex_count, answer.ideal_degree
+    d = _conjugates(raw)
+    n = res.complex_count
+    total = None if answer.ideal_degree is None else answer.ideal_degree // d
     res.with_multiplicity = total
     exact = None if total is None else total == n
     if exact is not None:
@@ -367,12 +439,12 @@ def _multiplicities(res: DirectKinematics, raw: dict[str, Any], answer: Any) -> 
     dims = [q.get("dimension") for q in raw.get("quotients", []) if "error" not in q]
     res.modular_dimensions = dims
     if dims:
-        same = all(d == total for d in dims)
+        same = all(dim == answer.ideal_degree for dim in dims)
         res.evidence.append(f"msolve over F_p (p = {', '.join(str(q['prime']) for q in raw['quotients'] if 'error' not in q)}): "
                             f"dim F_p[z]/I = {', '.join(map(str, dims))}"
                             + (", the count with multiplicity over Q" if same else
-                               f", not the {total} over Q (an unlucky prime, or a mistake: "
-                               "shown, not used)"))
+                               f", not the {answer.ideal_degree} over Q (an unlucky prime, or "
+                               "a mistake: shown, not used)"))
     if raw.get("quotients") and len(dims) < len(raw["quotients"]):
         res.evidence.append("msolve over F_p did not answer for every prime: "
                             + "; ".join(q["error"] for q in raw["quotients"] if "error" in q))

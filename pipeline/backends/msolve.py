@@ -267,7 +267,9 @@ def parse_real_solutions(text: str, names: Sequence[str] | None = None) -> RealS
     degree = len(polys[0][1]) - 1 if polys else header
     order = list(param[3])
     wanted = list(names) if names is not None else order
-    if sorted(order) != sorted(wanted):
+    # msolve adds a variable of its own (named "A") when no input variable separates the
+    # solutions: its coordinate is a linear form in the others, and is dropped here
+    if not set(wanted) <= set(order) or len(order) > len(wanted) + 1:
         raise CasScriptError(BACKEND, f"msolve answered for the variables {order}, not {wanted}",
                              text)
     index = [order.index(n) for n in wanted]

@@ -200,3 +200,22 @@ def test_a_pose_on_the_charts_hyperplane_is_reported_not_counted():
     res = _solve(from_dict(dict(data, quaternion=[5, -3, 0, 0])))
     assert res.chart_complete is False and res.status == "incomplete"
     assert res.outcome == "undecided" and "not counted" in res.message
+
+
+def test_a_design_over_a_number_field_has_the_counts_of_its_rational_approximation():
+    # a general 6-6 design with one coordinate sqrt(2): 40 over C (Raghavan 1993; Husty 1996);
+    # its real count must be that of the same design with sqrt(2) rounded to 20 digits (no
+    # two realizations are near each other: both are counted exactly), and phcpy agrees
+    design = {"name": "generic design over Q(sqrt 2)",
+              "base": [[0, 0, 0], [5, 1, "sqrt(2)"], [1, 6, 3], [-4, 2, 1], [2, -3, 5],
+                       [-1, -5, -3]],
+              "platform": [[1, 2, 0], [-2, 1, 1], [0, -3, 2], [3, 1, -1], [-1, 0, -2],
+                           [2, 2, 3]],
+              "quaternion": [2, 1, -1, 3], "translation": [1, -2, 4]}
+    res = _solve(from_dict(design), cross_check=True)
+    rounded = dict(design, base=[[0, 0, 0], [5, 1, "1.4142135623730950488"]] + design["base"][2:])
+    approx = _solve(from_dict(rounded))
+    assert (res.outcome, res.complex_count, res.all_simple) == ("ok", 40, True)
+    assert res.real_count == approx.real_count >= 1      # the file's pose is real
+    assert res.agree is True and (res.numeric_count, res.numeric_real) == (40, res.real_count)
+    assert any("conjugate designs" in e for e in res.evidence)
