@@ -459,9 +459,15 @@ def _draw(args: argparse.Namespace) -> int:
         return 2
 
     from pipeline.manipulators.model import Manipulator
+    from pipeline.platforms.model import StewartGough
     from pipeline.reports.rpr_drawing import draw_rpr_poses
 
     def validate(model: Any) -> Any:
+        if isinstance(model, StewartGough):
+            if model.study is None:
+                raise DefinitionError(model.file, "quaternion", "missing: flexion draw shows "
+                                      "the singularity surface through a pose")
+            return None
         if isinstance(model, Manipulator):
             hierarchy_model(model)   # rational coordinates
             if model.parameters:
@@ -470,10 +476,15 @@ def _draw(args: argparse.Namespace) -> int:
             return None
         if not isinstance(model, Framework):
             raise DefinitionError(model.file, "points", "flexion draw needs a framework file "
-                                  "(points and bars) or a 3-RPR design (base and platform)")
+                                  "(points and bars), a 3-RPR design (base and platform) or "
+                                  "a Stewart-Gough platform with a pose")
         return None
 
     def draw(model: Any, _: Any) -> Any:
+        if isinstance(model, StewartGough):
+            from pipeline.reports.platform_drawing import draw_platform_surface
+
+            return draw_platform_surface(model, output)
         if isinstance(model, Manipulator):
             return draw_rpr_poses(model, output, args.levels, args.timeout)
         return draw_framework(model, output, not args.no_flexes)
@@ -489,6 +500,8 @@ def _draw(args: argparse.Namespace) -> int:
     info = results[0]
     if args.json:
         print(_json_text(info.to_json()))
+    elif info.subject == "platform":
+        print(f"{info.output}: {info.note}")
     elif info.subject == "design":
         print(f"{info.output}: " + (f"the {info.poses} real poses of V_{info.level}"
                                     if info.level is not None else "the design only")

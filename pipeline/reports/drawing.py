@@ -46,7 +46,7 @@ class Drawing:
     note: str = ""
     poses: int = 0                # 3-RPR designs: real poses drawn
     level: int | None = None      # 3-RPR designs: the finite level they are on
-    subject: str = "framework"    # or "design" (a 3-RPR manipulator file)
+    subject: str = "framework"    # or "design" (a 3-RPR manipulator file) or "platform"
     cas_failed: bool = False      # a design's hierarchy did not finish (``note`` says why)
 
     def to_json(self) -> dict[str, Any]:

@@ -87,3 +87,19 @@ def test_plot_of_the_numeric_evidence(tmp_path, run_cli):
         target = tmp_path / ("x.gif" if problem == "suffix" else "x.png")
         code, _, err = run_cli("order", *args, "--plot", target)
         assert code == 2 and problem in err and err.count("\n") == 1
+
+
+def test_a_platforms_singularity_surface_is_drawn_through_its_pose(run_cli, tmp_path):
+    # the constructed singular pose (its legs meet the z-axis: data file) and a regular one
+    platforms = REPO / "data" / "platforms"
+    for name, state in (("legs_meeting_an_axis", "singular"), ("octahedral_generic_pose",
+                                                                "regular")):
+        out = tmp_path / f"{name}.png"
+        code, text, _ = run_cli("draw", platforms / f"{name}.toml", "-o", out, "--json")
+        obj = json.loads(text)
+        validate_json(obj, "draw")
+        assert code == 0 and obj["subject"] == "platform" and out.read_bytes()[:4] == b"\x89PNG"
+        assert obj["note"].endswith(f"the pose is {state}") and "degree 3" in obj["note"]
+    code, text, err = run_cli("draw", platforms / "dietmaier_40_real.toml", "-o",
+                              tmp_path / "d.png")
+    assert code == 2 and "quaternion: missing" in err
