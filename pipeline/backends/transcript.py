@@ -10,8 +10,9 @@ Inside :func:`recording`, each call of a taped function runs as usual and its an
 returned value, or the :class:`~pipeline.backends.runner.CasError` it raised) is appended to
 the transcript, encoded as plain JSON (:func:`encode`).  Inside :func:`replaying`, the same
 calls return the recorded answers in order, and nothing is run; a call that is not the next
-one recorded is a :class:`TranscriptMismatch` (the analysis took another path than the one
-recorded: the recording is stale).  Outside both, a taped function is the function itself.
+one recorded, or the same one with other arguments (a hash of them is kept beside each
+answer), is a :class:`TranscriptMismatch` (the analysis took another path than the one
+recorded, or asked another question: the recording is stale).  Outside both, a taped function is the function itself.
 
 A taped call made by another taped function is part of the outer call and is not recorded
 on its own.  The domain functions read the time through :func:`clock`, which is taped too, so
@@ -24,8 +25,8 @@ each start without a transcript.
 >>> with recording() as calls:
 ...     square(3)
 (9, 'example 1.0')
->>> calls
-[{'call': 'example.square', 'answer': {'tuple': [9, 'example 1.0']}}]
+>>> [sorted(c) for c in calls]
+[['answer', 'arguments', 'call']]
 >>> with replaying(calls):
 ...     square(3)
 (9, 'example 1.0')
@@ -71,16 +72,17 @@ def taped(name: str) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
             if state is None or state.depth:
                 return fn(*args, **kwargs)
             if state.mode == "replay":
-                return _replay(state, name)
+                return _replay(state, name, arguments_digest(args, kwargs))
             state.depth += 1
+            digest = arguments_digest(args, kwargs)
             try:
                 answer = fn(*args, **kwargs)
             except runner.CasError as e:
-                state.calls.append({"call": name, "error": error_json(e)})
+                state.calls.append(_entry(name, digest, error=error_json(e)))
                 raise
             finally:
                 state.depth -= 1
-            state.calls.append({"call": name, "answer": encode(answer)})
+            state.calls.append(_entry(name, digest, answer=encode(answer)))
             return answer
         return call
     return mark
@@ -94,7 +96,29 @@ def clock() -> float:
     return time.perf_counter()
 
 
-def _replay(state: _State, name: str) -> Any:
+def arguments_digest(args: tuple, kwargs: dict) -> str | None:
+    """A short hash of a call's arguments as :func:`encode` writes them, or None when they
+    hold something it does not know (then the arguments are not checked on replay)."""
+    import hashlib
+    import json
+
+    try:
+        text = json.dumps(encode([list(args), {str(k): v for k, v in kwargs.items()}]),
+                          sort_keys=True)
+    except (TypeError, ValueError):
+        return None
+    return hashlib.sha256(text.encode()).hexdigest()[:16]
+
+
+def _entry(name: str, digest: str | None, **result: Any) -> dict[str, Any]:
+    entry: dict[str, Any] = {"call": name}
+    if digest is not None:
+        entry["arguments"] = digest
+    entry.update(result)
+    return entry
+
+
+def _replay(state: _State, name: str, digest: str | None) -> Any:
     if state.position >= len(state.calls):
         raise TranscriptMismatch(f"the analysis called {name} after the last recorded call "
                                  f"({len(state.calls)} recorded)")
@@ -102,6 +126,9 @@ def _replay(state: _State, name: str) -> Any:
     if entry["call"] != name:
         raise TranscriptMismatch(f"call {state.position + 1}: the analysis called {name}, the "
                                  f"transcript has {entry['call']}")
+    if "arguments" in entry and digest is not None and entry["arguments"] != digest:
+        raise TranscriptMismatch(f"call {state.position + 1}: the analysis called {name} with "
+                                 "other arguments than the transcript's")
     state.position += 1
     if "error" in entry:
         raise error_from_json(entry["error"])

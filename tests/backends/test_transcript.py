@@ -82,10 +82,20 @@ def test_calls_and_errors_are_recorded_and_replayed_in_order():
     assert calls[1]["error"] == {"class": "CasTimeout", "backend": "Singular",
                                  "message": "no answer for -1 within 1 s"}
     with replaying(json.loads(json.dumps(calls))):
-        assert _outer(100) == (4, Fraction(1))       # the recorded answer, not a new one
+        assert _outer(3) == (4, Fraction(1))         # the recorded answer: nothing is run
         with pytest.raises(CasTimeout, match="no answer for -1") as e:
-            _outer(100)
+            _outer(-1)
         assert isinstance(e.value, CasError) and e.value.backend == "Singular"
+
+
+def test_a_call_with_other_arguments_than_recorded_is_refused():
+    # the same call asked another question: the recording is stale
+    with recording() as calls:
+        _outer(3)
+    assert "arguments" in calls[0]
+    with pytest.raises(TranscriptMismatch, match="with other arguments than the transcript's"):
+        with replaying(calls):
+            _outer(4)
 
 
 def test_a_replay_that_strays_is_refused():
