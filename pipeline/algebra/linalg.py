@@ -38,6 +38,15 @@ from pipeline.algebra.poly import Poly
 Matrix = list[list[Poly]]
 
 
+def cross(a: Sequence, b: Sequence) -> list:
+    """The cross product ``a x b`` of two 3-vectors of ring or field elements (not reduced).
+
+    >>> cross([1, 0, 0], [0, 1, 0])
+    [0, 0, 1]
+    """
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+
+
 @dataclass
 class Echelon:
     """``rank``; ``pivot_rows``/``pivot_cols`` with ``M[pivot_rows, pivot_cols]`` invertible;

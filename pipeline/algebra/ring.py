@@ -134,3 +134,31 @@ class PolyRing:
         """``p`` in the syntax shared by Singular and Macaulay2, reduced, with the generated
         names (``a`` for the field generator)."""
         return self.reduce(p).format(("a",) + self.names)
+
+
+def determinant(rows: Sequence[Sequence[Poly]], ring: PolyRing) -> Poly:
+    """The determinant of a square matrix of ring elements, by expansion along the rows
+    with the minors of the columns chosen so far shared (2^n products, no division).
+
+    >>> from pipeline.algebra.field import QQ
+    >>> ring = PolyRing(QQ, ("z1", "z2"))
+    >>> x, y = ring.gens
+    >>> ring.format(determinant([[x, y], [y, x]], ring))
+    'z1^2-z2^2'
+    """
+    n = len(rows)
+    minors: dict[frozenset, Poly] = {frozenset(): ring.const(1)}
+    for k in range(n):
+        nxt: dict[frozenset, Poly] = {}
+        for cols, minor in minors.items():
+            if minor.is_zero():
+                continue
+            for j in range(n):
+                if j in cols or rows[k][j].is_zero():
+                    continue
+                sign = -1 if sum(1 for c in cols if c > j) % 2 else 1
+                key = cols | {j}
+                term = ring.reduce(minor * rows[k][j] * sign)
+                nxt[key] = nxt[key] + term if key in nxt else term
+        minors = nxt
+    return ring.reduce(minors.get(frozenset(range(n)), ring.zero()))

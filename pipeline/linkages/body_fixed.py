@@ -18,15 +18,11 @@ from __future__ import annotations
 from typing import Sequence
 
 from pipeline.algebra.field import Field
+from pipeline.algebra.linalg import cross
 from pipeline.algebra.poly import Poly
 
 Vector = list[Poly]
 Matrix = list[list[Poly]]
-
-
-def cross(a: Sequence[Poly], b: Sequence[Poly]) -> Vector:
-    """The cross product ``a x b`` (not reduced)."""
-    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
 def joint_screw(axis: Vector, point: Vector | None, pitch: Poly | None,

@@ -25,7 +25,7 @@
 
 from __future__ import annotations
 
-from pipeline.algebra.linalg import independent_rows
+from pipeline.algebra.linalg import cross, independent_rows
 from pipeline.algebra.poly import Poly
 from pipeline.linkages.model import Linkage
 
@@ -95,9 +95,6 @@ def delta_diff(lk: Linkage, cycles: list[Cycle] | None = None) -> int:
 
 def bracket(x: tuple[Poly, ...], y: tuple[Poly, ...], lk: Linkage) -> tuple[Poly, ...]:
     """The screw product ``[X, Y] = (w_X x w_Y, w_X x v_Y - w_Y x v_X)`` (seed 000 L1480)."""
-    def cross(a, b):
-        return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-
     w = cross(x[:3], y[:3])
     v = [p - q for p, q in zip(cross(x[:3], y[3:]), cross(y[:3], x[3:]))]
     return tuple(lk.field.reduce(c) for c in w + v)

@@ -18,12 +18,11 @@ s = det(grad c_1, ..., grad c_4) (gradients in q0..q3), which does not depend on
 from __future__ import annotations
 
 from fractions import Fraction
-from itertools import permutations
 from typing import Sequence
 
 from pipeline.algebra.field import Field
 from pipeline.algebra.poly import Poly
-from pipeline.algebra.ring import PolyRing
+from pipeline.algebra.ring import PolyRing, determinant
 from pipeline.manipulators.model import Manipulator
 from pipeline.systems.polysystem import PolySystem
 
@@ -85,24 +84,6 @@ def squared_leg_lengths(man: Manipulator, pose: Sequence[Poly]) -> tuple[Poly, P
     inv = man.field.inverse(norm)
     forms = homogeneous_constraints(man, [zero] * 3)
     return tuple(man.field.reduce(ring.evaluate(f, list(pose)) * inv) for f in forms)
-
-
-def determinant(rows: Sequence[Sequence[Poly]], ring: PolyRing) -> Poly:
-    """The determinant of a small square matrix of ring elements (Leibniz's formula: 24
-    products for the 4 x 4 matrices used here)."""
-    n = len(rows)
-    total = ring.zero()
-    for perm in permutations(range(n)):
-        sign = 1
-        for i in range(n):
-            for j in range(i + 1, n):
-                if perm[i] > perm[j]:
-                    sign = -sign
-        term = ring.const(sign)
-        for i, j in enumerate(perm):
-            term = term * rows[i][j]
-        total = total + term
-    return ring.reduce(total)
 
 
 def shakiness_polynomial(man: Manipulator) -> Poly:

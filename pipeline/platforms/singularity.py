@@ -29,15 +29,14 @@ Everything here is exact, over the field of the coordinates.
 
 from __future__ import annotations
 
-import itertools
 import time
 from dataclasses import dataclass, field
 from fractions import Fraction
 from typing import Any, Sequence
 
-from pipeline.algebra.linalg import echelon, rank_kernel
+from pipeline.algebra.linalg import cross, echelon, rank_kernel
 from pipeline.algebra.poly import Poly
-from pipeline.algebra.ring import PolyRing
+from pipeline.algebra.ring import PolyRing, determinant
 from pipeline.platforms.model import StewartGough
 from pipeline.platforms.study import conjugate, norm2, pure, quaternion_product
 from pipeline.systems.polysystem import unknown_names
@@ -46,11 +45,6 @@ SINGULARITY_SCHEMA = "flexion-sg-singularity/1"
 
 #: the names the singularity surface is printed with (the translation's coordinates)
 TRANSLATION_NAMES = ("tx", "ty", "tz")
-
-
-def cross(a: Sequence, b: Sequence) -> tuple:
-    """``a × b`` of two 3-vectors (ring or field elements)."""
-    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
 
 
 def rotated(E: Sequence, p: Sequence, field) -> tuple:
@@ -104,27 +98,6 @@ def study_jacobian_rank(sg: StewartGough) -> int:
 
     system = platform_system(sg)
     return echelon(system.ring.jacobian_at(system.equations, system.point), sg.field).rank
-
-
-def determinant(rows: list[list[Poly]], ring: PolyRing) -> Poly:
-    """The determinant of a square matrix of ring elements, by expansion along the rows
-    with the minors of the columns chosen so far shared (2^n products, no division)."""
-    n = len(rows)
-    minors: dict[frozenset, Poly] = {frozenset(): ring.const(1)}
-    for k in range(n):
-        nxt: dict[frozenset, Poly] = {}
-        for cols, minor in minors.items():
-            if minor.is_zero():
-                continue
-            for j in range(n):
-                if j in cols or rows[k][j].is_zero():
-                    continue
-                sign = -1 if sum(1 for c in cols if c > j) % 2 else 1
-                key = cols | {j}
-                term = ring.reduce(minor * rows[k][j] * sign)
-                nxt[key] = nxt[key] + term if key in nxt else term
-        minors = nxt
-    return ring.reduce(minors.get(frozenset(range(n)), ring.zero()))
 
 
 def translation_ring(sg: StewartGough) -> PolyRing:
