@@ -67,15 +67,22 @@ def test_the_hierarchy_recording_is_what_the_backends_compute_today(path):
 LINKAGE_RECORDINGS = sorted((REPO / "tests" / "recordings" / "linkage").glob("*.json"))
 
 
+def _rerun(analysis, path):
+    """A transcript recording (pipeline.analyses.replayed) and today's live raw output of the
+    same analysis on the same file with the recorded options."""
+    rec = json.loads(path.read_text())
+    options = analysis.options(**rec["raw"]["options"])
+    raw = analysis.compute(analysis.prepare(load(REPO / rec["file"]), options), options)
+    return rec, raw
+
+
 @pytest.mark.parametrize("path", LINKAGE_RECORDINGS, ids=lambda p: p.stem)
 def test_the_linkage_transcript_is_what_singular_answers_today(path):
     # the same calls in the same order, and the result judged from today's transcript equal
     # to the one judged from the recording (seconds and the version line aside)
-    from pipeline.analyses.linkage import LINKAGE, LinkageOptions
+    from pipeline.analyses.linkage import LINKAGE
 
-    rec = json.loads(path.read_text())
-    options = LinkageOptions(**rec["raw"]["options"])
-    raw = LINKAGE.compute(LINKAGE.prepare(load(REPO / rec["file"]), options), options)
+    rec, raw = _rerun(LINKAGE, path)
     assert [c["call"] for c in raw["calls"]] == [c["call"] for c in rec["raw"]["calls"]]
     raw["file"] = rec["raw"]["file"]
 
@@ -92,11 +99,9 @@ CLASSICAL_RECORDINGS = sorted((REPO / "tests" / "recordings" / "classical").glob
 @pytest.mark.parametrize("path", CLASSICAL_RECORDINGS, ids=lambda p: p.stem)
 def test_the_classical_transcript_is_what_singular_answers_today(path):
     # the same real-radical answers in the same order, and the same sequence judged
-    from pipeline.analyses.classical import CLASSICAL, ClassicalOptions
+    from pipeline.analyses.classical import CLASSICAL
 
-    rec = json.loads(path.read_text())
-    options = ClassicalOptions(**rec["raw"]["options"])
-    raw = CLASSICAL.compute(CLASSICAL.prepare(load(REPO / rec["file"]), options), options)
+    rec, raw = _rerun(CLASSICAL, path)
     answers = lambda r: [c.get("answer", c.get("error")) for c in r["calls"]  # noqa: E731
                          if c["call"] != "clock"]
     assert answers(raw) == answers(rec["raw"])
